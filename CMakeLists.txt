@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(umbra VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+include(cmake/warnings.cmake)
+include(cmake/embed.cmake)
+
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+find_package(glm REQUIRED)
+find_package(Threads REQUIRED)
+find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
+
+# Text that ships inside the binary, so `umbra render` works from any folder.
+umbra_embed_text(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded/default_scene.cpp
+  SYMBOL kDefaultSceneJson
+  INPUT ${CMAKE_CURRENT_SOURCE_DIR}/scenes/default.json)
+
+add_library(umbra_core STATIC
+  host/scene/scene.cpp
+  host/scene/scene_json.cpp
+  host/pack/pack.cpp
+  host/reference/camera.cpp
+  host/reference/intersect.cpp
+  host/reference/shade.cpp
+  host/reference/raytrace.cpp
+  host/image/image.cpp
+  host/image/write.cpp
+  host/image/agreement.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded/default_scene.cpp)
+target_include_directories(umbra_core PUBLIC host ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(umbra_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(umbra_core PUBLIC glm::glm Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(umbra_core PUBLIC UMBRA_VERSION="${PROJECT_VERSION}")
+umbra_project_warnings(umbra_core)
+
+add_executable(umbra
+  host/cli/main.cpp
+  host/cli/render_command.cpp
+  host/cli/unavailable_commands.cpp)
+target_link_libraries(umbra PRIVATE umbra_core CLI11::CLI11)
+umbra_project_warnings(umbra)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,66 @@
+// umbra's entry point: parses the command line (cli.md) and maps errors to exit codes
+// (DESIGN.md "Errors"). No rendering logic lives here.
+#include <iostream>
+#include <new>
+#include <string>
+
+#include "cli/commands.h"
+#include "errors.h"
+
+namespace {
+
+// cli.md: every error is one line on stderr beginning with "umbra: ".
+int fail(int status, std::string message) {
+    for (char& c : message) {
+        if (c == '\n' || c == '\r') c = ' ';
+    }
+    std::cerr << "umbra: " << message << '\n';
+    return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    using namespace umbra;
+
+    CLI::App app{"umbra: a Vulkan compute-shader raytracer (Phong shading, shadows)", "umbra"};
+    app.set_version_flag("--version", std::string("umbra ") + UMBRA_VERSION);
+    app.require_subcommand(1, 1);
+
+    std::vector<std::pair<CLI::App*, cli::Command>> commands;
+    cli::Command render = cli::addRenderCommand(app);
+    commands.emplace_back(app.get_subcommand("render"), render);
+    cli::addUnavailableCommands(app, commands);
+
+    // CLI11 would call a misspelt command a missing one; name it instead.
+    const auto isCommand = [&app](const std::string& name) {
+        return !app.get_subcommands([&](CLI::App* sub) { return sub->check_name(name); }).empty();
+    };
+    if (argc > 1 && argv[1][0] != '-' && !isCommand(argv[1])) {
+        return fail(kExitInput, std::string("unknown command \"") + argv[1] +
+                                    "\" (commands: render, compare, bench, devices)");
+    }
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::Success& success) {  // --help, --version
+        return app.exit(success);
+    } catch (const CLI::ParseError& error) {
+        return fail(kExitInput, error.what());
+    }
+
+    try {
+        for (const auto& [subcommand, run] : commands) {
+            if (subcommand->parsed()) return run();
+        }
+        return fail(kExitInput, "no command given (try umbra --help)");
+    } catch (const InputError& error) {
+        return fail(kExitInput, error.what());
+    } catch (const DeviceError& error) {
+        return fail(kExitDevice, error.what());
+    } catch (const std::bad_alloc&) {
+        return fail(kExitInput, "out of memory (is the image or the scene too large?)");
+    } catch (const std::exception& error) {
+        return fail(kExitDevice, std::string("internal error: ") + error.what());
+    }
+}

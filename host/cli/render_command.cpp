@@ -1,0 +1,128 @@
+// `umbra render` (cli.md): load, override, pack, render, write.
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "cli/commands.h"
+#include "errors.h"
+#include "image/write.h"
+#include "pack/pack.h"
+#include "reference/raytrace.h"
+#include "scene/scene.h"
+
+namespace umbra::cli {
+
+namespace {
+
+struct RenderOptions {
+    std::string scene;  // empty: the built-in default scene
+    std::string output;
+    std::string backend = "cpu";
+    std::optional<int> width;
+    std::optional<int> height;
+    std::optional<int> samples;
+    std::optional<std::string> encoding;
+    std::optional<std::string> aov;
+    std::optional<int> device;
+    unsigned threads = 0;
+    bool quiet = false;
+};
+
+const std::map<std::string, Aov> kAovNames = {
+    {"depth", Aov::Depth},
+    {"normal", Aov::Normal},
+    {"primitive", Aov::Primitive},
+    {"shadow", Aov::Shadow},
+};
+
+void applyOverrides(const RenderOptions& options, Scene& scene) {
+    if (options.width) scene.camera.width = *options.width;
+    if (options.height) scene.camera.height = *options.height;
+    if (options.samples) {
+        if (samplesPerAxis(*options.samples) == 0) {
+            throw InputError("--samples: " + std::to_string(*options.samples) +
+                             " is not a perfect square in 1.." + std::to_string(kMaxSamples));
+        }
+        scene.samples = *options.samples;
+    }
+    if (options.encoding) {
+        scene.encoding = *options.encoding == "srgb" ? Encoding::Srgb : Encoding::Linear;
+    }
+}
+
+std::filesystem::path outputPath(const RenderOptions& options) {
+    if (!options.output.empty()) return options.output;
+    // cli.md: the scene's base name with .png, in the current folder.
+    const std::string stem =
+        options.scene.empty() ? "default" : std::filesystem::path(options.scene).stem().string();
+    return stem + ".png";
+}
+
+int runRender(const RenderOptions& options) {
+    const std::filesystem::path output = outputPath(options);
+    if (!isImageExtension(output)) {
+        throw InputError("-o " + output.string() + ": unknown image format \"" +
+                         output.extension().string() + "\" (use .png, .ppm or .pfm)");
+    }
+    if (options.backend == "gpu") {
+        throw DeviceError(
+            "the GPU backend is not available in this version yet (use --backend cpu)");
+    }
+
+    Scene scene = options.scene.empty() ? defaultScene() : loadScene(options.scene);
+    applyOverrides(options, scene);
+    const PackedScene packed = pack(scene);
+
+    RenderSettings settings;
+    settings.aov = options.aov ? kAovNames.at(*options.aov) : Aov::None;
+    settings.threads = options.threads;
+
+    const auto start = std::chrono::steady_clock::now();
+    const Image image = renderReference(packed, settings);
+    const std::chrono::duration<double> seconds = std::chrono::steady_clock::now() - start;
+
+    writeImage(image, output, scene.encoding);
+    if (!options.quiet) {
+        std::cout << "wrote " << output.string() << " (" << image.width << "x" << image.height
+                  << ", " << scene.samples << (scene.samples == 1 ? " sample" : " samples")
+                  << ", cpu reference, " << seconds.count() << " s)\n";
+    }
+    return kExitOk;
+}
+
+}  // namespace
+
+Command addRenderCommand(CLI::App& app) {
+    auto options = std::make_shared<RenderOptions>();
+    CLI::App* render = app.add_subcommand("render", "render a scene to an image");
+    render->add_option("SCENE", options->scene,
+                       "a .json scene (default: the built-in default scene)");
+    render->add_option("-o,--output", options->output,
+                       "output image: .png, .ppm or .pfm (default: SCENE's name with .png)");
+    render->add_option("--backend", options->backend, "gpu or cpu (the CPU reference)")
+        ->check(CLI::IsMember({"gpu", "cpu"}))
+        ->capture_default_str();
+    render->add_option("--width", options->width, "image width in pixels")
+        ->check(CLI::Range(1, kMaxImageSize));
+    render->add_option("--height", options->height, "image height in pixels")
+        ->check(CLI::Range(1, kMaxImageSize));
+    render->add_option("--samples", options->samples, "samples per pixel, a perfect square");
+    render->add_option("--encoding", options->encoding, "8-bit encoding: linear or srgb")
+        ->check(CLI::IsMember({"linear", "srgb"}));
+    render->add_option("--aov", options->aov,
+                       "write a debug output instead: depth, normal, primitive or shadow")
+        ->check(CLI::IsMember({"depth", "normal", "primitive", "shadow"}));
+    render->add_option("--device", options->device, "Vulkan device index (umbra devices)")
+        ->check(CLI::NonNegativeNumber);
+    render->add_option("--threads", options->threads,
+                       "CPU reference threads (default: every core)")
+        ->check(CLI::Range(0u, 1024u));
+    render->add_flag("-q,--quiet", options->quiet, "print nothing but errors");
+    return [options] { return runRender(*options); };
+}
+
+}  // namespace umbra::cli

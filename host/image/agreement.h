@@ -1,0 +1,26 @@
+#pragma once
+// The agreement figures of shading.md §6, on the 8-bit linear images.
+#include <cstddef>
+
+#include "image/image.h"
+
+namespace umbra {
+
+struct Agreement {
+    std::size_t pixels = 0;           // pixels compared
+    std::size_t pixelsOverTwo = 0;    // pixels with some channel more than 2 levels apart
+    double shareOverTwo = 0.0;        // pixelsOverTwo / pixels
+    int largestDifference = 0;        // in levels, over all channels
+    double meanAbsoluteDifference = 0.0;  // in levels, over all channels of all pixels
+    double psnr = 0.0;                // dB; +infinity for identical images
+    bool agree = false;               // share <= 0.1% and mean < 0.05 levels
+};
+
+// Compares two images of the same size and kind (throws InputError otherwise).
+Agreement compareImages(const Image& a, const Image& b);
+
+// A heat map of each pixel's largest channel difference in 8-bit levels: black where the
+// images are equal, hotter colours for larger differences (for `compare --report`).
+Image differenceHeatMap(const Image& a, const Image& b);
+
+}  // namespace umbra

@@ -1,0 +1,167 @@
+#include "pack/pack.h"
+
+#include <cmath>
+#include <cstddef>
+
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+
+namespace umbra {
+
+using glm::vec4;
+using glm::ivec4;
+
+// std430 / std140 layout of shaders/layout.h: every member a 16-byte slot.
+static_assert(sizeof(gpu::SceneUniforms) == 144);
+static_assert(offsetof(gpu::SceneUniforms, cameraPosition) == 0);
+static_assert(offsetof(gpu::SceneUniforms, cameraRight) == 16);
+static_assert(offsetof(gpu::SceneUniforms, cameraUp) == 32);
+static_assert(offsetof(gpu::SceneUniforms, cameraForward) == 48);
+static_assert(offsetof(gpu::SceneUniforms, background) == 64);
+static_assert(offsetof(gpu::SceneUniforms, ambient) == 80);
+static_assert(offsetof(gpu::SceneUniforms, image) == 96);
+static_assert(offsetof(gpu::SceneUniforms, counts) == 112);
+static_assert(offsetof(gpu::SceneUniforms, options) == 128);
+
+static_assert(sizeof(gpu::Sphere) == 32);
+static_assert(offsetof(gpu::Sphere, centerRadius) == 0);
+static_assert(offsetof(gpu::Sphere, info) == 16);
+
+static_assert(sizeof(gpu::Plane) == 48);
+static_assert(offsetof(gpu::Plane, point) == 0);
+static_assert(offsetof(gpu::Plane, normal) == 16);
+static_assert(offsetof(gpu::Plane, info) == 32);
+
+static_assert(sizeof(gpu::Triangle) == 112);
+static_assert(offsetof(gpu::Triangle, vertex0) == 0);
+static_assert(offsetof(gpu::Triangle, vertex1) == 16);
+static_assert(offsetof(gpu::Triangle, vertex2) == 32);
+static_assert(offsetof(gpu::Triangle, normal0) == 48);
+static_assert(offsetof(gpu::Triangle, normal1) == 64);
+static_assert(offsetof(gpu::Triangle, normal2) == 80);
+static_assert(offsetof(gpu::Triangle, info) == 96);
+
+static_assert(sizeof(gpu::Material) == 80);
+static_assert(offsetof(gpu::Material, ambient) == 0);
+static_assert(offsetof(gpu::Material, diffuse) == 16);
+static_assert(offsetof(gpu::Material, specular) == 32);
+static_assert(offsetof(gpu::Material, emissive) == 48);
+static_assert(offsetof(gpu::Material, info) == 64);
+
+static_assert(sizeof(gpu::Light) == 112);
+static_assert(offsetof(gpu::Light, position) == 0);
+static_assert(offsetof(gpu::Light, direction) == 16);
+static_assert(offsetof(gpu::Light, diffuse) == 32);
+static_assert(offsetof(gpu::Light, specular) == 48);
+static_assert(offsetof(gpu::Light, attenuation) == 64);
+static_assert(offsetof(gpu::Light, cone) == 80);
+static_assert(offsetof(gpu::Light, info) == 96);
+
+namespace {
+
+gpu::SceneUniforms packUniforms(const Scene& scene) {
+    const Camera& camera = scene.camera;
+    // shading.md §1: the camera basis.
+    const vec3 forward = glm::normalize(camera.target - camera.position);
+    const vec3 right = glm::normalize(glm::cross(forward, camera.up));
+    const vec3 up = glm::cross(right, forward);
+    const bool orthographic = camera.projection == Projection::Orthographic;
+    const float h = orthographic ? camera.orthoHeight / 2.0f
+                                 : std::tan(glm::radians(camera.fov) / 2.0f);
+
+    gpu::SceneUniforms uniforms{};
+    uniforms.cameraPosition = vec4(camera.position, h);
+    uniforms.cameraRight = vec4(right, 0.0f);
+    uniforms.cameraUp = vec4(up, 0.0f);
+    uniforms.cameraForward = vec4(forward, 0.0f);
+    uniforms.background = vec4(scene.background, 0.0f);
+    uniforms.ambient = vec4(scene.ambient, scene.shadowBias);
+    uniforms.image = ivec4(camera.width, camera.height, samplesPerAxis(scene.samples),
+                           orthographic ? gpu::kProjectionOrthographic
+                                        : gpu::kProjectionPerspective);
+    uniforms.counts = ivec4(static_cast<int>(scene.spheres.size()),
+                            static_cast<int>(scene.planes.size()),
+                            static_cast<int>(scene.triangles.size()),
+                            static_cast<int>(scene.lights.size()));
+    uniforms.options = ivec4(gpu::kAovNone, 0, 0, 0);
+    return uniforms;
+}
+
+gpu::Triangle packTriangle(const Triangle& triangle) {
+    gpu::Triangle packed{};
+    packed.vertex0 = vec4(triangle.vertices[0], 0.0f);
+    packed.vertex1 = vec4(triangle.vertices[1], 0.0f);
+    packed.vertex2 = vec4(triangle.vertices[2], 0.0f);
+    if (triangle.normals) {
+        // shading.md §2 interpolates the vertex normals as given and normalizes after.
+        packed.normal0 = vec4((*triangle.normals)[0], 0.0f);
+        packed.normal1 = vec4((*triangle.normals)[1], 0.0f);
+        packed.normal2 = vec4((*triangle.normals)[2], 0.0f);
+    }
+    packed.info = ivec4(triangle.material, triangle.normals ? 1 : 0, 0, 0);
+    return packed;
+}
+
+gpu::Material packMaterial(const Material& material) {
+    gpu::Material packed{};
+    packed.ambient = vec4(material.ambient, 0.0f);
+    packed.diffuse = vec4(material.diffuse, 0.0f);
+    packed.specular = vec4(material.specular, material.shininess);
+    packed.emissive = vec4(material.emissive, 0.0f);
+    packed.info = ivec4(material.model == ShadingModel::Blinn ? gpu::kModelBlinn
+                                                               : gpu::kModelPhong,
+                        0, 0, 0);
+    return packed;
+}
+
+int packLightType(LightType type) {
+    switch (type) {
+        case LightType::Point: return gpu::kLightPoint;
+        case LightType::Spot: return gpu::kLightSpot;
+        case LightType::Directional: return gpu::kLightDirectional;
+    }
+    return gpu::kLightPoint;
+}
+
+gpu::Light packLight(const Light& light) {
+    gpu::Light packed{};
+    packed.position = vec4(light.position, 0.0f);
+    // shading.md §3: the spot's Ds is unit length; L = normalize(-direction) for
+    // directional lights, the same as -normalize(direction).
+    packed.direction = vec4(glm::normalize(light.direction), 0.0f);
+    packed.diffuse = vec4(light.diffuse, 0.0f);
+    packed.specular = vec4(light.specular, 0.0f);
+    packed.attenuation = vec4(light.attenuation, light.range.value_or(0.0f));
+    packed.cone = vec4(std::cos(glm::radians(light.innerAngle)),
+                       std::cos(glm::radians(light.outerAngle)), 0.0f, 0.0f);
+    packed.info = ivec4(packLightType(light.type), 0, 0, 0);
+    return packed;
+}
+
+}  // namespace
+
+PackedScene pack(const Scene& scene) {
+    PackedScene packed;
+    packed.uniforms = packUniforms(scene);
+    for (const Sphere& sphere : scene.spheres) {
+        packed.spheres.push_back(
+            {vec4(sphere.center, sphere.radius), ivec4(sphere.material, 0, 0, 0)});
+    }
+    for (const Plane& plane : scene.planes) {
+        // shading.md §2: Ng = normalize(n).
+        packed.planes.push_back({vec4(plane.point, 0.0f), vec4(glm::normalize(plane.normal), 0.0f),
+                                 ivec4(plane.material, 0, 0, 0)});
+    }
+    for (const Triangle& triangle : scene.triangles) {
+        packed.triangles.push_back(packTriangle(triangle));
+    }
+    for (const Material& material : scene.materials) {
+        packed.materials.push_back(packMaterial(material));
+    }
+    for (const Light& light : scene.lights) {
+        packed.lights.push_back(packLight(light));
+    }
+    return packed;
+}
+
+}  // namespace umbra

@@ -1,0 +1,27 @@
+#pragma once
+// PackedScene: the flat arrays that the GPU reads, built once from a Scene (DESIGN.md).
+// Both backends render from it, so the CPU reference exercises packing too.
+#include <vector>
+
+#include "scene/scene.h"
+#include "shaders/layout.h"
+
+namespace umbra {
+
+struct PackedScene {
+    gpu::SceneUniforms uniforms{};
+    std::vector<gpu::Sphere> spheres;
+    std::vector<gpu::Plane> planes;
+    std::vector<gpu::Triangle> triangles;
+    std::vector<gpu::Material> materials;
+    std::vector<gpu::Light> lights;
+
+    int width() const { return uniforms.image.x; }
+    int height() const { return uniforms.image.y; }
+};
+
+// Flattens a valid Scene (as the loaders produce it). uniforms.options is left to the
+// backend, which fills it from its RenderSettings.
+PackedScene pack(const Scene& scene);
+
+}  // namespace umbra

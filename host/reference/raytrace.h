@@ -1,0 +1,31 @@
+#pragma once
+// Mirrors shaders/raytrace.comp: one pixel's samples, clamping and debug outputs; and the
+// CPU reference backend's entry point.
+#include "image/image.h"
+#include "pack/pack.h"
+#include "reference/glsl.h"
+
+namespace umbra {
+
+// Debug outputs of cli.md `--aov`, or the lit colour.
+enum class Aov { None, Depth, Normal, Primitive, Shadow };
+
+struct RenderSettings {
+    Aov aov = Aov::None;
+    unsigned threads = 0;  // CPU reference: 0 = every core
+};
+
+// The image of shading.md. Deterministic: the same pixels for any thread count.
+Image renderReference(const PackedScene& scene, const RenderSettings& settings);
+
+namespace reference {
+
+// One camera ray's value: the clamped colour (shading.md §5), or the debug output `aov`
+// (a gpu::kAov* constant).
+vec3 traceSample(const PackedScene& scene, const Ray& ray, int aov);
+
+// Pixel (x, y): the mean of its n x n clamped samples, or the first sample's debug output.
+vec3 renderPixel(const PackedScene& scene, int x, int y, int aov);
+
+}  // namespace reference
+}  // namespace umbra

@@ -1,0 +1,88 @@
+// Mirrors shaders/shade.glsl
+#include "reference/shade.h"
+
+#include "pack/pack.h"
+
+namespace umbra::reference {
+
+// --- shading.md §3: attenuation with the range window ---
+float attenuation(const Light& light, float d) {
+    const vec3 k = vec3(light.attenuation);
+    const float range = light.attenuation.w;
+    float window = 1.0f;
+    if (range > 0.0f) {
+        // (d / range)^4 by multiplication: pow() differs between the CPU and GPUs.
+        const float ratio = d / range;
+        const float ratio2 = ratio * ratio;
+        window = clamp(1.0f - ratio2 * ratio2, 0.0f, 1.0f);
+    }
+    return window / (k.x + k.y * d + k.z * d * d);
+}
+
+// --- shading.md §3: spot cone ---
+float spotFactor(const Light& light, vec3 L) {
+    const float cosInner = light.cone.x;
+    const float cosOuter = light.cone.y;
+    const float cd = dot(vec3(light.direction), -L);
+    const float s = clamp((cd - cosOuter) / max(0.001f, cosInner - cosOuter), 0.0f, 1.0f);
+    return s * s;
+}
+
+// --- shading.md §3: lit = E_M + A_L ⊗ A_M + Σ vis_i * att_i * spot_i * (diff_i + spec_i) ---
+vec3 shade(const PackedScene& scene, const Ray& ray, const Surface& surface,
+           int& visibleLights) {
+    const Material material = scene.materials[surface.material];
+    const vec3 P = surface.position;
+    const vec3 N = surface.normal;
+    const vec3 V = -ray.direction;
+    const float shininess = material.specular.w;
+    const float shadowBias = scene.uniforms.ambient.w;
+
+    vec3 lit = vec3(material.emissive) + vec3(scene.uniforms.ambient) * vec3(material.ambient);
+    visibleLights = 0;
+    for (int i = 0; i < scene.uniforms.counts.w; ++i) {
+        const Light light = scene.lights[i];
+        const int type = light.info.x;
+
+        vec3 L;
+        float d = 0.0f;
+        float factor = 1.0f;  // att_i * spot_i
+        if (type == gpu::kLightDirectional) {
+            L = -vec3(light.direction);
+        } else {
+            const vec3 toLight = vec3(light.position) - P;
+            d = length(toLight);
+            L = toLight / d;
+            factor = attenuation(light, d);
+            if (type == gpu::kLightSpot) factor = factor * spotFactor(light, L);
+        }
+
+        // §3: no light, and no specular, from behind the surface; §4: then no shadow test.
+        const float dStr = dot(L, N);
+        if (dStr <= 0.0f) continue;
+
+        // §4: the shadow ray leaves from P + Ng * bias; point and spot lights only block
+        // up to d - bias, directional lights at any distance.
+        const Ray shadowRay = {P + surface.geometricNormal * shadowBias, L};
+        const float tMax = type == gpu::kLightDirectional ? INFINITY : d - shadowBias;
+        if (occluded(scene, shadowRay, tMax)) continue;
+        visibleLights = visibleLights + 1;
+
+        const vec3 diff = dStr * (vec3(light.diffuse) * vec3(material.diffuse));
+        float sStr;
+        if (material.info.x == gpu::kModelBlinn) {
+            const vec3 H = normalize(L + V);
+            sStr = dot(N, H);
+        } else {
+            const vec3 R = 2.0f * dStr * N - L;
+            sStr = dot(V, R);
+        }
+        vec3 spec = vec3(0.0f);
+        if (sStr > 0.0f) spec = pow(sStr, shininess) * (vec3(light.specular) * vec3(material.specular));
+
+        lit = lit + factor * (diff + spec);
+    }
+    return lit;
+}
+
+}  // namespace umbra::reference

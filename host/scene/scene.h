@@ -1,0 +1,101 @@
+#pragma once
+// The meaning of a scene, whatever file it came from (DESIGN.md "The flow"). Loaders fill
+// it in; pack() flattens it for the backends. Defaults are scene-format.md's.
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace umbra {
+
+using glm::vec3;
+
+enum class Projection { Perspective, Orthographic };
+enum class Encoding { Linear, Srgb };
+enum class ShadingModel { Phong, Blinn };
+enum class LightType { Point, Spot, Directional };
+
+struct Camera {
+    vec3 position{0.0f, 0.0f, 0.0f};
+    vec3 target{0.0f, 0.0f, -1.0f};
+    vec3 up{0.0f, 1.0f, 0.0f};
+    float fov = 45.0f;  // vertical, degrees
+    Projection projection = Projection::Perspective;
+    float orthoHeight = 0.0f;  // orthographic only
+    int width = 640;
+    int height = 480;
+};
+
+struct Material {
+    std::string name;
+    vec3 ambient{0.8f, 0.8f, 0.8f};  // the loader sets it to `diffuse` when absent
+    vec3 diffuse{0.8f, 0.8f, 0.8f};
+    vec3 specular{0.0f, 0.0f, 0.0f};
+    vec3 emissive{0.0f, 0.0f, 0.0f};
+    float shininess = 1.0f;
+    ShadingModel model = ShadingModel::Phong;
+};
+
+struct Light {
+    LightType type = LightType::Point;
+    vec3 position{0.0f, 0.0f, 0.0f};    // point, spot
+    vec3 direction{0.0f, -1.0f, 0.0f};  // spot, directional; any non-zero length
+    vec3 diffuse{1.0f, 1.0f, 1.0f};
+    vec3 specular{1.0f, 1.0f, 1.0f};
+    vec3 attenuation{1.0f, 0.0f, 0.0f};  // kc, kl, kq
+    std::optional<float> range;
+    float innerAngle = 0.0f;  // spot half-angles, degrees
+    float outerAngle = 0.0f;
+};
+
+// Primitives refer to materials by index into Scene::materials.
+struct Sphere {
+    vec3 center{0.0f, 0.0f, 0.0f};
+    float radius = 1.0f;
+    int material = 0;
+};
+
+struct Plane {
+    vec3 point{0.0f, 0.0f, 0.0f};
+    vec3 normal{0.0f, 1.0f, 0.0f};
+    int material = 0;
+};
+
+struct Triangle {
+    vec3 vertices[3];
+    std::optional<std::array<vec3, 3>> normals;  // vertex normals; absent: the face normal
+    int material = 0;
+};
+
+struct Scene {
+    Camera camera;
+    vec3 background{0.0f, 0.0f, 0.0f};
+    vec3 ambient{0.0f, 0.0f, 0.0f};
+    int samples = 1;  // a perfect square
+    float shadowBias = 1e-4f;
+    Encoding encoding = Encoding::Linear;
+    std::vector<Material> materials;
+    std::vector<Light> lights;
+    std::vector<Sphere> spheres;
+    std::vector<Plane> planes;
+    std::vector<Triangle> triangles;
+};
+
+inline constexpr int kMaxImageSize = 16384;  // scene-format.md: width, height in 1..16384
+inline constexpr int kMaxSamples = 1024;     // umbra's own cap (32x32): the spec gives none
+
+// n for samples = n*n (shading.md §1), or 0 when samples is not a perfect square in
+// 1..kMaxSamples.
+int samplesPerAxis(int samples);
+
+// Loads a scene file, choosing the loader by extension. Throws InputError with one line
+// naming the file (and the JSON path where there is one).
+Scene loadScene(const std::filesystem::path& file);
+
+// The built-in default scene (scenes/default.json, embedded at build time).
+Scene defaultScene();
+
+}  // namespace umbra

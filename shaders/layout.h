@@ -1,0 +1,104 @@
+// The GPU data layout, defined once (DESIGN.md): included by the shaders (GLSL) and by
+// host/pack (C++). Only vec4 / ivec4 members, so std140 and std430 agree and C++ needs no
+// padding rules; host/pack/pack.cpp pins every size and offset with static_assert.
+#ifndef UMBRA_LAYOUT_H
+#define UMBRA_LAYOUT_H
+
+#ifdef __cplusplus
+#include <glm/vec4.hpp>
+namespace umbra::gpu {
+using vec4 = glm::vec4;
+using ivec4 = glm::ivec4;
+#define UMBRA_CONST inline constexpr
+#else
+#define UMBRA_CONST const
+#endif
+
+// Descriptor bindings of set 0.
+UMBRA_CONST int kBindingScene = 0;  // uniform buffer: SceneUniforms
+UMBRA_CONST int kBindingSpheres = 1;
+UMBRA_CONST int kBindingPlanes = 2;
+UMBRA_CONST int kBindingTriangles = 3;
+UMBRA_CONST int kBindingMaterials = 4;
+UMBRA_CONST int kBindingLights = 5;
+UMBRA_CONST int kBindingImage = 6;  // storage buffer: vec4 per pixel, row 0 at the top
+
+UMBRA_CONST int kProjectionPerspective = 0;
+UMBRA_CONST int kProjectionOrthographic = 1;
+
+UMBRA_CONST int kLightPoint = 0;
+UMBRA_CONST int kLightSpot = 1;
+UMBRA_CONST int kLightDirectional = 2;
+
+UMBRA_CONST int kModelPhong = 0;
+UMBRA_CONST int kModelBlinn = 1;
+
+// Debug outputs (cli.md --aov); kAovNone is the lit colour.
+UMBRA_CONST int kAovNone = 0;
+UMBRA_CONST int kAovDepth = 1;
+UMBRA_CONST int kAovNormal = 2;
+UMBRA_CONST int kAovPrimitive = 3;
+UMBRA_CONST int kAovShadow = 4;
+
+// Primitive ids number the spheres first, then the planes, then the triangles, each in
+// PackedScene order; -1 is no hit.
+UMBRA_CONST int kNoPrimitive = -1;
+
+// Camera, image and scene-wide settings. The camera basis is shading.md §1's forward,
+// right, up' (computed once on the host).
+struct SceneUniforms {
+    vec4 cameraPosition;  // xyz = C, w = h (tan(fov/2), or orthoHeight/2)
+    vec4 cameraRight;     // xyz = right
+    vec4 cameraUp;        // xyz = up'
+    vec4 cameraForward;   // xyz = forward
+    vec4 background;      // xyz
+    vec4 ambient;         // xyz = A_L, w = shadowBias
+    ivec4 image;          // x = width, y = height, z = samples per axis n, w = projection
+    ivec4 counts;         // x = spheres, y = planes, z = triangles, w = lights
+    ivec4 options;        // x = aov (set by the backend from its RenderSettings)
+};
+
+struct Sphere {
+    vec4 centerRadius;  // xyz = centre S, w = radius r
+    ivec4 info;         // x = material
+};
+
+struct Plane {
+    vec4 point;   // xyz = Q
+    vec4 normal;  // xyz = n, unit length
+    ivec4 info;   // x = material
+};
+
+struct Triangle {
+    vec4 vertex0;  // xyz, counter-clockwise seen from the front
+    vec4 vertex1;
+    vec4 vertex2;
+    vec4 normal0;  // xyz vertex normals, when info.y == 1
+    vec4 normal1;
+    vec4 normal2;
+    ivec4 info;    // x = material, y = 1 if it has vertex normals
+};
+
+struct Material {
+    vec4 ambient;   // xyz = A_M
+    vec4 diffuse;   // xyz = D_M
+    vec4 specular;  // xyz = S_M, w = shininess
+    vec4 emissive;  // xyz = E_M
+    ivec4 info;     // x = model (kModelPhong, kModelBlinn)
+};
+
+struct Light {
+    vec4 position;     // xyz = L_P (point, spot)
+    vec4 direction;    // xyz = unit direction the light points (spot, directional)
+    vec4 diffuse;      // xyz = D_L
+    vec4 specular;     // xyz = S_L
+    vec4 attenuation;  // xyz = kc, kl, kq; w = range, 0 for none
+    vec4 cone;         // x = cos(innerAngle), y = cos(outerAngle) (spot)
+    ivec4 info;        // x = type (kLightPoint, kLightSpot, kLightDirectional)
+};
+
+#ifdef __cplusplus
+}  // namespace umbra::gpu
+#endif
+#undef UMBRA_CONST
+#endif

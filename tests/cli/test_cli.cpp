@@ -1,0 +1,276 @@
+// The umbra executable as a process (cli.md): exit codes, one-line errors on stderr, and
+// output files that exist only after a successful run.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+    int status = -1;
+    std::string out;
+    std::string err;
+};
+
+std::string readFile(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+std::string quote(const std::string& word) {
+    std::string quoted = "'";
+    for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return quoted + "'";
+}
+
+class Cli : public ::testing::Test {
+protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        folder_ = fs::temp_directory_path() /
+                  (std::string("umbra-cli-") + info->name() + "-" + std::to_string(getpid()));
+        fs::remove_all(folder_);
+        fs::create_directories(folder_);
+    }
+    void TearDown() override { fs::remove_all(folder_); }
+
+    // Runs umbra with `args` in the test's own folder.
+    Result run(const std::vector<std::string>& args) const {
+        std::string command = "cd " + quote(folder_.string()) + " && " + quote(UMBRA_EXECUTABLE);
+        for (const std::string& arg : args) command += " " + quote(arg);
+        command += " > stdout.txt 2> stderr.txt < /dev/null";
+        const int raw = std::system(command.c_str());
+        Result result;
+        result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+        result.out = readFile(folder_ / "stdout.txt");
+        result.err = readFile(folder_ / "stderr.txt");
+        fs::remove(folder_ / "stdout.txt");
+        fs::remove(folder_ / "stderr.txt");
+        return result;
+    }
+
+    fs::path write(const std::string& name, const std::string& text) const {
+        std::ofstream(folder_ / name, std::ios::binary) << text;
+        return folder_ / name;
+    }
+
+    // The files in the folder, to check that a failure left nothing behind.
+    std::vector<std::string> files() const {
+        std::vector<std::string> names;
+        for (const auto& entry : fs::directory_iterator(folder_)) {
+            names.push_back(entry.path().filename().string());
+        }
+        return names;
+    }
+
+    fs::path folder_;
+};
+
+std::string scenePath(const std::string& name) {
+    return std::string(UMBRA_SOURCE_DIR) + "/scenes/" + name;
+}
+
+// cli.md: every error is one line on stderr beginning with "umbra: ".
+void expectOneLineError(const Result& result, int status, const std::string& fragment) {
+    EXPECT_EQ(result.status, status) << result.err;
+    EXPECT_EQ(result.err.rfind("umbra: ", 0), 0u) << result.err;
+    ASSERT_FALSE(result.err.empty());
+    EXPECT_EQ(result.err.find('\n'), result.err.size() - 1) << result.err;
+    EXPECT_NE(result.err.find(fragment), std::string::npos) << result.err;
+}
+
+constexpr const char* kBadRadiusScene = R"({
+  "camera": { "position": [0, 0, 5], "target": [0, 0, 0] },
+  "materials": { "m": {} },
+  "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": -1, "material": "m" } ]
+})";
+
+constexpr const char* kTinyScene = R"({
+  "camera": { "position": [0, 0, 5], "target": [0, 0, 0], "width": 8, "height": 6 },
+  "materials": { "m": { "diffuse": [1, 0, 0] } },
+  "lights": [ { "type": "directional", "direction": [0, 0, -1] } ],
+  "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m" } ]
+})";
+
+TEST_F(Cli, HelpListsTheCommandsAndExitsZero) {
+    const Result result = run({"--help"});
+    EXPECT_EQ(result.status, 0);
+    EXPECT_NE(result.out.find("render"), std::string::npos);
+    EXPECT_NE(result.out.find("compare"), std::string::npos);
+    EXPECT_TRUE(result.err.empty());
+}
+
+TEST_F(Cli, RenderHelpListsItsFlags) {
+    const Result result = run({"render", "--help"});
+    EXPECT_EQ(result.status, 0);
+    for (const char* flag : {"--backend", "--width", "--samples", "--aov", "--encoding", "-o"}) {
+        EXPECT_NE(result.out.find(flag), std::string::npos) << flag;
+    }
+}
+
+TEST_F(Cli, VersionPrintsTheVersion) {
+    const Result result = run({"--version"});
+    EXPECT_EQ(result.status, 0);
+    EXPECT_NE(result.out.find("umbra 0."), std::string::npos) << result.out;
+}
+
+TEST_F(Cli, NoCommandIsBadUsage) { expectOneLineError(run({}), 2, "subcommand"); }
+
+TEST_F(Cli, UnknownCommandIsBadUsage) { expectOneLineError(run({"paint"}), 2, "paint"); }
+
+TEST_F(Cli, UnknownFlagIsBadUsage) {
+    expectOneLineError(run({"render", "--colour", "red"}), 2, "--colour");
+    EXPECT_EQ(files().size(), 0u);
+}
+
+TEST_F(Cli, RenderWithoutASceneWritesTheDefaultScene) {
+    const Result result = run({"render", "--width", "64", "--height", "48"});
+    EXPECT_EQ(result.status, 0) << result.err;
+    EXPECT_NE(result.out.find("default.png"), std::string::npos) << result.out;
+    ASSERT_TRUE(fs::exists(folder_ / "default.png"));
+    EXPECT_EQ(readFile(folder_ / "default.png").substr(1, 3), "PNG");
+}
+
+TEST_F(Cli, QuietPrintsNothing) {
+    const Result result = run({"render", "--width", "16", "--height", "12", "--quiet"});
+    EXPECT_EQ(result.status, 0) << result.err;
+    EXPECT_TRUE(result.out.empty()) << result.out;
+    EXPECT_TRUE(result.err.empty()) << result.err;
+}
+
+TEST_F(Cli, DefaultOutputIsTheScenesNameInTheCurrentFolder) {
+    const fs::path scene = write("tiny.json", kTinyScene);
+    const Result result = run({"render", scene.string(), "-q"});
+    EXPECT_EQ(result.status, 0) << result.err;
+    EXPECT_TRUE(fs::exists(folder_ / "tiny.png"));
+}
+
+TEST_F(Cli, PpmOutputHasTheSceneSize) {
+    write("tiny.json", kTinyScene);
+    const Result result = run({"render", "tiny.json", "-o", "out.ppm", "-q"});
+    EXPECT_EQ(result.status, 0) << result.err;
+    const std::string ppm = readFile(folder_ / "out.ppm");
+    EXPECT_EQ(ppm.substr(0, 11), "P6\n8 6\n255\n");
+    EXPECT_EQ(ppm.size(), 11u + 8 * 6 * 3);
+}
+
+TEST_F(Cli, WidthHeightOverrideTheScene) {
+    write("tiny.json", kTinyScene);
+    const Result result =
+        run({"render", "tiny.json", "-o", "out.ppm", "--width", "5", "--height", "3", "-q"});
+    EXPECT_EQ(result.status, 0) << result.err;
+    EXPECT_EQ(readFile(folder_ / "out.ppm").substr(0, 11), "P6\n5 3\n255\n");
+}
+
+TEST_F(Cli, PrimitiveAovInPfmHoldsTheIndices) {
+    write("tiny.json", kTinyScene);
+    const Result result = run({"render", "tiny.json", "--aov", "primitive", "-o", "ids.pfm", "-q"});
+    EXPECT_EQ(result.status, 0) << result.err;
+    const std::string pfm = readFile(folder_ / "ids.pfm");
+    const std::string header = "PF\n8 6\n-1.0\n";
+    ASSERT_EQ(pfm.substr(0, header.size()), header);
+    ASSERT_EQ(pfm.size(), header.size() + 8 * 6 * 3 * sizeof(float));
+    // Bottom-left pixel (first in a PFM) misses the sphere: -1; the centre hits it: 0.
+    float corner = 0.0f;
+    std::memcpy(&corner, pfm.data() + header.size(), sizeof(float));
+    EXPECT_EQ(corner, -1.0f);
+    float centre = 1.0f;
+    std::memcpy(&centre, pfm.data() + header.size() + (3 * 8 + 4) * 3 * sizeof(float),
+                sizeof(float));
+    EXPECT_EQ(centre, 0.0f);
+}
+
+TEST_F(Cli, MissingSceneFileIsBadInputAndWritesNothing) {
+    expectOneLineError(run({"render", "nowhere.json"}), 2, "nowhere.json");
+    EXPECT_EQ(files().size(), 0u);
+}
+
+TEST_F(Cli, InvalidSceneNamesTheJsonPathAndWritesNothing) {
+    write("bad.json", kBadRadiusScene);
+    expectOneLineError(run({"render", "bad.json"}), 2, "objects[0].radius");
+    EXPECT_FALSE(fs::exists(folder_ / "bad.png"));
+}
+
+TEST_F(Cli, FailureLeavesAnExistingOutputUntouched) {
+    write("bad.json", kBadRadiusScene);
+    write("out.png", "old");
+    expectOneLineError(run({"render", "bad.json", "-o", "out.png"}), 2, "radius");
+    EXPECT_EQ(readFile(folder_ / "out.png"), "old");
+    EXPECT_EQ(files().size(), 2u);
+}
+
+TEST_F(Cli, NotJsonIsBadInput) {
+    write("garbage.json", "this is not json");
+    expectOneLineError(run({"render", "garbage.json"}), 2, "garbage.json");
+}
+
+TEST_F(Cli, EmptySceneFileIsBadInput) {
+    write("empty.json", "");
+    expectOneLineError(run({"render", "empty.json"}), 2, "empty.json");
+}
+
+TEST_F(Cli, MeshFilesAreNotSupportedYet) {
+    write("model.gltf", "{}");
+    expectOneLineError(run({"render", "model.gltf"}), 2, "not supported yet");
+    EXPECT_EQ(files().size(), 1u);
+}
+
+TEST_F(Cli, UnknownOutputFormatIsBadUsage) {
+    write("tiny.json", kTinyScene);
+    expectOneLineError(run({"render", "tiny.json", "-o", "out.jpg"}), 2, ".jpg");
+    EXPECT_FALSE(fs::exists(folder_ / "out.jpg"));
+}
+
+TEST_F(Cli, OutputIntoAMissingFolderIsBadInput) {
+    write("tiny.json", kTinyScene);
+    expectOneLineError(run({"render", "tiny.json", "-o", "no/such/dir/out.png"}), 2,
+                       "cannot write");
+    EXPECT_EQ(files().size(), 1u);
+}
+
+TEST_F(Cli, BadValuesAreBadUsage) {
+    expectOneLineError(run({"render", "--width", "0"}), 2, "--width");
+    expectOneLineError(run({"render", "--height", "16385"}), 2, "--height");
+    expectOneLineError(run({"render", "--width", "wide"}), 2, "--width");
+    expectOneLineError(run({"render", "--samples", "3"}), 2, "--samples");
+    expectOneLineError(run({"render", "--samples", "0"}), 2, "--samples");
+    expectOneLineError(run({"render", "--encoding", "gamma"}), 2, "--encoding");
+    expectOneLineError(run({"render", "--aov", "albedo"}), 2, "--aov");
+    expectOneLineError(run({"render", "--backend", "metal"}), 2, "--backend");
+    EXPECT_EQ(files().size(), 0u);
+}
+
+TEST_F(Cli, GpuBackendIsNotAvailableYet) {
+    expectOneLineError(run({"render", "--backend", "gpu"}), 3, "not available");
+    EXPECT_EQ(files().size(), 0u);
+}
+
+TEST_F(Cli, GpuCommandsAreNotAvailableYet) {
+    expectOneLineError(run({"compare", scenePath("default.json")}), 3, "not available");
+    expectOneLineError(run({"bench", scenePath("default.json")}), 3, "not available");
+    expectOneLineError(run({"devices"}), 3, "not available");
+}
+
+TEST_F(Cli, EveryShippedSceneRenders) {
+    for (const auto& entry : fs::directory_iterator(UMBRA_SOURCE_DIR "/scenes")) {
+        if (entry.path().extension() != ".json") continue;
+        const Result result = run({"render", entry.path().string(), "-o", "out.png", "--width",
+                                   "32", "--height", "24", "-q"});
+        EXPECT_EQ(result.status, 0) << entry.path() << ": " << result.err;
+    }
+}
+
+}  // namespace
