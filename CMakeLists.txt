@@ -13,13 +13,25 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
+find_package(glslang REQUIRED CONFIG)
+find_package(VulkanHeaders REQUIRED CONFIG)
 find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
 
-# Text that ships inside the binary, so `umbra render` works from any folder.
-umbra_embed_text(
+# Text that ships inside the binary, so that umbra works from any folder.
+set(UMBRA_SHADERS
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/layout.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/camera.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/intersect.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/shade.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/raytrace.comp)
+umbra_embed_files(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded/default_scene.cpp
-  SYMBOL kDefaultSceneJson
-  INPUT ${CMAKE_CURRENT_SOURCE_DIR}/scenes/default.json)
+  FUNCTION defaultSceneFiles
+  FILES ${CMAKE_CURRENT_SOURCE_DIR}/scenes/default.json)
+umbra_embed_files(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded/shaders.cpp
+  FUNCTION shaderFiles
+  FILES ${UMBRA_SHADERS})
 
 add_library(umbra_core STATIC
   host/scene/scene.cpp
@@ -32,17 +44,29 @@ add_library(umbra_core STATIC
   host/image/image.cpp
   host/image/write.cpp
   host/image/agreement.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/embedded/default_scene.cpp)
+  host/vulkan/context.cpp
+  host/vulkan/shader_compiler.cpp
+  host/vulkan/vulkan_renderer.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded/default_scene.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded/shaders.cpp)
 target_include_directories(umbra_core PUBLIC host ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(umbra_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
-target_link_libraries(umbra_core PUBLIC glm::glm Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
+# The Vulkan loader is opened at run time (vk::raii::Context), never linked: without one,
+# umbra still starts and says so.
+target_link_libraries(umbra_core
+  PUBLIC glm::glm Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json Vulkan::Headers ${CMAKE_DL_LIBS}
+          glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
 target_compile_definitions(umbra_core PUBLIC UMBRA_VERSION="${PROJECT_VERSION}")
 umbra_project_warnings(umbra_core)
 
 add_executable(umbra
   host/cli/main.cpp
+  host/cli/common.cpp
   host/cli/render_command.cpp
-  host/cli/unavailable_commands.cpp)
+  host/cli/compare_command.cpp
+  host/cli/devices_command.cpp
+  host/cli/bench_command.cpp)
 target_link_libraries(umbra PRIVATE umbra_core CLI11::CLI11)
 umbra_project_warnings(umbra)
 

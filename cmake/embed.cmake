@@ -1,15 +1,16 @@
-# umbra_embed_text(OUTPUT file.cpp SYMBOL name INPUT file): generates a C++ source that
-# defines `extern const char umbra::embedded::<SYMBOL>[]` with the text of INPUT, regenerated
-# whenever INPUT changes.
-set(UMBRA_EMBED_SCRIPT ${CMAKE_CURRENT_LIST_DIR}/embed_text.cmake)
+# umbra_embed_files(OUTPUT file.cpp FUNCTION name FILES a b ...): generates a C++ source that
+# defines `std::span<const umbra::embedded::File> umbra::embedded::<FUNCTION>()` (see
+# host/embedded.h) with the name and text of every file, regenerated when one changes.
+set(UMBRA_EMBED_SCRIPT ${CMAKE_CURRENT_LIST_DIR}/embed_files.cmake)
 
-function(umbra_embed_text)
-  cmake_parse_arguments(EMBED "" "OUTPUT;SYMBOL;INPUT" "" ${ARGN})
+function(umbra_embed_files)
+  cmake_parse_arguments(EMBED "" "OUTPUT;FUNCTION" "FILES" ${ARGN})
+  string(REPLACE ";" "|" files "${EMBED_FILES}")
   add_custom_command(
     OUTPUT ${EMBED_OUTPUT}
-    COMMAND ${CMAKE_COMMAND} -DINPUT=${EMBED_INPUT} -DOUTPUT=${EMBED_OUTPUT}
-            -DSYMBOL=${EMBED_SYMBOL} -P ${UMBRA_EMBED_SCRIPT}
-    DEPENDS ${EMBED_INPUT} ${UMBRA_EMBED_SCRIPT}
-    COMMENT "Embedding ${EMBED_INPUT}"
+    COMMAND ${CMAKE_COMMAND} -DFILES=${files} -DOUTPUT=${EMBED_OUTPUT}
+            -DFUNCTION=${EMBED_FUNCTION} -P ${UMBRA_EMBED_SCRIPT}
+    DEPENDS ${EMBED_FILES} ${UMBRA_EMBED_SCRIPT}
+    COMMENT "Embedding ${EMBED_FUNCTION}"
     VERBATIM)
 endfunction()

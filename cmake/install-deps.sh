@@ -12,7 +12,7 @@ packages=(
   libgtest-dev
   # Vulkan: loader, headers (Vulkan-Hpp), lavapipe, validation layer, run-time GLSL compiler
   libvulkan-dev vulkan-validationlayers mesa-vulkan-drivers vulkan-tools
-  glslang-dev spirv-tools
+  glslang-dev glslang-tools spirv-tools
   # meshes: glTF and texture decoding
   libtinygltf-dev libpng-dev libjpeg62-turbo-dev
 )

@@ -58,6 +58,13 @@ struct SceneUniforms {
     ivec4 options;        // x = aov (set by the backend from its RenderSettings)
 };
 
+// Push constants of one dispatch. The image is rendered in tiles (DESIGN.md "Vulkan"), into
+// a buffer that holds a band of rows [z, w) (so that no buffer exceeds
+// maxStorageBufferRange); pixel (x, y) is element (y - z) * width + x of the band.
+struct TileConstants {
+    ivec4 origin;  // xy = the tile's first pixel, z = the band's first row, w = its end row
+};
+
 struct Sphere {
     vec4 centerRadius;  // xyz = centre S, w = radius r
     ivec4 info;         // x = material

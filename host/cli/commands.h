@@ -3,17 +3,46 @@
 // function that runs it once the command line has been parsed; it returns the exit status
 // or throws InputError / DeviceError.
 #include <functional>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
+
+#include "scene/scene.h"
+#include "vulkan/vulkan_renderer.h"
 
 namespace umbra::cli {
 
 using Command = std::function<int()>;
 
 Command addRenderCommand(CLI::App& app);
+Command addCompareCommand(CLI::App& app);
+Command addDevicesCommand(CLI::App& app);
+Command addBenchCommand(CLI::App& app);
 
-// compare, bench and devices need the GPU backend, which is not built yet: they exist so
-// that they answer with a clear error rather than "unknown command".
-void addUnavailableCommands(CLI::App& app, std::vector<std::pair<CLI::App*, Command>>& commands);
+// The shader-experiment and device flags shared by render, compare and bench (cli.md).
+struct GpuFlags {
+    std::optional<int> device;
+    std::string shaderDir;
+    std::vector<std::string> defines;
+    std::string workgroup = "8x8";
+
+    void addTo(CLI::App& command);
+    GpuOptions options() const;  // throws InputError for a malformed value
+};
+
+// The image-size flags shared by render, compare and bench.
+struct SceneOverrides {
+    std::optional<int> width;
+    std::optional<int> height;
+    std::optional<int> samples;
+
+    void addTo(CLI::App& command);
+    void applyTo(Scene& scene) const;  // throws InputError for a bad sample count
+};
+
+// SCENE, or the built-in default scene when it is empty.
+Scene loadSceneOrDefault(const std::string& scene);
 
 }  // namespace umbra::cli

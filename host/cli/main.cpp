@@ -27,10 +27,12 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", std::string("umbra ") + UMBRA_VERSION);
     app.require_subcommand(1, 1);
 
-    std::vector<std::pair<CLI::App*, cli::Command>> commands;
-    cli::Command render = cli::addRenderCommand(app);
-    commands.emplace_back(app.get_subcommand("render"), render);
-    cli::addUnavailableCommands(app, commands);
+    const std::pair<const char*, cli::Command> commands[] = {
+        {"render", cli::addRenderCommand(app)},
+        {"compare", cli::addCompareCommand(app)},
+        {"bench", cli::addBenchCommand(app)},
+        {"devices", cli::addDevicesCommand(app)},
+    };
 
     // CLI11 would call a misspelt command a missing one; name it instead.
     const auto isCommand = [&app](const std::string& name) {
@@ -50,8 +52,8 @@ int main(int argc, char** argv) {
     }
 
     try {
-        for (const auto& [subcommand, run] : commands) {
-            if (subcommand->parsed()) return run();
+        for (const auto& [name, run] : commands) {
+            if (app.get_subcommand(name)->parsed()) return run();
         }
         return fail(kExitInput, "no command given (try umbra --help)");
     } catch (const InputError& error) {

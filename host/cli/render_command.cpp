@@ -1,4 +1,4 @@
-// `umbra render` (cli.md): load, override, pack, render, write.
+// `umbra render` (cli.md): load, override, pack, render on a backend, write.
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -12,7 +12,6 @@
 #include "image/write.h"
 #include "pack/pack.h"
 #include "reference/raytrace.h"
-#include "scene/scene.h"
 
 namespace umbra::cli {
 
@@ -21,13 +20,11 @@ namespace {
 struct RenderOptions {
     std::string scene;  // empty: the built-in default scene
     std::string output;
-    std::string backend = "cpu";
-    std::optional<int> width;
-    std::optional<int> height;
-    std::optional<int> samples;
+    std::string backend = "gpu";
+    SceneOverrides overrides;
     std::optional<std::string> encoding;
     std::optional<std::string> aov;
-    std::optional<int> device;
+    GpuFlags gpu;
     unsigned threads = 0;
     bool quiet = false;
 };
@@ -38,21 +35,6 @@ const std::map<std::string, Aov> kAovNames = {
     {"primitive", Aov::Primitive},
     {"shadow", Aov::Shadow},
 };
-
-void applyOverrides(const RenderOptions& options, Scene& scene) {
-    if (options.width) scene.camera.width = *options.width;
-    if (options.height) scene.camera.height = *options.height;
-    if (options.samples) {
-        if (samplesPerAxis(*options.samples) == 0) {
-            throw InputError("--samples: " + std::to_string(*options.samples) +
-                             " is not a perfect square in 1.." + std::to_string(kMaxSamples));
-        }
-        scene.samples = *options.samples;
-    }
-    if (options.encoding) {
-        scene.encoding = *options.encoding == "srgb" ? Encoding::Srgb : Encoding::Linear;
-    }
-}
 
 std::filesystem::path outputPath(const RenderOptions& options) {
     if (!options.output.empty()) return options.output;
@@ -68,13 +50,11 @@ int runRender(const RenderOptions& options) {
         throw InputError("-o " + output.string() + ": unknown image format \"" +
                          output.extension().string() + "\" (use .png, .ppm or .pfm)");
     }
-    if (options.backend == "gpu") {
-        throw DeviceError(
-            "the GPU backend is not available in this version yet (use --backend cpu)");
+    Scene scene = loadSceneOrDefault(options.scene);
+    options.overrides.applyTo(scene);
+    if (options.encoding) {
+        scene.encoding = *options.encoding == "srgb" ? Encoding::Srgb : Encoding::Linear;
     }
-
-    Scene scene = options.scene.empty() ? defaultScene() : loadScene(options.scene);
-    applyOverrides(options, scene);
     const PackedScene packed = pack(scene);
 
     RenderSettings settings;
@@ -82,14 +62,23 @@ int runRender(const RenderOptions& options) {
     settings.threads = options.threads;
 
     const auto start = std::chrono::steady_clock::now();
-    const Image image = renderReference(packed, settings);
+    Image image;
+    std::string backend;
+    if (options.backend == "gpu") {
+        VulkanRenderer renderer(options.gpu.options());
+        image = renderer.render(packed, settings);
+        backend = renderer.device().name;
+    } else {
+        image = renderReference(packed, settings);
+        backend = "cpu reference";
+    }
     const std::chrono::duration<double> seconds = std::chrono::steady_clock::now() - start;
 
     writeImage(image, output, scene.encoding);
     if (!options.quiet) {
         std::cout << "wrote " << output.string() << " (" << image.width << "x" << image.height
                   << ", " << scene.samples << (scene.samples == 1 ? " sample" : " samples")
-                  << ", cpu reference, " << seconds.count() << " s)\n";
+                  << ", " << backend << ", " << seconds.count() << " s)\n";
     }
     return kExitOk;
 }
@@ -103,21 +92,17 @@ Command addRenderCommand(CLI::App& app) {
                        "a .json scene (default: the built-in default scene)");
     render->add_option("-o,--output", options->output,
                        "output image: .png, .ppm or .pfm (default: SCENE's name with .png)");
-    render->add_option("--backend", options->backend, "gpu or cpu (the CPU reference)")
+    render->add_option("--backend", options->backend,
+                       "gpu (the Vulkan compute shader) or cpu (the CPU reference)")
         ->check(CLI::IsMember({"gpu", "cpu"}))
         ->capture_default_str();
-    render->add_option("--width", options->width, "image width in pixels")
-        ->check(CLI::Range(1, kMaxImageSize));
-    render->add_option("--height", options->height, "image height in pixels")
-        ->check(CLI::Range(1, kMaxImageSize));
-    render->add_option("--samples", options->samples, "samples per pixel, a perfect square");
+    options->overrides.addTo(*render);
     render->add_option("--encoding", options->encoding, "8-bit encoding: linear or srgb")
         ->check(CLI::IsMember({"linear", "srgb"}));
     render->add_option("--aov", options->aov,
                        "write a debug output instead: depth, normal, primitive or shadow")
         ->check(CLI::IsMember({"depth", "normal", "primitive", "shadow"}));
-    render->add_option("--device", options->device, "Vulkan device index (umbra devices)")
-        ->check(CLI::NonNegativeNumber);
+    options->gpu.addTo(*render);
     render->add_option("--threads", options->threads,
                        "CPU reference threads (default: every core)")
         ->check(CLI::Range(0u, 1024u));

@@ -90,6 +90,39 @@ Agreement compareImages(const Image& a, const Image& b) {
     return result;
 }
 
+std::size_t primitiveMismatches(const Image& primitiveA, const Image& primitiveB) {
+    checkComparable(primitiveA, primitiveB);
+    std::size_t mismatches = 0;
+    for (std::size_t pixel = 0; pixel < primitiveA.pixels.size(); ++pixel) {
+        if (primitiveA.pixels[pixel].x != primitiveB.pixels[pixel].x) ++mismatches;
+    }
+    return mismatches;
+}
+
+DifferenceCauses classifyDifferences(const Image& colourA, const Image& colourB,
+                                     const Image& primitiveA, const Image& primitiveB,
+                                     const Image& shadowA, const Image& shadowB) {
+    const EightBitPair bytes = eightBitPair(colourA, colourB);
+    checkComparable(primitiveA, primitiveB);
+    checkComparable(shadowA, shadowB);
+    if (primitiveA.pixels.size() != colourA.pixels.size() ||
+        shadowA.pixels.size() != colourA.pixels.size()) {
+        throw InputError("cannot classify differences of images of different sizes");
+    }
+    DifferenceCauses causes;
+    for (std::size_t pixel = 0; pixel < colourA.pixels.size(); ++pixel) {
+        if (bytes.largestInPixel(pixel) == 0) continue;
+        if (primitiveA.pixels[pixel].x != primitiveB.pixels[pixel].x) {
+            ++causes.primitive;
+        } else if (shadowA.pixels[pixel].x != shadowB.pixels[pixel].x) {
+            ++causes.shadow;
+        } else {
+            ++causes.rounding;
+        }
+    }
+    return causes;
+}
+
 Image differenceHeatMap(const Image& a, const Image& b) {
     const EightBitPair bytes = eightBitPair(a, b);
     Image map(a.width, a.height, ImageKind::Color);

@@ -19,6 +19,21 @@ struct Agreement {
 // Compares two images of the same size and kind (throws InputError otherwise).
 Agreement compareImages(const Image& a, const Image& b);
 
+// Where two colour images differ, from the same backends' primitive and shadow outputs:
+// each pixel whose colour differs by any level is put down to the first cause that holds.
+struct DifferenceCauses {
+    std::size_t primitive = 0;  // a different primitive is seen (a silhouette or edge)
+    std::size_t shadow = 0;     // same primitive, a different fraction of lights reaches it
+    std::size_t rounding = 0;   // same primitive and shadow: floating-point rounding only
+};
+
+DifferenceCauses classifyDifferences(const Image& colourA, const Image& colourB,
+                                     const Image& primitiveA, const Image& primitiveB,
+                                     const Image& shadowA, const Image& shadowB);
+
+// How many pixels see a different primitive id (the parity check of DESIGN.md).
+std::size_t primitiveMismatches(const Image& primitiveA, const Image& primitiveB);
+
 // A heat map of each pixel's largest channel difference in 8-bit levels: black where the
 // images are equal, hotter colours for larger differences (for `compare --report`).
 Image differenceHeatMap(const Image& a, const Image& b);

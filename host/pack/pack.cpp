@@ -23,6 +23,8 @@ static_assert(offsetof(gpu::SceneUniforms, image) == 96);
 static_assert(offsetof(gpu::SceneUniforms, counts) == 112);
 static_assert(offsetof(gpu::SceneUniforms, options) == 128);
 
+static_assert(sizeof(gpu::TileConstants) == 16);
+
 static_assert(sizeof(gpu::Sphere) == 32);
 static_assert(offsetof(gpu::Sphere, centerRadius) == 0);
 static_assert(offsetof(gpu::Sphere, info) == 16);

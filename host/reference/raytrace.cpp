@@ -58,34 +58,8 @@ vec3 renderPixel(const PackedScene& scene, int x, int y, int aov) {
 
 }  // namespace reference
 
-namespace {
-
-int aovConstant(Aov aov) {
-    switch (aov) {
-        case Aov::None: return gpu::kAovNone;
-        case Aov::Depth: return gpu::kAovDepth;
-        case Aov::Normal: return gpu::kAovNormal;
-        case Aov::Primitive: return gpu::kAovPrimitive;
-        case Aov::Shadow: return gpu::kAovShadow;
-    }
-    return gpu::kAovNone;
-}
-
-ImageKind imageKind(Aov aov) {
-    switch (aov) {
-        case Aov::None: return ImageKind::Color;
-        case Aov::Depth: return ImageKind::Depth;
-        case Aov::Normal: return ImageKind::Normal;
-        case Aov::Primitive: return ImageKind::Primitive;
-        case Aov::Shadow: return ImageKind::Shadow;
-    }
-    return ImageKind::Color;
-}
-
-}  // namespace
-
 Image renderReference(const PackedScene& scene, const RenderSettings& settings) {
-    Image image(scene.width(), scene.height(), imageKind(settings.aov));
+    Image image(scene.width(), scene.height(), imageKindOf(settings.aov));
     const int aov = aovConstant(settings.aov);
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     const unsigned threads =

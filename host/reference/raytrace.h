@@ -4,16 +4,9 @@
 #include "image/image.h"
 #include "pack/pack.h"
 #include "reference/glsl.h"
+#include "render_settings.h"
 
 namespace umbra {
-
-// Debug outputs of cli.md `--aov`, or the lit colour.
-enum class Aov { None, Depth, Normal, Primitive, Shadow };
-
-struct RenderSettings {
-    Aov aov = Aov::None;
-    unsigned threads = 0;  // CPU reference: 0 = every core
-};
 
 // The image of shading.md. Deterministic: the same pixels for any thread count.
 Image renderReference(const PackedScene& scene, const RenderSettings& settings);

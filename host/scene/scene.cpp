@@ -4,14 +4,11 @@
 #include <cctype>
 #include <string>
 
+#include "embedded.h"
 #include "errors.h"
 #include "scene/scene_json.h"
 
 namespace umbra {
-
-namespace embedded {
-extern const char kDefaultSceneJson[];
-}
 
 int samplesPerAxis(int samples) {
     if (samples < 1 || samples > kMaxSamples) return 0;
@@ -35,7 +32,7 @@ Scene loadScene(const std::filesystem::path& file) {
 }
 
 Scene defaultScene() {
-    return parseSceneJson(embedded::kDefaultSceneJson, "default.json (built in)", ".");
+    return parseSceneJson(embedded::defaultSceneFiles()[0].text, "default.json (built in)", ".");
 }
 
 }  // namespace umbra

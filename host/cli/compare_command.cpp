@@ -1,0 +1,96 @@
+// `umbra compare` (cli.md): both backends, the agreement figures of shading.md §6, and
+// where the differences are.
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "cli/commands.h"
+#include "errors.h"
+#include "image/agreement.h"
+#include "image/write.h"
+#include "pack/pack.h"
+#include "reference/raytrace.h"
+
+namespace umbra::cli {
+
+namespace {
+
+struct CompareOptions {
+    std::string scene;
+    std::string report;
+    SceneOverrides overrides;
+    GpuFlags gpu;
+};
+
+struct BackendImages {
+    Image colour;
+    Image primitive;
+    Image shadow;
+};
+
+template <typename Render>
+BackendImages renderAll(const Render& render) {
+    return {render(Aov::None), render(Aov::Primitive), render(Aov::Shadow)};
+}
+
+int runCompare(const CompareOptions& options) {
+    Scene scene = loadSceneOrDefault(options.scene);
+    options.overrides.applyTo(scene);
+    const PackedScene packed = pack(scene);
+
+    VulkanRenderer renderer(options.gpu.options());
+    const BackendImages gpu = renderAll([&](Aov aov) {
+        return renderer.render(packed, RenderSettings{aov, 0});
+    });
+    const BackendImages cpu = renderAll([&](Aov aov) {
+        return renderReference(packed, RenderSettings{aov, 0});
+    });
+
+    const Agreement agreement = compareImages(gpu.colour, cpu.colour);
+    const DifferenceCauses causes = classifyDifferences(gpu.colour, cpu.colour, gpu.primitive,
+                                                        cpu.primitive, gpu.shadow, cpu.shadow);
+    std::cout << std::fixed << std::setprecision(4)
+              << "gpu: " << renderer.device().name << "\ncpu: reference\n"
+              << "pixels over 2 levels: " << agreement.pixelsOverTwo << " of "
+              << agreement.pixels << " (" << 100.0 * agreement.shareOverTwo
+              << "%, at most 0.1000%)\n"
+              << "largest difference: " << agreement.largestDifference << " levels\n"
+              << "mean absolute difference: " << agreement.meanAbsoluteDifference
+              << " levels (below 0.0500)\n"
+              << "PSNR: "
+              << (std::isinf(agreement.psnr) ? std::string("inf") : std::to_string(agreement.psnr))
+              << " dB\n"
+              << "pixels that differ: " << causes.primitive << " see another primitive, "
+              << causes.shadow << " another shadow, " << causes.rounding << " rounding only\n"
+              << (agreement.agree ? "agree" : "DISAGREE") << "\n";
+
+    if (!options.report.empty()) {
+        const std::filesystem::path folder = options.report;
+        std::error_code error;
+        std::filesystem::create_directories(folder, error);
+        if (error) throw InputError("--report " + folder.string() + ": " + error.message());
+        writeImage(gpu.colour, folder / "gpu.png", scene.encoding);
+        writeImage(cpu.colour, folder / "cpu.png", scene.encoding);
+        writeImage(differenceHeatMap(gpu.colour, cpu.colour), folder / "diff.png",
+                   Encoding::Linear);
+        std::cout << "report: " << (folder / "gpu.png").string() << ", cpu.png, diff.png\n";
+    }
+    return agreement.agree ? kExitOk : kExitDisagree;
+}
+
+}  // namespace
+
+Command addCompareCommand(CLI::App& app) {
+    auto options = std::make_shared<CompareOptions>();
+    CLI::App* compare = app.add_subcommand(
+        "compare", "render a scene on both backends and print how well they agree");
+    compare->add_option("SCENE", options->scene, "a .json scene (default: the built-in one)");
+    compare->add_option("--report", options->report, "write gpu.png, cpu.png and diff.png here");
+    options->overrides.addTo(*compare);
+    options->gpu.addTo(*compare);
+    return [options] { return runCompare(*options); };
+}
+
+}  // namespace umbra::cli

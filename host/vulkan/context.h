@@ -1,0 +1,53 @@
+#pragma once
+// The Vulkan instance, the validation messenger, the chosen device and its compute queue.
+// Internal to host/vulkan/.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <vulkan/vulkan_raii.hpp>
+
+#include "vulkan/vulkan_renderer.h"
+
+namespace umbra::vulkan {
+
+// What the debug messenger saw: every warning and error counts (DESIGN.md "Validation").
+struct ValidationLog {
+    int messages = 0;
+    std::string first;
+};
+
+class Context {
+public:
+    Context(std::optional<int> deviceIndex, bool validation);
+
+    // Throws DeviceError with the first validation message, if there was any.
+    void checkValidation() const;
+
+    // Gives `object` a debug name (when VK_EXT_debug_utils is there).
+    template <typename T>
+    void name(const T& object, const std::string& text) const {
+        if (!debugUtils) return;
+        device.setDebugUtilsObjectNameEXT(vk::DebugUtilsObjectNameInfoEXT(
+            T::objectType,
+            reinterpret_cast<std::uint64_t>(static_cast<typename T::CType>(*object)),
+            text.c_str()));
+    }
+
+    // Member order is construction order; destruction runs the other way.
+    ValidationLog validationLog;  // outlives the messenger that writes it
+    vk::raii::Context context;
+    vk::raii::Instance instance = nullptr;
+    vk::raii::DebugUtilsMessengerEXT messenger = nullptr;
+    vk::raii::PhysicalDevice physicalDevice = nullptr;
+    DeviceInfo info;
+    std::uint32_t queueFamily = 0;
+    vk::raii::Device device = nullptr;
+    vk::raii::Queue queue = nullptr;
+    bool debugUtils = false;
+};
+
+// A vk::SystemError (Vulkan-Hpp's exceptions) as umbra's DeviceError.
+[[noreturn]] void rethrowAsDeviceError(const std::string& what);
+
+}  // namespace umbra::vulkan

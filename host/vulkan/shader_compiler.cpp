@@ -1,0 +1,154 @@
+#include "vulkan/shader_compiler.h"
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+
+#include <glslang/Public/ResourceLimits.h>
+#include <glslang/Public/ShaderLang.h>
+#include <glslang/SPIRV/GlslangToSpv.h>
+
+#include "embedded.h"
+#include "errors.h"
+
+namespace umbra {
+
+ShaderSources::ShaderSources(std::filesystem::path folder) : folder_(std::move(folder)) {
+    if (!std::filesystem::is_directory(*folder_)) {
+        throw InputError("--shader-dir " + folder_->string() + ": not a folder");
+    }
+}
+
+std::optional<std::string> ShaderSources::read(const std::string& name) const {
+    // Includes name files beside the shader, never a path elsewhere.
+    if (name.empty() || name.find('/') != std::string::npos || name.find('\\') != std::string::npos) {
+        return std::nullopt;
+    }
+    if (!folder_) {
+        for (const embedded::File& file : embedded::shaderFiles()) {
+            if (file.name == name) return std::string(file.text);
+        }
+        return std::nullopt;
+    }
+    const std::filesystem::path path = *folder_ / name;
+    if (!std::filesystem::is_regular_file(path)) return std::nullopt;
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (!in) return std::nullopt;
+    return text.str();
+}
+
+std::string ShaderSources::describe(const std::string& name) const {
+    return folder_ ? (*folder_ / name).string() : name + " (built in)";
+}
+
+ShaderDefine ShaderDefine::parse(const std::string& text) {
+    const std::size_t equals = text.find('=');
+    ShaderDefine define{text.substr(0, equals), equals == std::string::npos ? "1" : text.substr(equals + 1)};
+    const bool identifier =
+        !define.name.empty() && !std::isdigit(static_cast<unsigned char>(define.name[0])) &&
+        std::all_of(define.name.begin(), define.name.end(),
+                    [](unsigned char c) { return std::isalnum(c) || c == '_'; });
+    if (!identifier) {
+        throw InputError("--define " + text + ": the name must be a C identifier (NAME or NAME=VALUE)");
+    }
+    if (define.value.find('\n') != std::string::npos) {
+        throw InputError("--define " + define.name + ": the value must be one line");
+    }
+    return define;
+}
+
+namespace {
+
+// #include "x" resolved from the same ShaderSources as the entry file.
+class Includer : public glslang::TShader::Includer {
+public:
+    explicit Includer(const ShaderSources& sources) : sources_(sources) {}
+
+    IncludeResult* includeLocal(const char* headerName, const char*, size_t) override {
+        std::optional<std::string> text = sources_.read(headerName);
+        if (!text) return nullptr;  // glslang reports the missing include with its line
+        auto* kept = new std::string(std::move(*text));
+        return new IncludeResult(headerName, kept->data(), kept->size(), kept);
+    }
+    IncludeResult* includeSystem(const char* headerName, const char* includerName,
+                                 size_t depth) override {
+        return includeLocal(headerName, includerName, depth);
+    }
+    void releaseInclude(IncludeResult* result) override {
+        if (result == nullptr) return;
+        delete static_cast<std::string*>(result->userData);
+        delete result;
+    }
+
+private:
+    const ShaderSources& sources_;
+};
+
+// glslang's log holds lines like "ERROR: raytrace.comp:12: 'x' : undeclared identifier";
+// the first such line says what is wrong, and where.
+std::string firstError(const std::string& log) {
+    std::istringstream lines(log);
+    std::string line;
+    while (std::getline(lines, line)) {
+        if (line.rfind("ERROR: ", 0) == 0) return line.substr(7);
+    }
+    std::string flat = log;
+    std::replace(flat.begin(), flat.end(), '\n', ' ');
+    return flat;
+}
+
+void initializeGlslangOnce() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        glslang::InitializeProcess();
+        std::atexit([] { glslang::FinalizeProcess(); });
+    });
+}
+
+}  // namespace
+
+std::vector<std::uint32_t> compileComputeShader(const ShaderSources& sources,
+                                                const std::string& entry,
+                                                const std::vector<ShaderDefine>& defines) {
+    initializeGlslangOnce();
+    const std::optional<std::string> text = sources.read(entry);
+    if (!text) throw InputError("shader " + sources.describe(entry) + ": cannot read it");
+
+    std::string preamble;
+    for (const ShaderDefine& define : defines) {
+        preamble += "#define " + define.name + " " + define.value + "\n";
+    }
+
+    glslang::TShader shader(EShLangCompute);
+    const char* strings[] = {text->c_str()};
+    const int lengths[] = {static_cast<int>(text->size())};
+    const char* names[] = {entry.c_str()};
+    shader.setStringsWithLengthsAndNames(strings, lengths, names, 1);
+    shader.setPreamble(preamble.c_str());
+    shader.setEnvInput(glslang::EShSourceGlsl, EShLangCompute, glslang::EShClientVulkan, 100);
+    shader.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_1);
+    shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_3);
+
+    const auto messages = static_cast<EShMessages>(EShMsgSpvRules | EShMsgVulkanRules);
+    Includer includer(sources);
+    if (!shader.parse(GetDefaultResources(), 450, false, messages, includer)) {
+        throw InputError("shader " + sources.describe(entry) + " does not compile: " +
+                         firstError(shader.getInfoLog()));
+    }
+    glslang::TProgram program;
+    program.addShader(&shader);
+    if (!program.link(messages)) {
+        throw InputError("shader " + sources.describe(entry) + " does not link: " +
+                         firstError(program.getInfoLog()));
+    }
+    std::vector<std::uint32_t> spirv;
+    glslang::GlslangToSpv(*program.getIntermediate(EShLangCompute), spirv);
+    return spirv;
+}
+
+}  // namespace umbra

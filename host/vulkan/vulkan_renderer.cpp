@@ -1,0 +1,398 @@
+#include "vulkan/vulkan_renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <functional>
+
+#include "errors.h"
+#include "vulkan/context.h"
+
+namespace umbra {
+
+namespace {
+
+using vulkan::Context;
+
+// A submission that has not finished by then is taken for a hung device (cli.md exit 3).
+constexpr std::uint64_t kFenceTimeoutNs = 60ull * 1000 * 1000 * 1000;
+// Pixels per tile side, rounded to whole workgroups: small enough that no submission runs
+// long, large enough that a CPU device (lavapipe) keeps all its threads busy.
+constexpr int kTileSize = 256;
+constexpr std::uint32_t kTimestampQueries = 2;
+
+struct Buffer {
+    vk::raii::Buffer buffer = nullptr;
+    vk::raii::DeviceMemory memory = nullptr;
+    vk::DeviceSize size = 0;
+    void* mapped = nullptr;  // host-visible buffers stay mapped
+};
+
+std::uint32_t memoryType(const Context& context, std::uint32_t allowed,
+                         vk::MemoryPropertyFlags required, vk::MemoryPropertyFlags preferred) {
+    const auto properties = context.physicalDevice.getMemoryProperties();
+    for (vk::MemoryPropertyFlags wanted : {required | preferred, required}) {
+        for (std::uint32_t i = 0; i < properties.memoryTypeCount; ++i) {
+            if ((allowed & (1u << i)) &&
+                (properties.memoryTypes[i].propertyFlags & wanted) == wanted) {
+                return i;
+            }
+        }
+    }
+    throw DeviceError("the device has no memory type for a buffer");
+}
+
+Buffer createBuffer(const Context& context, vk::DeviceSize size, vk::BufferUsageFlags usage,
+                    bool hostVisible, const std::string& name) {
+    Buffer result;
+    result.size = size;
+    result.buffer = vk::raii::Buffer(context.device, vk::BufferCreateInfo({}, size, usage));
+    const vk::MemoryRequirements requirements = result.buffer.getMemoryRequirements();
+    using Memory = vk::MemoryPropertyFlagBits;
+    const std::uint32_t type =
+        hostVisible ? memoryType(context, requirements.memoryTypeBits,
+                                 Memory::eHostVisible | Memory::eHostCoherent, Memory::eHostCached)
+                    : memoryType(context, requirements.memoryTypeBits, Memory::eDeviceLocal, {});
+    result.memory =
+        vk::raii::DeviceMemory(context.device, vk::MemoryAllocateInfo(requirements.size, type));
+    result.buffer.bindMemory(*result.memory, 0);
+    if (hostVisible) result.mapped = result.memory.mapMemory(0, size);
+    context.name(result.buffer, name);
+    context.name(result.memory, name + " memory");
+    return result;
+}
+
+// Everything a command buffer did before (in submission order) is complete and visible
+// to what it does next: the passes of one render are few and large, so one global barrier
+// per submission costs nothing and leaves no hazard to reason about.
+void fullBarrier(const vk::raii::CommandBuffer& commands) {
+    using Stage = vk::PipelineStageFlagBits;
+    using Access = vk::AccessFlagBits;
+    const vk::MemoryBarrier barrier(
+        Access::eShaderWrite | Access::eTransferWrite,
+        Access::eShaderRead | Access::eShaderWrite | Access::eUniformRead |
+            Access::eTransferRead | Access::eTransferWrite | Access::eHostRead);
+    commands.pipelineBarrier(Stage::eComputeShader | Stage::eTransfer,
+                             Stage::eComputeShader | Stage::eTransfer | Stage::eHost, {},
+                             barrier, {}, {});
+}
+
+template <typename T>
+vk::DeviceSize bytesOf(const std::vector<T>& items) {
+    // A buffer may not be empty: an empty array is bound as one unused element.
+    return std::max<vk::DeviceSize>(1, items.size()) * sizeof(T);
+}
+
+}  // namespace
+
+struct VulkanRenderer::Impl {
+    Impl(const GpuOptions& options);
+
+    void checkOptions() const;
+    void submitAndWait(const std::function<void(const vk::raii::CommandBuffer&)>& record,
+                       const char* what);
+    double elapsedSeconds() const;  // between the two timestamps of the last submission
+    Image render(const PackedScene& scene, const RenderSettings& settings);
+
+    GpuOptions options;
+    Context context;
+    vk::PhysicalDeviceLimits limits;
+    bool timestamps = false;
+    vk::raii::DescriptorSetLayout setLayout = nullptr;
+    vk::raii::PipelineLayout pipelineLayout = nullptr;
+    vk::raii::Pipeline pipeline = nullptr;
+    vk::raii::CommandPool commandPool = nullptr;
+    vk::raii::QueryPool queryPool = nullptr;
+    GpuTimings timings;
+};
+
+VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
+    : options(chosen), context(chosen.device, chosen.validation) {
+    limits = context.physicalDevice.getProperties().limits;
+    checkOptions();
+    const ShaderSources sources =
+        options.shaderDir ? ShaderSources(*options.shaderDir) : ShaderSources();
+    const std::vector<std::uint32_t> spirv =
+        compileComputeShader(sources, "raytrace.comp", options.defines);
+    try {
+        std::vector<vk::DescriptorSetLayoutBinding> bindings;
+        bindings.emplace_back(gpu::kBindingScene, vk::DescriptorType::eUniformBuffer, 1,
+                              vk::ShaderStageFlagBits::eCompute);
+        for (int binding : {gpu::kBindingSpheres, gpu::kBindingPlanes, gpu::kBindingTriangles,
+                            gpu::kBindingMaterials, gpu::kBindingLights, gpu::kBindingImage}) {
+            bindings.emplace_back(binding, vk::DescriptorType::eStorageBuffer, 1,
+                                  vk::ShaderStageFlagBits::eCompute);
+        }
+        setLayout = vk::raii::DescriptorSetLayout(context.device,
+                                                  vk::DescriptorSetLayoutCreateInfo({}, bindings));
+        context.name(setLayout, "umbra scene descriptor set layout");
+
+        const vk::PushConstantRange pushRange(vk::ShaderStageFlagBits::eCompute, 0,
+                                              sizeof(gpu::TileConstants));
+        pipelineLayout = vk::raii::PipelineLayout(
+            context.device, vk::PipelineLayoutCreateInfo({}, *setLayout, pushRange));
+        context.name(pipelineLayout, "umbra raytrace pipeline layout");
+
+        const vk::raii::ShaderModule module(context.device,
+                                            vk::ShaderModuleCreateInfo({}, spirv));
+        context.name(module, "raytrace.comp");
+        // DESIGN.md: the workgroup size is a specialization constant (ids 0 and 1).
+        const std::uint32_t workgroup[2] = {static_cast<std::uint32_t>(options.workgroupWidth),
+                                            static_cast<std::uint32_t>(options.workgroupHeight)};
+        const vk::SpecializationMapEntry entries[2] = {{0, 0, 4}, {1, 4, 4}};
+        const vk::SpecializationInfo specialization(2, entries, sizeof(workgroup), workgroup);
+        const vk::PipelineShaderStageCreateInfo stage({}, vk::ShaderStageFlagBits::eCompute,
+                                                      *module, "main", &specialization);
+        pipeline = vk::raii::Pipeline(context.device, nullptr,
+                                      vk::ComputePipelineCreateInfo({}, stage, *pipelineLayout));
+        context.name(pipeline, "umbra raytrace pipeline");
+
+        commandPool = vk::raii::CommandPool(
+            context.device, vk::CommandPoolCreateInfo(
+                                vk::CommandPoolCreateFlagBits::eResetCommandBuffer |
+                                    vk::CommandPoolCreateFlagBits::eTransient,
+                                context.queueFamily));
+        context.name(commandPool, "umbra command pool");
+
+        const auto families = context.physicalDevice.getQueueFamilyProperties();
+        timestamps = families[context.queueFamily].timestampValidBits > 0 &&
+                     limits.timestampPeriod > 0.0f;
+        if (timestamps) {
+            queryPool = vk::raii::QueryPool(
+                context.device,
+                vk::QueryPoolCreateInfo({}, vk::QueryType::eTimestamp, kTimestampQueries));
+            context.name(queryPool, "umbra timestamps");
+        }
+    } catch (const vk::SystemError&) {
+        vulkan::rethrowAsDeviceError("creating the raytrace pipeline failed");
+    }
+    context.checkValidation();
+}
+
+void VulkanRenderer::Impl::checkOptions() const {
+    const int width = options.workgroupWidth;
+    const int height = options.workgroupHeight;
+    const std::string flag = "--workgroup " + std::to_string(width) + "x" + std::to_string(height);
+    if (width < 1 || height < 1) throw InputError(flag + ": each side must be at least 1");
+    if (static_cast<std::uint32_t>(width) > limits.maxComputeWorkGroupSize[0] ||
+        static_cast<std::uint32_t>(height) > limits.maxComputeWorkGroupSize[1] ||
+        static_cast<std::uint64_t>(width) * height > limits.maxComputeWorkGroupInvocations) {
+        throw InputError(flag + ": the device allows at most " +
+                         std::to_string(limits.maxComputeWorkGroupSize[0]) + "x" +
+                         std::to_string(limits.maxComputeWorkGroupSize[1]) + " and " +
+                         std::to_string(limits.maxComputeWorkGroupInvocations) +
+                         " invocations per workgroup");
+    }
+}
+
+void VulkanRenderer::Impl::submitAndWait(
+    const std::function<void(const vk::raii::CommandBuffer&)>& record, const char* what) {
+    vk::raii::CommandBuffers buffers(
+        context.device,
+        vk::CommandBufferAllocateInfo(*commandPool, vk::CommandBufferLevel::ePrimary, 1));
+    const vk::raii::CommandBuffer& commands = buffers.front();
+    commands.begin(vk::CommandBufferBeginInfo(vk::CommandBufferUsageFlagBits::eOneTimeSubmit));
+    fullBarrier(commands);
+    if (timestamps) {
+        commands.resetQueryPool(*queryPool, 0, kTimestampQueries);
+        commands.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queryPool, 0);
+    }
+    record(commands);
+    fullBarrier(commands);
+    if (timestamps) {
+        commands.writeTimestamp(vk::PipelineStageFlagBits::eBottomOfPipe, *queryPool, 1);
+    }
+    commands.end();
+
+    const vk::raii::Fence fence(context.device, vk::FenceCreateInfo());
+    const vk::CommandBuffer handle = *commands;
+    context.queue.submit(vk::SubmitInfo({}, {}, handle), *fence);
+    if (context.device.waitForFences(*fence, VK_TRUE, kFenceTimeoutNs) != vk::Result::eSuccess) {
+        throw DeviceError(std::string(what) + " did not finish within " +
+                          std::to_string(kFenceTimeoutNs / 1000000000ull) + " s (fence time-out)");
+    }
+}
+
+double VulkanRenderer::Impl::elapsedSeconds() const {
+    if (!timestamps) return 0.0;
+    const auto [result, ticks] = queryPool.getResults<std::uint64_t>(
+        0, kTimestampQueries, kTimestampQueries * sizeof(std::uint64_t), sizeof(std::uint64_t),
+        vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
+    if (result != vk::Result::eSuccess || ticks[1] < ticks[0]) return 0.0;
+    return static_cast<double>(ticks[1] - ticks[0]) * limits.timestampPeriod * 1e-9;
+}
+
+Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSettings& settings) {
+    const int width = scene.width();
+    const int height = scene.height();
+    Image image(width, height, imageKindOf(settings.aov));
+    timings = GpuTimings{};
+
+    // Scene arrays must each fit one storage buffer binding; the image is split into bands
+    // of rows that do.
+    const vk::DeviceSize range = limits.maxStorageBufferRange;
+    const vk::DeviceSize arrays[] = {bytesOf(scene.spheres), bytesOf(scene.planes),
+                                     bytesOf(scene.triangles), bytesOf(scene.materials),
+                                     bytesOf(scene.lights)};
+    for (vk::DeviceSize bytes : arrays) {
+        if (bytes > range) {
+            throw DeviceError("the scene needs a storage buffer of " + std::to_string(bytes) +
+                              " bytes; the device allows " + std::to_string(range));
+        }
+    }
+    const vk::DeviceSize rowBytes = static_cast<vk::DeviceSize>(width) * sizeof(glm::vec4);
+    const int bandRows = static_cast<int>(std::min<vk::DeviceSize>(height, range / rowBytes));
+    const vk::DeviceSize bandBytes = rowBytes * bandRows;
+
+    gpu::SceneUniforms uniforms = scene.uniforms;
+    uniforms.options.x = aovConstant(settings.aov);
+
+    try {
+        using Usage = vk::BufferUsageFlagBits;
+        const auto storage = Usage::eStorageBuffer | Usage::eTransferDst;
+        Buffer uniformBuffer = createBuffer(context, sizeof(uniforms),
+                                            Usage::eUniformBuffer | Usage::eTransferDst, false,
+                                            "umbra scene uniforms");
+        Buffer sceneBuffers[] = {
+            createBuffer(context, arrays[0], storage, false, "umbra spheres"),
+            createBuffer(context, arrays[1], storage, false, "umbra planes"),
+            createBuffer(context, arrays[2], storage, false, "umbra triangles"),
+            createBuffer(context, arrays[3], storage, false, "umbra materials"),
+            createBuffer(context, arrays[4], storage, false, "umbra lights"),
+        };
+        const void* sources[] = {scene.spheres.data(), scene.planes.data(),
+                                 scene.triangles.data(), scene.materials.data(),
+                                 scene.lights.data()};
+        const vk::DeviceSize used[] = {
+            scene.spheres.size() * sizeof(gpu::Sphere), scene.planes.size() * sizeof(gpu::Plane),
+            scene.triangles.size() * sizeof(gpu::Triangle),
+            scene.materials.size() * sizeof(gpu::Material),
+            scene.lights.size() * sizeof(gpu::Light)};
+        Buffer band = createBuffer(context, bandBytes, Usage::eStorageBuffer | Usage::eTransferSrc,
+                                   false, "umbra image band");
+        Buffer readback = createBuffer(context, bandBytes, Usage::eTransferDst, true,
+                                       "umbra image read-back");
+
+        // --- Upload: one staging buffer, one copy per array ---
+        vk::DeviceSize stagingBytes = sizeof(uniforms);
+        for (vk::DeviceSize bytes : arrays) stagingBytes += bytes;
+        Buffer staging = createBuffer(context, stagingBytes, Usage::eTransferSrc, true,
+                                      "umbra upload staging");
+        auto* bytes = static_cast<char*>(staging.mapped);
+        std::memset(bytes, 0, stagingBytes);
+        std::memcpy(bytes, &uniforms, sizeof(uniforms));
+        vk::DeviceSize offset = sizeof(uniforms);
+        std::vector<vk::DeviceSize> offsets;
+        for (int i = 0; i < 5; ++i) {
+            if (used[i] > 0) std::memcpy(bytes + offset, sources[i], used[i]);
+            offsets.push_back(offset);
+            offset += arrays[i];
+        }
+        const auto uploadStart = std::chrono::steady_clock::now();
+        submitAndWait(
+            [&](const vk::raii::CommandBuffer& commands) {
+                commands.copyBuffer(*staging.buffer, *uniformBuffer.buffer,
+                                    vk::BufferCopy(0, 0, sizeof(uniforms)));
+                for (int i = 0; i < 5; ++i) {
+                    commands.copyBuffer(*staging.buffer, *sceneBuffers[i].buffer,
+                                        vk::BufferCopy(offsets[i], 0, arrays[i]));
+                }
+            },
+            "the upload");
+        timings.upload = std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                       uploadStart)
+                             .count();
+
+        // --- Descriptors ---
+        const vk::DescriptorPoolSize poolSizes[] = {{vk::DescriptorType::eUniformBuffer, 1},
+                                                    {vk::DescriptorType::eStorageBuffer, 6}};
+        const vk::raii::DescriptorPool descriptorPool(
+            context.device,
+            vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
+                                         1, poolSizes));
+        context.name(descriptorPool, "umbra descriptor pool");
+        vk::raii::DescriptorSets sets(context.device,
+                                      vk::DescriptorSetAllocateInfo(*descriptorPool, *setLayout));
+        const vk::raii::DescriptorSet& set = sets.front();
+        context.name(set, "umbra scene descriptor set");
+        const vk::DescriptorBufferInfo uniformInfo(*uniformBuffer.buffer, 0, VK_WHOLE_SIZE);
+        std::vector<vk::DescriptorBufferInfo> storageInfos;
+        for (const Buffer& buffer : sceneBuffers) storageInfos.emplace_back(*buffer.buffer, 0, VK_WHOLE_SIZE);
+        storageInfos.emplace_back(*band.buffer, 0, VK_WHOLE_SIZE);
+        const int storageBindings[] = {gpu::kBindingSpheres, gpu::kBindingPlanes,
+                                       gpu::kBindingTriangles, gpu::kBindingMaterials,
+                                       gpu::kBindingLights, gpu::kBindingImage};
+        std::vector<vk::WriteDescriptorSet> writes;
+        writes.emplace_back(*set, gpu::kBindingScene, 0, vk::DescriptorType::eUniformBuffer,
+                            nullptr, uniformInfo);
+        for (int i = 0; i < 6; ++i) {
+            writes.emplace_back(*set, storageBindings[i], 0, vk::DescriptorType::eStorageBuffer,
+                                nullptr, storageInfos[i]);
+        }
+        context.device.updateDescriptorSets(writes, {});
+
+        // --- Tiles, band by band; each band read back before the next ---
+        const int tileWidth = std::max(1, kTileSize / options.workgroupWidth) * options.workgroupWidth;
+        const int tileHeight = std::max(1, kTileSize / options.workgroupHeight) * options.workgroupHeight;
+        for (int bandStart = 0; bandStart < height; bandStart += bandRows) {
+            const int bandEnd = std::min(height, bandStart + bandRows);
+            for (int y = bandStart; y < bandEnd; y += tileHeight) {
+                for (int x = 0; x < width; x += tileWidth) {
+                    const int w = std::min(tileWidth, width - x);
+                    const int h = std::min(tileHeight, bandEnd - y);
+                    const gpu::TileConstants tile{glm::ivec4(x, y, bandStart, bandEnd)};
+                    submitAndWait(
+                        [&](const vk::raii::CommandBuffer& commands) {
+                            commands.bindPipeline(vk::PipelineBindPoint::eCompute, *pipeline);
+                            commands.bindDescriptorSets(vk::PipelineBindPoint::eCompute,
+                                                        *pipelineLayout, 0, *set, {});
+                            commands.pushConstants<gpu::TileConstants>(
+                                *pipelineLayout, vk::ShaderStageFlagBits::eCompute, 0, tile);
+                            commands.dispatch(
+                                (w + options.workgroupWidth - 1) / options.workgroupWidth,
+                                (h + options.workgroupHeight - 1) / options.workgroupHeight, 1);
+                        },
+                        "a tile");
+                    timings.shader += elapsedSeconds();
+                }
+            }
+            const vk::DeviceSize bytesInBand = rowBytes * (bandEnd - bandStart);
+            const auto readStart = std::chrono::steady_clock::now();
+            submitAndWait(
+                [&](const vk::raii::CommandBuffer& commands) {
+                    commands.copyBuffer(*band.buffer, *readback.buffer,
+                                        vk::BufferCopy(0, 0, bytesInBand));
+                },
+                "the read-back");
+            const auto* pixels = static_cast<const glm::vec4*>(readback.mapped);
+            for (int y = bandStart; y < bandEnd; ++y) {
+                for (int x = 0; x < width; ++x) {
+                    image.at(x, y) = glm::vec3(
+                        pixels[static_cast<std::size_t>(y - bandStart) * width + x]);
+                }
+            }
+            timings.readback += std::chrono::duration<double>(
+                                    std::chrono::steady_clock::now() - readStart)
+                                    .count();
+        }
+    } catch (const vk::SystemError&) {
+        vulkan::rethrowAsDeviceError("rendering on " + context.info.name + " failed");
+    }
+    context.checkValidation();
+    return image;
+}
+
+VulkanRenderer::VulkanRenderer(const GpuOptions& options)
+    : impl_(std::make_unique<Impl>(options)) {}
+
+VulkanRenderer::~VulkanRenderer() = default;
+
+Image VulkanRenderer::render(const PackedScene& scene, const RenderSettings& settings) {
+    return impl_->render(scene, settings);
+}
+
+const DeviceInfo& VulkanRenderer::device() const { return impl_->context.info; }
+
+const GpuTimings& VulkanRenderer::lastTimings() const { return impl_->timings; }
+
+}  // namespace umbra

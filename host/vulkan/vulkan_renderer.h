@@ -1,0 +1,68 @@
+#pragma once
+// The Vulkan compute backend (DESIGN.md "Vulkan"): uploads a PackedScene, runs
+// shaders/raytrace.comp in tiles, reads the image back. Vulkan-Hpp stays inside
+// host/vulkan/ (it is slow to compile), so this header shows none of it.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "image/image.h"
+#include "pack/pack.h"
+#include "render_settings.h"
+#include "vulkan/shader_compiler.h"
+
+namespace umbra {
+
+struct GpuOptions {
+    std::optional<int> device;                // index of listDevices(); default: cli.md's choice
+    std::optional<std::filesystem::path> shaderDir;  // default: the shaders built in
+    std::vector<ShaderDefine> defines;
+    int workgroupWidth = 8;  // specialization constants 0 and 1
+    int workgroupHeight = 8;
+    bool validation = false;  // VK_LAYER_KHRONOS_validation; any message is an error
+};
+
+// UMBRA_VALIDATION=1 in the environment (cli.md "Environment").
+bool validationRequestedByEnvironment();
+
+struct DeviceInfo {
+    int index = 0;
+    std::string name;
+    std::string type;  // discrete, integrated, virtual, cpu, other
+    std::string driver;
+    std::string apiVersion;
+};
+
+// Every Vulkan device, in the order that --device N counts. Throws DeviceError when there
+// is no Vulkan loader.
+std::vector<DeviceInfo> listDevices(bool validation);
+
+// Timings of the last render, in seconds (GPU time from timestamp queries).
+struct GpuTimings {
+    double upload = 0.0;
+    double shader = 0.0;
+    double readback = 0.0;
+};
+
+class VulkanRenderer {
+public:
+    // Creates the instance, picks the device, compiles the shader and builds the pipeline.
+    // Throws DeviceError (no device, Vulkan failure) or InputError (shader, options).
+    explicit VulkanRenderer(const GpuOptions& options);
+    ~VulkanRenderer();
+    VulkanRenderer(const VulkanRenderer&) = delete;
+    VulkanRenderer& operator=(const VulkanRenderer&) = delete;
+
+    Image render(const PackedScene& scene, const RenderSettings& settings);
+
+    const DeviceInfo& device() const;
+    const GpuTimings& lastTimings() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace umbra

@@ -1,0 +1,93 @@
+// Mirrors host/reference/shade.cpp
+#ifndef UMBRA_SHADE_GLSL
+#define UMBRA_SHADE_GLSL
+
+#include "layout.h"
+#include "intersect.glsl"
+
+// Reads the buffers `scene`, `materials` and `lights` that raytrace.comp declares.
+
+// IEEE +infinity, for INFINITY: GLSL has no such literal, and glslang does not fold
+// uintBitsToFloat into a const initializer, so a macro.
+#define kInfinity uintBitsToFloat(0x7f800000u)
+
+// --- shading.md §3: attenuation with the range window ---
+precise float attenuation(Light light, float d) {
+    precise vec3 k = vec3(light.attenuation);
+    precise float range = light.attenuation.w;
+    precise float window = 1.0;
+    if (range > 0.0) {
+        // (d / range)^4 by multiplication: pow() differs between the CPU and GPUs.
+        precise float ratio = d / range;
+        precise float ratio2 = ratio * ratio;
+        window = clamp(1.0 - ratio2 * ratio2, 0.0, 1.0);
+    }
+    return window / (k.x + k.y * d + k.z * d * d);
+}
+
+// --- shading.md §3: spot cone ---
+precise float spotFactor(Light light, vec3 L) {
+    precise float cosInner = light.cone.x;
+    precise float cosOuter = light.cone.y;
+    precise float cd = dot(vec3(light.direction), -L);
+    precise float s = clamp((cd - cosOuter) / max(0.001, cosInner - cosOuter), 0.0, 1.0);
+    return s * s;
+}
+
+// --- shading.md §3: lit = E_M + A_L ⊗ A_M + Σ vis_i * att_i * spot_i * (diff_i + spec_i) ---
+precise vec3 shade(Ray ray, Surface surface, out int visibleLights) {
+    Material material = materials[surface.material];
+    precise vec3 P = surface.position;
+    precise vec3 N = surface.normal;
+    precise vec3 V = -ray.direction;
+    precise float shininess = material.specular.w;
+    precise float shadowBias = scene.ambient.w;
+
+    precise vec3 lit = vec3(material.emissive) + vec3(scene.ambient) * vec3(material.ambient);
+    visibleLights = 0;
+    for (int i = 0; i < scene.counts.w; ++i) {
+        Light light = lights[i];
+        int type = light.info.x;
+
+        precise vec3 L;
+        precise float d = 0.0;
+        precise float factor = 1.0;  // att_i * spot_i
+        if (type == kLightDirectional) {
+            L = -vec3(light.direction);
+        } else {
+            precise vec3 toLight = vec3(light.position) - P;
+            d = length(toLight);
+            L = toLight / d;
+            factor = attenuation(light, d);
+            if (type == kLightSpot) factor = factor * spotFactor(light, L);
+        }
+
+        // §3: no light, and no specular, from behind the surface; §4: then no shadow test.
+        precise float dStr = dot(L, N);
+        if (dStr <= 0.0) continue;
+
+        // §4: the shadow ray leaves from P + Ng * bias; point and spot lights only block
+        // up to d - bias, directional lights at any distance.
+        precise Ray shadowRay = {P + surface.geometricNormal * shadowBias, L};
+        precise float tMax = type == kLightDirectional ? kInfinity : d - shadowBias;
+        if (occluded(shadowRay, tMax)) continue;
+        visibleLights = visibleLights + 1;
+
+        precise vec3 diff = dStr * (vec3(light.diffuse) * vec3(material.diffuse));
+        precise float sStr;
+        if (material.info.x == kModelBlinn) {
+            precise vec3 H = normalize(L + V);
+            sStr = dot(N, H);
+        } else {
+            precise vec3 R = 2.0 * dStr * N - L;
+            sStr = dot(V, R);
+        }
+        precise vec3 spec = vec3(0.0);
+        if (sStr > 0.0) spec = pow(sStr, shininess) * (vec3(light.specular) * vec3(material.specular));
+
+        lit = lit + factor * (diff + spec);
+    }
+    return lit;
+}
+
+#endif
