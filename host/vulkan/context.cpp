@@ -140,6 +140,8 @@ vk::raii::Instance createInstance(const vk::raii::Context& context, bool validat
 [[noreturn]] void rethrowAsDeviceError(const std::string& what) {
     try {
         throw;
+    } catch (const vk::IncompatibleDriverError&) {
+        throw DeviceError(what + ": no Vulkan driver found (VK_ERROR_INCOMPATIBLE_DRIVER)");
     } catch (const vk::DeviceLostError&) {
         throw DeviceError(what + ": the device was lost (VK_ERROR_DEVICE_LOST)");
     } catch (const vk::OutOfDeviceMemoryError&) {

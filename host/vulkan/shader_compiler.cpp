@@ -110,11 +110,15 @@ void initializeGlslangOnce() {
     });
 }
 
-}  // namespace
+// A parsed and linked program; TProgram keeps pointers to the shader, so both live here.
+struct LinkedProgram {
+    glslang::TShader shader{EShLangCompute};
+    glslang::TProgram program;
+};
 
-std::vector<std::uint32_t> compileComputeShader(const ShaderSources& sources,
-                                                const std::string& entry,
-                                                const std::vector<ShaderDefine>& defines) {
+std::unique_ptr<LinkedProgram> linkComputeShader(const ShaderSources& sources,
+                                                 const std::string& entry,
+                                                 const std::vector<ShaderDefine>& defines) {
     initializeGlslangOnce();
     const std::optional<std::string> text = sources.read(entry);
     if (!text) throw InputError("shader " + sources.describe(entry) + ": cannot read it");
@@ -124,7 +128,8 @@ std::vector<std::uint32_t> compileComputeShader(const ShaderSources& sources,
         preamble += "#define " + define.name + " " + define.value + "\n";
     }
 
-    glslang::TShader shader(EShLangCompute);
+    auto linked = std::make_unique<LinkedProgram>();
+    glslang::TShader& shader = linked->shader;
     const char* strings[] = {text->c_str()};
     const int lengths[] = {static_cast<int>(text->size())};
     const char* names[] = {entry.c_str()};
@@ -140,15 +145,37 @@ std::vector<std::uint32_t> compileComputeShader(const ShaderSources& sources,
         throw InputError("shader " + sources.describe(entry) + " does not compile: " +
                          firstError(shader.getInfoLog()));
     }
-    glslang::TProgram program;
-    program.addShader(&shader);
-    if (!program.link(messages)) {
+    linked->program.addShader(&shader);
+    if (!linked->program.link(messages)) {
         throw InputError("shader " + sources.describe(entry) + " does not link: " +
-                         firstError(program.getInfoLog()));
+                         firstError(linked->program.getInfoLog()));
     }
+    return linked;
+}
+
+}  // namespace
+
+std::vector<std::uint32_t> compileComputeShader(const ShaderSources& sources,
+                                                const std::string& entry,
+                                                const std::vector<ShaderDefine>& defines) {
+    const std::unique_ptr<LinkedProgram> linked = linkComputeShader(sources, entry, defines);
     std::vector<std::uint32_t> spirv;
-    glslang::GlslangToSpv(*program.getIntermediate(EShLangCompute), spirv);
+    glslang::GlslangToSpv(*linked->program.getIntermediate(EShLangCompute), spirv);
     return spirv;
+}
+
+std::map<std::string, ShaderMember> reflectShaderMembers(const ShaderSources& sources,
+                                                         const std::string& entry,
+                                                         const std::vector<ShaderDefine>& defines) {
+    const std::unique_ptr<LinkedProgram> linked = linkComputeShader(sources, entry, defines);
+    glslang::TProgram& program = linked->program;
+    program.buildReflection(EShReflectionAllBlockVariables);
+    std::map<std::string, ShaderMember> members;
+    for (int i = 0; i < program.getNumUniformVariables(); ++i) {
+        const glslang::TObjectReflection& variable = program.getUniform(i);
+        members[variable.name] = {variable.offset, variable.topLevelArrayStride};
+    }
+    return members;
 }
 
 }  // namespace umbra

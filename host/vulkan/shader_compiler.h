@@ -3,6 +3,7 @@
 // binary, or those of a folder (--shader-dir), with preprocessor definitions (--define).
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,5 +38,16 @@ struct ShaderDefine {
 std::vector<std::uint32_t> compileComputeShader(const ShaderSources& sources,
                                                 const std::string& entry,
                                                 const std::vector<ShaderDefine>& defines);
+
+// Where glslang put a member of the shader's buffers and uniforms: `offset` inside its
+// struct, `stride` of the array it is in (0 if none). Names as glslang reflects them:
+// "spheres.centerRadius", "scene.image", "tile.origin". Only members the shader uses appear.
+struct ShaderMember {
+    int offset = 0;
+    int stride = 0;
+};
+std::map<std::string, ShaderMember> reflectShaderMembers(const ShaderSources& sources,
+                                                         const std::string& entry,
+                                                         const std::vector<ShaderDefine>& defines);
 
 }  // namespace umbra

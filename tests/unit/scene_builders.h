@@ -1,11 +1,29 @@
 #pragma once
 // Small scenes for known-answer tests, built in code so each test shows every number.
+#include <string>
+
+#include <gtest/gtest.h>
+
 #include "image/image.h"
 #include "pack/pack.h"
 #include "reference/raytrace.h"
 #include "scene/scene.h"
+#include "vulkan/vulkan_renderer.h"
 
 namespace umbra::test {
+
+enum class Backend { Cpu, Gpu };
+
+// One Vulkan renderer per test process (creating one compiles the shader), with the
+// validation layer always on: any message fails the render, so the test (DESIGN.md).
+inline VulkanRenderer& sharedRenderer() {
+    static VulkanRenderer renderer([] {
+        GpuOptions options;
+        options.validation = true;
+        return options;
+    }());
+    return renderer;
+}
 
 // A 1x1 image whose one ray starts at (0, 0, 5) and goes along -z through the origin.
 inline Scene onePixelScene() {
@@ -49,13 +67,32 @@ inline Light pointLight(vec3 position, vec3 diffuse = vec3(1.0f), vec3 specular 
     return light;
 }
 
-inline Image render(const Scene& scene, Aov aov = Aov::None, unsigned threads = 0) {
+inline Image render(const Scene& scene, Aov aov = Aov::None, Backend backend = Backend::Cpu,
+                    unsigned threads = 0) {
     RenderSettings settings;
     settings.aov = aov;
     settings.threads = threads;
+    if (backend == Backend::Gpu) return sharedRenderer().render(pack(scene), settings);
     return renderReference(pack(scene), settings);
 }
 
-inline vec3 renderOnePixel(const Scene& scene) { return render(scene).at(0, 0); }
+// A test body that runs once per backend (DESIGN.md "One test body runs for both backends").
+class BothBackends : public ::testing::TestWithParam<Backend> {
+protected:
+    Image render(const Scene& scene, Aov aov = Aov::None) const {
+        return test::render(scene, aov, GetParam());
+    }
+    vec3 renderOnePixel(const Scene& scene) const { return render(scene).at(0, 0); }
+};
+
+inline std::string backendName(const ::testing::TestParamInfo<Backend>& info) {
+    return info.param == Backend::Gpu ? "Gpu" : "Cpu";
+}
+
+#define UMBRA_ON_BOTH_BACKENDS(suite)                                                   \
+    INSTANTIATE_TEST_SUITE_P(, suite,                                                  \
+                             ::testing::Values(::umbra::test::Backend::Cpu,             \
+                                               ::umbra::test::Backend::Gpu),            \
+                             ::umbra::test::backendName)
 
 }  // namespace umbra::test

@@ -11,7 +11,6 @@ namespace umbra {
 namespace {
 
 using test::material;
-using test::render;
 
 constexpr float kEps = 1e-6f;
 
@@ -69,12 +68,17 @@ TEST(CameraRay, OrthographicRaysAreParallelAndOffset) {
     expectVec(ray.direction, {0, 0, -1});
 }
 
-TEST(Samples, GridPositionsOfFourSamples) {
+TEST(SamplePosition, GridPositionsOfFourSamples) {
     EXPECT_FLOAT_EQ(reference::samplePosition(0, 0, 2).x, 0.25f);
     EXPECT_FLOAT_EQ(reference::samplePosition(1, 0, 2).x, 0.75f);
     EXPECT_FLOAT_EQ(reference::samplePosition(1, 1, 2).y, 0.75f);
     EXPECT_FLOAT_EQ(reference::samplePosition(0, 0, 1).x, 0.5f);
 }
+
+class Samples : public test::BothBackends {};
+class DebugOutput : public test::BothBackends {};
+UMBRA_ON_BOTH_BACKENDS(Samples);
+UMBRA_ON_BOTH_BACKENDS(DebugOutput);
 
 // One pixel, orthographic, seeing x in [-0.5, 0.5]; a bright emissive triangle covers x > 0.
 Scene halfCoveredPixelScene(int samples) {
@@ -94,7 +98,7 @@ Scene halfCoveredPixelScene(int samples) {
     return scene;
 }
 
-TEST(Samples, HalfCoveredPixelAveragesClampedSamples) {
+TEST_P(Samples, HalfCoveredPixelAveragesClampedSamples) {
     // 2x2 samples at x = ±0.25: two see the triangle (4, clamped to 1), two the black
     // background: (1 + 1 + 0 + 0) / 4. Without per-sample clamping it would be 2 → 1.
     expectVec(render(halfCoveredPixelScene(4)).at(0, 0), vec3(0.5f));
@@ -108,8 +112,8 @@ TEST(Threads, OneThreadAndManyGiveTheSameImage) {
     Scene scene = defaultScene();
     scene.camera.width = 96;
     scene.camera.height = 64;
-    const Image one = render(scene, Aov::None, 1);
-    const Image many = render(scene, Aov::None, 7);
+    const Image one = test::render(scene, Aov::None, test::Backend::Cpu, 1);
+    const Image many = test::render(scene, Aov::None, test::Backend::Cpu, 7);
     ASSERT_EQ(one.pixels.size(), many.pixels.size());
     EXPECT_EQ(0, std::memcmp(one.pixels.data(), many.pixels.data(),
                              one.pixels.size() * sizeof(vec3)));
@@ -136,7 +140,7 @@ Scene aovScene() {
     return scene;
 }
 
-TEST(Aov, DepthIsTheHitDistance) {
+TEST_P(DebugOutput, DepthIsTheHitDistance) {
     const Image depth = render(aovScene(), Aov::Depth);
     EXPECT_EQ(depth.kind, ImageKind::Depth);
     EXPECT_FLOAT_EQ(depth.at(0, 0).x, 4.6f);  // sphere front at z = -4.6
@@ -144,7 +148,7 @@ TEST(Aov, DepthIsTheHitDistance) {
     EXPECT_FLOAT_EQ(depth.at(2, 0).x, 8.0f);  // the plane
 }
 
-TEST(Aov, PrimitiveIdsCountSpheresThenPlanesThenTriangles) {
+TEST_P(DebugOutput, PrimitiveIdsCountSpheresThenPlanesThenTriangles) {
     Scene scene = aovScene();
     const Image ids = render(scene, Aov::Primitive);
     EXPECT_EQ(ids.at(0, 0).x, 0.0f);
@@ -154,13 +158,13 @@ TEST(Aov, PrimitiveIdsCountSpheresThenPlanesThenTriangles) {
     EXPECT_EQ(render(scene, Aov::Primitive).at(2, 0).x, -1.0f);  // no hit
 }
 
-TEST(Aov, NormalIsMappedToZeroOne) {
+TEST_P(DebugOutput, NormalIsMappedToZeroOne) {
     const Image normals = render(aovScene(), Aov::Normal);
     expectVec(normals.at(0, 0), {0.5f, 0.5f, 1.0f});  // facing the camera: N = (0, 0, 1)
     expectVec(normals.at(1, 0), {0.5f, 0.5f, 1.0f});
 }
 
-TEST(Aov, ShadowIsTheFractionOfLightsThatReachTheSurface) {
+TEST_P(DebugOutput, ShadowIsTheFractionOfLightsThatReachTheSurface) {
     Scene scene = test::onePixelScene();
     scene.materials.push_back(material(vec3(1.0f)));
     scene.planes.push_back(test::facingPlane());
@@ -173,7 +177,7 @@ TEST(Aov, ShadowIsTheFractionOfLightsThatReachTheSurface) {
     EXPECT_FLOAT_EQ(render(scene, Aov::Shadow).at(0, 0).x, 0.0f);
 }
 
-TEST(Aov, DebugOutputsOfAMiss) {
+TEST_P(DebugOutput, DebugOutputsOfAMiss) {
     Scene scene = test::onePixelScene();
     scene.background = vec3(0.5f);
     EXPECT_FLOAT_EQ(render(scene, Aov::Depth).at(0, 0).x, 0.0f);

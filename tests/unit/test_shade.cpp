@@ -16,7 +16,6 @@ using test::facingPlane;
 using test::material;
 using test::onePixelScene;
 using test::pointLight;
-using test::renderOnePixel;
 
 constexpr float kEps = 1e-6f;
 constexpr float kPi = 3.14159265358979f;
@@ -33,6 +32,15 @@ vec3 tilted(float degrees) {
     return vec3(std::sin(a), 0.0f, std::cos(a));
 }
 
+// These suites run once per backend: the same hand-computed numbers for the CPU reference
+// and the shader.
+class Shade : public test::BothBackends {};
+class Shadow : public test::BothBackends {};
+class Clamp : public test::BothBackends {};
+UMBRA_ON_BOTH_BACKENDS(Shade);
+UMBRA_ON_BOTH_BACKENDS(Shadow);
+UMBRA_ON_BOTH_BACKENDS(Clamp);
+
 Scene planeScene(const Material& m) {
     Scene scene = onePixelScene();
     scene.materials.push_back(m);
@@ -40,7 +48,7 @@ Scene planeScene(const Material& m) {
     return scene;
 }
 
-TEST(Shade, AmbientOnlyIsAmbientLightTimesAmbientColour) {
+TEST_P(Shade, AmbientOnlyIsAmbientLightTimesAmbientColour) {
     Material m = material(vec3(0.9f));
     m.ambient = {0.5f, 0.5f, 1.0f};
     Scene scene = planeScene(m);
@@ -48,7 +56,7 @@ TEST(Shade, AmbientOnlyIsAmbientLightTimesAmbientColour) {
     expectColor(renderOnePixel(scene), {0.1f, 0.2f, 0.3f});
 }
 
-TEST(Shade, EmissiveAddsToAmbientAndNeedsNoLight) {
+TEST_P(Shade, EmissiveAddsToAmbientAndNeedsNoLight) {
     Material m = material(vec3(0.9f));
     m.ambient = vec3(0.5f);
     m.emissive = {0.25f, 0.0f, 0.5f};
@@ -57,14 +65,14 @@ TEST(Shade, EmissiveAddsToAmbientAndNeedsNoLight) {
     expectColor(renderOnePixel(scene), {0.35f, 0.1f, 0.6f});
 }
 
-TEST(Shade, DiffuseAt60DegreesIsHalf) {
+TEST_P(Shade, DiffuseAt60DegreesIsHalf) {
     Scene scene = planeScene(material(vec3(0.8f, 0.6f, 0.4f)));
     // L = tilted(60): L · N = cos 60° = 0.5; diff = 0.5 * (1, 1, 1) ⊗ D_M.
     scene.lights.push_back(directionalLight(-tilted(60.0f), vec3(1.0f), vec3(0.0f)));
     expectColor(renderOnePixel(scene), {0.4f, 0.3f, 0.2f});
 }
 
-TEST(Shade, SpecularPeakIsTheFullSpecularColour) {
+TEST_P(Shade, SpecularPeakIsTheFullSpecularColour) {
     for (float shininess : {1.0f, 10.0f, 100.0f}) {
         Scene scene = planeScene(material(vec3(0.0f), vec3(0.5f, 0.25f, 1.0f), shininess));
         // L = N = V: R = V, sStr = 1, pow(1, s) = 1 for every shininess.
@@ -73,7 +81,7 @@ TEST(Shade, SpecularPeakIsTheFullSpecularColour) {
     }
 }
 
-TEST(Shade, SpecularFallsOffAsCosineOfTwiceTheAngleToThePower) {
+TEST_P(Shade, SpecularFallsOffAsCosineOfTwiceTheAngleToThePower) {
     // Light 20° off the normal, V = N: R is 20° off V, so V · R = cos 20° = 0.9396926.
     const float expected[][2] = {{1.0f, 0.9396926f}, {10.0f, 0.5368564f}, {100.0f, 0.0019888f}};
     for (const auto& [shininess, value] : expected) {
@@ -83,7 +91,7 @@ TEST(Shade, SpecularFallsOffAsCosineOfTwiceTheAngleToThePower) {
     }
 }
 
-TEST(Shade, BlinnUsesTheHalfVector) {
+TEST_P(Shade, BlinnUsesTheHalfVector) {
     Material m = material(vec3(0.0f), vec3(1.0f), 10.0f);
     m.model = ShadingModel::Blinn;
     Scene scene = planeScene(m);
@@ -92,7 +100,7 @@ TEST(Shade, BlinnUsesTheHalfVector) {
     expectColor(renderOnePixel(scene), vec3(0.5368564f), 2e-6f);
 }
 
-TEST(Shade, NoLightAndNoSpecularFromBehindTheSurface) {
+TEST(ShadeReference, NoLightAndNoSpecularFromBehindTheSurface) {
     // Called directly, to look at a surface from a grazing angle with the light behind it,
     // where V · R > 0 although L · N < 0.
     Scene scene;
@@ -113,7 +121,7 @@ TEST(Shade, NoLightAndNoSpecularFromBehindTheSurface) {
     EXPECT_EQ(visible, 0);
 }
 
-TEST(Shade, AttenuationDividesByTheQuadratic) {
+TEST_P(Shade, AttenuationDividesByTheQuadratic) {
     Scene scene = planeScene(material(vec3(1.0f)));
     Light light = pointLight({0, 0, 2}, vec3(1.0f), vec3(0.0f));
     light.attenuation = {1.0f, 0.5f, 0.25f};  // d = 2: 1 + 1 + 1 = 3
@@ -121,7 +129,7 @@ TEST(Shade, AttenuationDividesByTheQuadratic) {
     expectColor(renderOnePixel(scene), vec3(1.0f / 3.0f));
 }
 
-TEST(Shade, RangeWindowFadesToZeroAtTheRange) {
+TEST(ShadeReference, RangeWindowFadesToZeroAtTheRange) {
     const gpu::Light packed = [] {
         Scene scene;
         Light light = pointLight({0, 0, 0});
@@ -135,7 +143,7 @@ TEST(Shade, RangeWindowFadesToZeroAtTheRange) {
     EXPECT_FLOAT_EQ(reference::attenuation(packed, 0.0f), 1.0f);
 }
 
-TEST(Shade, LightBeyondItsRangeGivesOnlyAmbient) {
+TEST_P(Shade, LightBeyondItsRangeGivesOnlyAmbient) {
     Material m = material(vec3(1.0f));
     m.ambient = vec3(1.0f);
     Scene scene = planeScene(m);
@@ -158,21 +166,21 @@ Scene spotScene(float offAxisDegrees) {
     return scene;
 }
 
-TEST(Shade, SpotInsideTheInnerConeIsFull) {
+TEST_P(Shade, SpotInsideTheInnerConeIsFull) {
     expectColor(renderOnePixel(spotScene(0.0f)), vec3(1.0f));
     expectColor(renderOnePixel(spotScene(9.0f)), vec3(1.0f));
 }
 
-TEST(Shade, SpotBetweenTheConesIsTheSquaredSmoothstep) {
+TEST_P(Shade, SpotBetweenTheConesIsTheSquaredSmoothstep) {
     // 15° off axis: s = (cos 15° - cos 20°) / (cos 10° - cos 20°) = 0.581468, s² = 0.338105.
     expectColor(renderOnePixel(spotScene(15.0f)), vec3(0.338105f), 2e-5f);
 }
 
-TEST(Shade, SpotOutsideTheOuterConeIsDark) {
+TEST_P(Shade, SpotOutsideTheOuterConeIsDark) {
     expectColor(renderOnePixel(spotScene(21.0f)), vec3(0.0f));
 }
 
-TEST(Shade, SpotWithEqualAnglesHasAHardEdge) {
+TEST_P(Shade, SpotWithEqualAnglesHasAHardEdge) {
     Scene scene = spotScene(5.0f);
     Light& spot = scene.lights[0];
     spot.innerAngle = spot.outerAngle = 6.0f;
@@ -182,20 +190,20 @@ TEST(Shade, SpotWithEqualAnglesHasAHardEdge) {
     expectColor(renderOnePixel(scene), vec3(0.0f));
 }
 
-TEST(Shade, PointLightIsNotAttenuatedByDefault) {
+TEST_P(Shade, PointLightIsNotAttenuatedByDefault) {
     Scene scene = planeScene(material(vec3(0.5f)));
     scene.lights.push_back(pointLight({0, 0, 100}, vec3(1.0f), vec3(0.0f)));
     expectColor(renderOnePixel(scene), vec3(0.5f));
 }
 
-TEST(Shade, LightsAddUp) {
+TEST_P(Shade, LightsAddUp) {
     Scene scene = planeScene(material(vec3(1.0f)));
     scene.lights.push_back(directionalLight({0, 0, -1}, vec3(0.25f, 0.0f, 0.0f), vec3(0.0f)));
     scene.lights.push_back(pointLight({0, 0, 1}, vec3(0.0f, 0.5f, 0.0f), vec3(0.0f)));
     expectColor(renderOnePixel(scene), {0.25f, 0.5f, 0.0f});
 }
 
-TEST(Shadow, OccluderBetweenSurfaceAndLightBlocksIt) {
+TEST_P(Shadow, OccluderBetweenSurfaceAndLightBlocksIt) {
     Material m = material(vec3(1.0f));
     m.ambient = vec3(1.0f);
     Scene scene = planeScene(m);
@@ -206,7 +214,7 @@ TEST(Shadow, OccluderBetweenSurfaceAndLightBlocksIt) {
     expectColor(renderOnePixel(scene), vec3(0.1f));
 }
 
-TEST(Shadow, OccluderBeyondThePointLightCastsNoShadow) {
+TEST_P(Shadow, OccluderBeyondThePointLightCastsNoShadow) {
     Material m = material(vec3(1.0f));
     m.ambient = vec3(1.0f);
     Scene scene = planeScene(m);
@@ -217,7 +225,7 @@ TEST(Shadow, OccluderBeyondThePointLightCastsNoShadow) {
     expectColor(renderOnePixel(scene), vec3(0.1f + std::sqrt(0.5f)));
 }
 
-TEST(Shadow, DirectionalLightIsBlockedAtAnyDistance) {
+TEST_P(Shadow, DirectionalLightIsBlockedAtAnyDistance) {
     Material m = material(vec3(1.0f));
     m.ambient = vec3(1.0f);
     Scene scene = planeScene(m);
@@ -228,7 +236,7 @@ TEST(Shadow, DirectionalLightIsBlockedAtAnyDistance) {
     expectColor(renderOnePixel(scene), vec3(0.1f));
 }
 
-TEST(Shadow, TheSurfaceItselfDoesNotShadowItsLitSide) {
+TEST_P(Shadow, TheSurfaceItselfDoesNotShadowItsLitSide) {
     // The shadow ray starts bias above the plane and leaves it: the pixel is fully lit.
     Scene scene = planeScene(material(vec3(1.0f)));
     scene.lights.push_back(directionalLight(-glm::normalize(vec3(1, 0, 1)), vec3(1.0f),
@@ -236,7 +244,7 @@ TEST(Shadow, TheSurfaceItselfDoesNotShadowItsLitSide) {
     expectColor(renderOnePixel(scene), vec3(std::sqrt(0.5f)));
 }
 
-TEST(Shadow, HitsWithinTheBiasOfTheLightDoNotBlock) {
+TEST_P(Shadow, HitsWithinTheBiasOfTheLightDoNotBlock) {
     // shading.md §4: the shadow ray only counts hits at t < d - shadowBias.
     Scene scene = planeScene(material(vec3(1.0f)));
     scene.camera.position = {3, 0, 4};  // looks at P from the side, past the sphere below
@@ -251,13 +259,13 @@ TEST(Shadow, HitsWithinTheBiasOfTheLightDoNotBlock) {
     expectColor(renderOnePixel(scene), vec3(0.0f));
 }
 
-TEST(Clamp, ColoursOverOneAreClampedPerChannel) {
+TEST_P(Clamp, ColoursOverOneAreClampedPerChannel) {
     Scene scene = planeScene(material(vec3(1.0f, 0.5f, 0.1f)));
     scene.lights.push_back(directionalLight({0, 0, -1}, vec3(4.0f), vec3(0.0f)));
     expectColor(renderOnePixel(scene), {1.0f, 1.0f, 0.4f});
 }
 
-TEST(Clamp, BackgroundIsClampedToo) {
+TEST_P(Clamp, BackgroundIsClampedToo) {
     Scene scene = onePixelScene();
     scene.background = {2.0f, -1.0f, 0.5f};
     expectColor(renderOnePixel(scene), {1.0f, 0.0f, 0.5f});

@@ -1,0 +1,196 @@
+// The shader side of the Vulkan backend: run-time compilation, --shader-dir and --define,
+// the workgroup size, and the one GPU data layout that host and shader share.
+#include <cstddef>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "embedded.h"
+#include "errors.h"
+#include "scene_builders.h"
+#include "vulkan/shader_compiler.h"
+
+namespace umbra {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A copy of the built-in shaders in a folder of the test's own, to edit.
+class ShaderFolder : public ::testing::Test {
+protected:
+    void SetUp() override {
+        folder_ = fs::temp_directory_path() /
+                  ("umbra-shaders-" + std::string(::testing::UnitTest::GetInstance()
+                                                      ->current_test_info()
+                                                      ->name()) +
+                   "-" + std::to_string(::getpid()));
+        fs::remove_all(folder_);
+        fs::create_directories(folder_);
+        for (const embedded::File& file : embedded::shaderFiles()) {
+            std::ofstream(folder_ / std::string(file.name), std::ios::binary) << file.text;
+        }
+    }
+    void TearDown() override { fs::remove_all(folder_); }
+
+    // Replaces the first `from` in `name` by `to`.
+    void edit(const std::string& name, const std::string& from, const std::string& to) {
+        std::string text = *ShaderSources(folder_).read(name);
+        const std::size_t at = text.find(from);
+        ASSERT_NE(at, std::string::npos) << from;
+        text.replace(at, from.size(), to);
+        std::ofstream(folder_ / name, std::ios::binary) << text;
+    }
+
+    fs::path folder_;
+};
+
+GpuOptions validatedOptions() {
+    GpuOptions options;
+    options.validation = true;
+    return options;
+}
+
+TEST(ShaderCompiler, BuiltInShaderCompilesToSpirv) {
+    const std::vector<std::uint32_t> spirv = compileComputeShader(ShaderSources(), "raytrace.comp", {});
+    ASSERT_GT(spirv.size(), 5u);
+    EXPECT_EQ(spirv[0], 0x07230203u);  // the SPIR-V magic number
+}
+
+TEST(ShaderCompiler, EveryShaderFileIsBuiltIn) {
+    for (const char* name : {"raytrace.comp", "layout.h", "camera.glsl", "intersect.glsl", "shade.glsl"}) {
+        EXPECT_TRUE(ShaderSources().read(name).has_value()) << name;
+    }
+    EXPECT_FALSE(ShaderSources().read("../CMakeLists.txt").has_value());
+}
+
+TEST(ShaderCompiler, DefinesReachThePreprocessor) {
+    const std::vector<ShaderDefine> defines = {ShaderDefine::parse("UMBRA_SOMETHING"),
+                                               ShaderDefine::parse("UMBRA_VALUE=3")};
+    EXPECT_EQ(defines[0].value, "1");
+    EXPECT_EQ(defines[1].value, "3");
+    EXPECT_FALSE(compileComputeShader(ShaderSources(), "raytrace.comp", defines).empty());
+}
+
+TEST(ShaderCompiler, MalformedDefineIsAnInputError) {
+    EXPECT_THROW(ShaderDefine::parse("=3"), InputError);
+    EXPECT_THROW(ShaderDefine::parse("1ABC"), InputError);
+    EXPECT_THROW(ShaderDefine::parse("A-B=1"), InputError);
+}
+
+TEST_F(ShaderFolder, BrokenShaderNamesTheFileAndLine) {
+    edit("shade.glsl", "float attenuation(", "float attenuation(nonsense");
+    try {
+        compileComputeShader(ShaderSources(folder_), "raytrace.comp", {});
+        FAIL() << "a broken shader compiled";
+    } catch (const InputError& error) {
+        const std::string message = error.what();
+        EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+        EXPECT_NE(message.find("shade.glsl:"), std::string::npos) << message;
+        EXPECT_NE(message.find("does not compile"), std::string::npos) << message;
+    }
+}
+
+TEST_F(ShaderFolder, MissingIncludeIsAnInputError) {
+    fs::remove(folder_ / "camera.glsl");
+    EXPECT_THROW(compileComputeShader(ShaderSources(folder_), "raytrace.comp", {}), InputError);
+}
+
+TEST_F(ShaderFolder, ShaderDirAndDefineChangeTheImage) {
+    // A variant that paints misses magenta when UMBRA_TEST_MAGENTA is defined.
+    edit("raytrace.comp", "if (aov == kAovNone) return clamp(vec3(scene.background), 0.0, 1.0);",
+         "#ifdef UMBRA_TEST_MAGENTA\n"
+         "        if (aov == kAovNone) return vec3(1.0, 0.0, 1.0);\n"
+         "#endif\n"
+         "        if (aov == kAovNone) return clamp(vec3(scene.background), 0.0, 1.0);");
+    Scene scene = test::onePixelScene();
+    scene.background = {0.0f, 0.5f, 0.0f};
+    const PackedScene packed = pack(scene);
+
+    GpuOptions options = validatedOptions();
+    options.shaderDir = folder_;
+    EXPECT_EQ(VulkanRenderer(options).render(packed, {}).at(0, 0), vec3(0.0f, 0.5f, 0.0f));
+    options.defines = {ShaderDefine::parse("UMBRA_TEST_MAGENTA")};
+    EXPECT_EQ(VulkanRenderer(options).render(packed, {}).at(0, 0), vec3(1.0f, 0.0f, 1.0f));
+}
+
+TEST(Workgroup, EverySizeGivesTheSameImage) {
+    Scene scene = defaultScene();
+    scene.camera.width = 45;
+    scene.camera.height = 29;
+    scene.samples = 1;
+    const PackedScene packed = pack(scene);
+    const Image expected = test::sharedRenderer().render(packed, {});
+    for (const auto& [width, height] : {std::pair{1, 1}, {16, 4}, {7, 3}, {32, 32}}) {
+        GpuOptions options = validatedOptions();
+        options.workgroupWidth = width;
+        options.workgroupHeight = height;
+        const Image image = VulkanRenderer(options).render(packed, {});
+        EXPECT_EQ(image.pixels, expected.pixels) << width << "x" << height;
+    }
+}
+
+TEST(Workgroup, LargerThanTheDeviceAllowsIsAnInputError) {
+    GpuOptions options = validatedOptions();
+    options.workgroupWidth = 4096;
+    options.workgroupHeight = 4096;
+    EXPECT_THROW(VulkanRenderer{options}, InputError);
+}
+
+// DESIGN.md: layout.h is the one definition; glslang must lay out every member where the
+// C++ static_asserts put it, or the shader would read the wrong numbers.
+TEST(Layout, ShaderAndHostAgreeOnEveryOffsetAndSize) {
+    const auto members = reflectShaderMembers(ShaderSources(), "raytrace.comp", {});
+    const auto expect = [&](const std::string& name, std::size_t offset, std::size_t stride) {
+        const auto member = members.find(name);
+        ASSERT_NE(member, members.end()) << name << " is not in the shader's reflection";
+        EXPECT_EQ(static_cast<std::size_t>(member->second.offset), offset) << name;
+        EXPECT_EQ(static_cast<std::size_t>(member->second.stride), stride) << name;
+    };
+#define UMBRA_EXPECT_MEMBER(array, Type, member) \
+    expect(array "." #member, offsetof(gpu::Type, member), sizeof(gpu::Type))
+    UMBRA_EXPECT_MEMBER("spheres", Sphere, centerRadius);
+    UMBRA_EXPECT_MEMBER("spheres", Sphere, info);
+    UMBRA_EXPECT_MEMBER("planes", Plane, point);
+    UMBRA_EXPECT_MEMBER("planes", Plane, normal);
+    UMBRA_EXPECT_MEMBER("planes", Plane, info);
+    UMBRA_EXPECT_MEMBER("triangles", Triangle, vertex0);
+    UMBRA_EXPECT_MEMBER("triangles", Triangle, vertex1);
+    UMBRA_EXPECT_MEMBER("triangles", Triangle, vertex2);
+    UMBRA_EXPECT_MEMBER("triangles", Triangle, normal0);
+    UMBRA_EXPECT_MEMBER("triangles", Triangle, normal1);
+    UMBRA_EXPECT_MEMBER("triangles", Triangle, normal2);
+    UMBRA_EXPECT_MEMBER("triangles", Triangle, info);
+    UMBRA_EXPECT_MEMBER("materials", Material, ambient);
+    UMBRA_EXPECT_MEMBER("materials", Material, diffuse);
+    UMBRA_EXPECT_MEMBER("materials", Material, specular);
+    UMBRA_EXPECT_MEMBER("materials", Material, emissive);
+    UMBRA_EXPECT_MEMBER("materials", Material, info);
+    UMBRA_EXPECT_MEMBER("lights", Light, position);
+    UMBRA_EXPECT_MEMBER("lights", Light, direction);
+    UMBRA_EXPECT_MEMBER("lights", Light, diffuse);
+    UMBRA_EXPECT_MEMBER("lights", Light, specular);
+    UMBRA_EXPECT_MEMBER("lights", Light, attenuation);
+    UMBRA_EXPECT_MEMBER("lights", Light, cone);
+    UMBRA_EXPECT_MEMBER("lights", Light, info);
+#undef UMBRA_EXPECT_MEMBER
+#define UMBRA_EXPECT_MEMBER(block, Type, member) \
+    expect(block "." #member, offsetof(gpu::Type, member), 0)
+    UMBRA_EXPECT_MEMBER("scene", SceneUniforms, cameraPosition);
+    UMBRA_EXPECT_MEMBER("scene", SceneUniforms, cameraRight);
+    UMBRA_EXPECT_MEMBER("scene", SceneUniforms, cameraUp);
+    UMBRA_EXPECT_MEMBER("scene", SceneUniforms, cameraForward);
+    UMBRA_EXPECT_MEMBER("scene", SceneUniforms, background);
+    UMBRA_EXPECT_MEMBER("scene", SceneUniforms, ambient);
+    UMBRA_EXPECT_MEMBER("scene", SceneUniforms, image);
+    UMBRA_EXPECT_MEMBER("scene", SceneUniforms, counts);
+    UMBRA_EXPECT_MEMBER("scene", SceneUniforms, options);
+    UMBRA_EXPECT_MEMBER("tile", TileConstants, origin);
+#undef UMBRA_EXPECT_MEMBER
+    expect("pixels", 0, sizeof(glm::vec4));
+}
+
+}  // namespace
+}  // namespace umbra
