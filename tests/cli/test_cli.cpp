@@ -48,8 +48,9 @@ protected:
     void TearDown() override { fs::remove_all(folder_); }
 
     // Runs umbra with `args` in the test's own folder.
-    Result run(const std::vector<std::string>& args) const {
-        std::string command = "cd " + quote(folder_.string()) + " && " + quote(UMBRA_EXECUTABLE);
+    Result run(const std::vector<std::string>& args, const std::string& environment = "") const {
+        std::string command =
+            "cd " + quote(folder_.string()) + " && " + environment + " " + quote(UMBRA_EXECUTABLE);
         for (const std::string& arg : args) command += " " + quote(arg);
         command += " > stdout.txt 2> stderr.txt < /dev/null";
         const int raw = std::system(command.c_str());
@@ -253,22 +254,101 @@ TEST_F(Cli, BadValuesAreBadUsage) {
     EXPECT_EQ(files().size(), 0u);
 }
 
-TEST_F(Cli, GpuBackendIsNotAvailableYet) {
-    expectOneLineError(run({"render", "--backend", "gpu"}), 3, "not available");
+TEST_F(Cli, BothBackendsRenderTheSameSmallImage) {
+    write("tiny.json", kTinyScene);
+    EXPECT_EQ(run({"render", "tiny.json", "--backend", "gpu", "-o", "gpu.ppm", "-q"}).status, 0);
+    EXPECT_EQ(run({"render", "tiny.json", "--backend", "cpu", "-o", "cpu.ppm", "-q"}).status, 0);
+    const std::string gpu = readFile(folder_ / "gpu.ppm");
+    EXPECT_EQ(gpu.size(), 11u + 8 * 6 * 3);
+    const std::string cpu = readFile(folder_ / "cpu.ppm");
+    ASSERT_EQ(gpu.size(), cpu.size());
+    for (std::size_t i = 0; i < gpu.size(); ++i) {  // shading.md §6: within 2 levels
+        EXPECT_LE(std::abs(int(static_cast<unsigned char>(gpu[i])) -
+                           int(static_cast<unsigned char>(cpu[i]))),
+                  2)
+            << "byte " << i;
+    }
+}
+
+TEST_F(Cli, NoVulkanDriverIsExitThreeAndWritesNothing) {
+    const std::string noDriver = "VK_DRIVER_FILES=/nonexistent.json VK_ICD_FILENAMES=/nonexistent.json";
+    expectOneLineError(run({"render", "--width", "8", "--height", "8"}, noDriver), 3, "Vulkan");
+    expectOneLineError(run({"devices"}, noDriver), 3, "Vulkan");
+    EXPECT_EQ(files().size(), 0u);
+    // The CPU reference needs no device.
+    EXPECT_EQ(run({"render", "--backend", "cpu", "--width", "8", "--height", "8"}, noDriver).status, 0);
+}
+
+TEST_F(Cli, DeviceOutOfRangeIsBadUsage) {
+    expectOneLineError(run({"render", "--device", "99", "--width", "8", "--height", "8"}), 2,
+                       "--device 99");
+}
+
+TEST_F(Cli, DevicesListsLavapipe) {
+    const Result result = run({"devices"});
+    EXPECT_EQ(result.status, 0) << result.err;
+    EXPECT_EQ(result.out.rfind("0: ", 0), 0u) << result.out;
+    EXPECT_NE(result.out.find("llvmpipe"), std::string::npos) << result.out;
+    EXPECT_NE(result.out.find("Vulkan 1."), std::string::npos) << result.out;
+}
+
+TEST_F(Cli, CompareAgreesAndWritesAReport) {
+    const Result result = run({"compare", scenePath("default.json"), "--width", "64", "--height",
+                               "48", "--report", "report"});
+    EXPECT_EQ(result.status, 0) << result.out << result.err;
+    EXPECT_NE(result.out.find("pixels over 2 levels: "), std::string::npos) << result.out;
+    EXPECT_NE(result.out.find("PSNR"), std::string::npos) << result.out;
+    EXPECT_NE(result.out.find("\nagree\n"), std::string::npos) << result.out;
+    for (const char* name : {"gpu.png", "cpu.png", "diff.png"}) {
+        EXPECT_TRUE(fs::exists(folder_ / "report" / name)) << name;
+    }
+}
+
+TEST_F(Cli, CompareOfADifferentShaderDisagrees) {
+    // A shader variant that darkens every lit colour: compare must notice and exit 1.
+    fs::create_directories(folder_ / "shaders");
+    for (const auto& entry : fs::directory_iterator(UMBRA_SOURCE_DIR "/shaders")) {
+        fs::copy_file(entry.path(), folder_ / "shaders" / entry.path().filename());
+    }
+    std::string comp = readFile(folder_ / "shaders" / "raytrace.comp");
+    const std::string from = "return clamp(lit, 0.0, 1.0);";
+    ASSERT_NE(comp.find(from), std::string::npos);
+    comp.replace(comp.find(from), from.size(), "return clamp(lit * 0.5, 0.0, 1.0);");
+    write("shaders/raytrace.comp", comp);
+    const Result result = run({"compare", scenePath("sphere-shadow.json"), "--width", "32",
+                               "--height", "24", "--shader-dir", "shaders"});
+    EXPECT_EQ(result.status, 1) << result.out << result.err;
+    EXPECT_NE(result.out.find("DISAGREE"), std::string::npos) << result.out;
+}
+
+TEST_F(Cli, BrokenShaderIsBadInputWithItsLine) {
+    fs::create_directories(folder_ / "shaders");
+    for (const auto& entry : fs::directory_iterator(UMBRA_SOURCE_DIR "/shaders")) {
+        fs::copy_file(entry.path(), folder_ / "shaders" / entry.path().filename());
+    }
+    write("shaders/camera.glsl", "#error this shader is broken\n");
+    expectOneLineError(run({"render", "--shader-dir", "shaders", "--width", "8"}), 2,
+                       "camera.glsl:1");
+    EXPECT_FALSE(fs::exists(folder_ / "default.png"));
+}
+
+TEST_F(Cli, BadShaderFlagsAreBadUsage) {
+    expectOneLineError(run({"render", "--workgroup", "8"}), 2, "--workgroup");
+    expectOneLineError(run({"render", "--workgroup", "0x8"}), 2, "--workgroup");
+    expectOneLineError(run({"render", "--define", "1X=2"}), 2, "--define");
+    expectOneLineError(run({"render", "--shader-dir", "nowhere"}), 2, "nowhere");
     EXPECT_EQ(files().size(), 0u);
 }
 
-TEST_F(Cli, GpuCommandsAreNotAvailableYet) {
-    expectOneLineError(run({"compare", scenePath("default.json")}), 3, "not available");
-    expectOneLineError(run({"bench", scenePath("default.json")}), 3, "not available");
-    expectOneLineError(run({"devices"}), 3, "not available");
+TEST_F(Cli, BenchIsNotAvailableYet) {
+    expectOneLineError(run({"bench", scenePath("default.json")}), 2, "not available");
 }
 
 TEST_F(Cli, EveryShippedSceneRenders) {
     for (const auto& entry : fs::directory_iterator(UMBRA_SOURCE_DIR "/scenes")) {
         if (entry.path().extension() != ".json") continue;
         const Result result = run({"render", entry.path().string(), "-o", "out.png", "--width",
-                                   "32", "--height", "24", "-q"});
+                                   "32", "--height", "24", "-q", "--backend", "cpu"});
         EXPECT_EQ(result.status, 0) << entry.path() << ": " << result.err;
     }
 }
