@@ -63,6 +63,7 @@ umbra_project_warnings(umbra_core)
 add_executable(umbra
   host/cli/main.cpp
   host/cli/common.cpp
+  host/cli/progress.cpp
   host/cli/render_command.cpp
   host/cli/compare_command.cpp
   host/cli/devices_command.cpp

@@ -1,6 +1,8 @@
 #pragma once
 // What a backend is asked to render, besides the scene: the same for the CPU reference and
 // the Vulkan backend (DESIGN.md "Backends").
+#include <functional>
+
 #include "image/image.h"
 #include "shaders/layout.h"
 
@@ -12,6 +14,8 @@ enum class Aov { None, Depth, Normal, Primitive, Shadow };
 struct RenderSettings {
     Aov aov = Aov::None;
     unsigned threads = 0;  // CPU reference: 0 = every core
+    // Called now and then from the calling thread with the share of the image done, 0..1.
+    std::function<void(double)> progress;
 };
 
 // The gpu::kAov* constant of the shaders.

@@ -32,7 +32,12 @@ struct BackendImages {
 
 template <typename Render>
 BackendImages renderAll(const Render& render) {
-    return {render(Aov::None), render(Aov::Primitive), render(Aov::Shadow)};
+    const auto with = [&](Aov aov) {
+        RenderSettings settings;
+        settings.aov = aov;
+        return render(settings);
+    };
+    return {with(Aov::None), with(Aov::Primitive), with(Aov::Shadow)};
 }
 
 int runCompare(const CompareOptions& options) {
@@ -41,12 +46,10 @@ int runCompare(const CompareOptions& options) {
     const PackedScene packed = pack(scene);
 
     VulkanRenderer renderer(options.gpu.options());
-    const BackendImages gpu = renderAll([&](Aov aov) {
-        return renderer.render(packed, RenderSettings{aov, 0});
-    });
-    const BackendImages cpu = renderAll([&](Aov aov) {
-        return renderReference(packed, RenderSettings{aov, 0});
-    });
+    const BackendImages gpu = renderAll(
+        [&](const RenderSettings& settings) { return renderer.render(packed, settings); });
+    const BackendImages cpu = renderAll(
+        [&](const RenderSettings& settings) { return renderReference(packed, settings); });
 
     const Agreement agreement = compareImages(gpu.colour, cpu.colour);
     const DifferenceCauses causes = classifyDifferences(gpu.colour, cpu.colour, gpu.primitive,

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/progress.h"
 #include "errors.h"
 #include "image/write.h"
 #include "pack/pack.h"
@@ -64,13 +65,18 @@ int runRender(const RenderOptions& options) {
     const auto start = std::chrono::steady_clock::now();
     Image image;
     std::string backend;
-    if (options.backend == "gpu") {
-        VulkanRenderer renderer(options.gpu.options());
-        image = renderer.render(packed, settings);
-        backend = renderer.device().name;
-    } else {
-        image = renderReference(packed, settings);
-        backend = "cpu reference";
+    {
+        ProgressLine progress("umbra: rendering", options.quiet);
+        settings.progress = progress.callback();
+        if (options.backend == "gpu") {
+            VulkanRenderer renderer(options.gpu.options());
+            image = renderer.render(packed, settings);
+            backend = renderer.device().name + ", shader " +
+                      std::to_string(renderer.lastTimings().shader) + " s";
+        } else {
+            image = renderReference(packed, settings);
+            backend = "cpu reference";
+        }
     }
     const std::chrono::duration<double> seconds = std::chrono::steady_clock::now() - start;
 

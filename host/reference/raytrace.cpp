@@ -69,17 +69,20 @@ Image renderReference(const PackedScene& scene, const RenderSettings& settings) 
     // Rows are handed out one at a time; every pixel depends only on the scene, so the
     // order (and the thread count) cannot change the result.
     std::atomic<int> nextRow{0};
-    auto work = [&] {
+    auto work = [&](bool reportProgress) {
         for (int y = nextRow++; y < image.height; y = nextRow++) {
             for (int x = 0; x < image.width; ++x) {
                 image.at(x, y) = reference::renderPixel(scene, x, y, aov);
+            }
+            if (reportProgress && settings.progress) {
+                settings.progress(std::min(1.0, double(nextRow.load()) / image.height));
             }
         }
     };
     {
         std::vector<std::jthread> pool;  // joined at the end of this block
-        for (unsigned i = 1; i < threads; ++i) pool.emplace_back(work);
-        work();
+        for (unsigned i = 1; i < threads; ++i) pool.emplace_back(work, false);
+        work(true);
     }
     return image;
 }

@@ -334,6 +334,9 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
         // --- Tiles, band by band; each band read back before the next ---
         const int tileWidth = std::max(1, kTileSize / options.workgroupWidth) * options.workgroupWidth;
         const int tileHeight = std::max(1, kTileSize / options.workgroupHeight) * options.workgroupHeight;
+        const int tilesAcross = (width + tileWidth - 1) / tileWidth;
+        const int tilesTotal = tilesAcross * ((height + tileHeight - 1) / tileHeight);
+        int tilesDone = 0;
         for (int bandStart = 0; bandStart < height; bandStart += bandRows) {
             const int bandEnd = std::min(height, bandStart + bandRows);
             for (int y = bandStart; y < bandEnd; y += tileHeight) {
@@ -354,6 +357,7 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
                         },
                         "a tile");
                     timings.shader += elapsedSeconds();
+                    if (settings.progress) settings.progress(std::min(1.0, double(++tilesDone) / tilesTotal));
                 }
             }
             const vk::DeviceSize bytesInBand = rowBytes * (bandEnd - bandStart);
