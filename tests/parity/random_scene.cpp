@@ -1,0 +1,205 @@
+#include "random_scene.h"
+
+#include <array>
+#include <cmath>
+#include <random>
+
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+
+namespace umbra::test {
+
+namespace {
+
+// std::mt19937's output is fixed by the standard; its distributions are not, so the
+// mapping to floats is our own.
+class Random {
+public:
+    explicit Random(std::uint32_t seed) : engine_(seed) {}
+
+    float unit() { return static_cast<float>(engine_() >> 8) * 0x1p-24f; }  // [0, 1)
+    float between(float lo, float hi) { return lo + (hi - lo) * unit(); }
+    int below(int n) { return static_cast<int>(unit() * static_cast<float>(n)); }
+    int between(int lo, int hi) { return lo + below(hi - lo + 1); }  // inclusive
+    bool chance(float p) { return unit() < p; }
+
+    vec3 inBox(float extent) {
+        const float x = between(-extent, extent);
+        const float y = between(-extent, extent);
+        return {x, y, between(-extent, extent)};
+    }
+    vec3 colour(float hi = 1.0f) {
+        const float r = between(0.0f, hi);
+        const float g = between(0.0f, hi);
+        return {r, g, between(0.0f, hi)};
+    }
+    // A direction, uniform enough: a point in the unit ball, rejected near the centre.
+    vec3 direction() {
+        for (;;) {
+            const vec3 v = inBox(1.0f);
+            const float length = glm::length(v);
+            if (length > 0.1f && length <= 1.0f) return v / length;
+        }
+    }
+
+private:
+    std::mt19937 engine_;
+};
+
+Material randomMaterial(Random& random) {
+    static constexpr std::array<float, 5> kShininess = {0.0f, 1.0f, 5.0f, 30.0f, 200.0f};
+    Material m;
+    m.diffuse = random.colour();
+    m.ambient = random.chance(0.5f) ? m.diffuse : random.colour();
+    m.specular = random.chance(0.3f) ? vec3(0.0f) : random.colour();
+    m.shininess = kShininess[static_cast<std::size_t>(random.below(5))];
+    if (random.chance(0.3f)) m.model = ShadingModel::Blinn;
+    if (random.chance(0.2f)) m.emissive = random.colour(0.5f);
+    return m;
+}
+
+Light randomLight(Random& random) {
+    Light light;
+    light.type = static_cast<LightType>(random.below(3));
+    light.position = random.inBox(6.0f);
+    // Spots point roughly at the content, or they would light nothing.
+    light.direction = light.type == LightType::Spot
+                          ? glm::normalize(-light.position) + 0.3f * random.direction()
+                          : random.direction();
+    light.diffuse = random.colour(1.5f);
+    light.specular = random.colour();
+    switch (random.below(3)) {
+        case 0:
+            break;  // the default [1, 0, 0]
+        case 1:
+            light.attenuation = {0.0f, 0.0f, 1.0f};
+            light.diffuse *= 20.0f;
+            break;
+        default:
+            light.attenuation = {random.between(0.2f, 1.0f), random.between(0.0f, 0.3f),
+                                 random.between(0.0f, 0.05f)};
+    }
+    if (random.chance(0.3f)) light.range = random.between(3.0f, 15.0f);
+    // scene-format.md: 0 <= inner <= outer <= 90.
+    light.outerAngle = random.between(5.0f, 90.0f);
+    light.innerAngle =
+        random.chance(0.2f) ? light.outerAngle : random.between(0.0f, light.outerAngle);
+    return light;
+}
+
+Triangle randomTriangle(Random& random, int materials) {
+    const float size = random.chance(0.2f) ? 8.0f : 1.5f;
+    const vec3 centre = random.inBox(2.5f);
+    Triangle triangle;
+    for (vec3& v : triangle.vertices) v = centre + size * random.direction();
+    triangle.material = random.below(materials);
+    const vec3 face = glm::cross(triangle.vertices[1] - triangle.vertices[0],
+                                 triangle.vertices[2] - triangle.vertices[0]);
+    if (random.chance(0.5f) && glm::length(face) > 1e-3f) {
+        // Unit-ish vertex normals near the face normal (the shading normal is normalized).
+        const vec3 n = glm::normalize(face);
+        std::array<vec3, 3> normals;
+        for (vec3& normal : normals) {
+            const vec3 tilted = glm::normalize(n + 0.4f * random.direction());
+            normal = random.between(0.8f, 1.2f) * tilted;
+        }
+        triangle.normals = normals;
+    }
+    return triangle;
+}
+
+vec3 forwardOf(const Camera& camera) {
+    return glm::normalize(camera.target - camera.position);
+}
+
+Camera randomCamera(Random& random, const Sphere& first) {
+    Camera camera;
+    camera.width = 48;
+    camera.height = 36;
+    camera.fov = random.between(30.0f, 70.0f);
+    if (random.chance(0.2f)) {
+        camera.projection = Projection::Orthographic;
+        camera.orthoHeight = random.between(4.0f, 10.0f);
+    }
+    if (random.chance(0.1f)) {
+        // Inside the first sphere: the rays that start inside it see its back (§2).
+        camera.position = first.center + 0.5f * first.radius * random.direction();
+        camera.target = camera.position + random.direction();
+    } else {
+        camera.target = random.inBox(0.5f);
+        const float distance = random.between(6.0f, 12.0f);
+        camera.position = camera.target + distance * random.direction();
+    }
+    // scene-format.md: up never parallel to the view; keep it well away.
+    const vec3 forward = forwardOf(camera);
+    do camera.up = random.direction();
+    while (std::abs(glm::dot(camera.up, forward)) > 0.9f);
+    return camera;
+}
+
+// Whether every camera ray meets the plane at more than a grazing angle, so that no far
+// horizon is in view: there t runs to thousands, the hit point's rounding outgrows
+// shadowBias and one ulp flips a shadow (shading.md §4) on either backend.
+bool horizonOutOfView(const Camera& camera, vec3 normal) {
+    constexpr float kLeastCosine = 0.05f;  // t at most 20x the plane's distance
+    // shading.md §1: the rays through the image corners bound every ray's D · n.
+    const vec3 forward = forwardOf(camera);
+    const vec3 right = glm::normalize(glm::cross(forward, camera.up));
+    const vec3 up = glm::cross(right, forward);
+    const bool orthographic = camera.projection == Projection::Orthographic;
+    const float h = orthographic ? 0.0f : std::tan(glm::radians(camera.fov) / 2.0f);
+    const float w = h * static_cast<float>(camera.width) / static_cast<float>(camera.height);
+    const float first = glm::dot(forward + w * right + h * up, normal);
+    for (const float su : {-1.0f, 1.0f}) {
+        for (const float sv : {-1.0f, 1.0f}) {
+            const vec3 corner = glm::normalize(forward + su * w * right + sv * h * up);
+            const float cosine = glm::dot(corner, normal);
+            if (std::abs(cosine) < kLeastCosine || cosine * first < 0.0f) return false;
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
+Scene randomScene(std::uint32_t seed) {
+    Random random(seed);
+    Scene scene;
+    scene.background = random.colour(0.4f);
+    scene.ambient = random.colour(0.3f);
+    static constexpr std::array<int, 4> kSamples = {1, 1, 4, 9};
+    scene.samples = kSamples[static_cast<std::size_t>(random.below(4))];
+
+    const int materials = random.between(1, 6);
+    for (int i = 0; i < materials; ++i) scene.materials.push_back(randomMaterial(random));
+    const int lights = random.between(0, 4);
+    for (int i = 0; i < lights; ++i) scene.lights.push_back(randomLight(random));
+
+    const int spheres = random.between(1, 8);
+    for (int i = 0; i < spheres; ++i) {
+        // Centres in a small box, so spheres often overlap.
+        scene.spheres.push_back(
+            {random.inBox(2.5f), random.between(0.3f, 1.8f), random.below(materials)});
+    }
+    scene.camera = randomCamera(random, scene.spheres[0]);
+
+    const int planes = random.between(0, 2);
+    for (int i = 0; i < planes; ++i) {
+        // Either side towards the camera, so some are seen from the back. With no horizon
+        // in view a plane is hit by every ray or by none: mostly a backdrop that cuts through
+        // the content, sometimes behind the camera, only casting shadows.
+        vec3 normal;
+        do normal = random.direction();
+        while (!horizonOutOfView(scene.camera, normal));
+        const float along =
+            random.chance(0.2f) ? -random.between(13.0f, 16.0f) : random.between(-0.5f, 4.0f);
+        scene.planes.push_back({scene.camera.target + along * forwardOf(scene.camera), normal,
+                                random.below(materials)});
+    }
+    const int triangles = random.between(0, 12);
+    for (int i = 0; i < triangles; ++i)
+        scene.triangles.push_back(randomTriangle(random, materials));
+    return scene;
+}
+
+}  // namespace umbra::test
