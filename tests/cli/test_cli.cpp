@@ -47,10 +47,13 @@ protected:
     }
     void TearDown() override { fs::remove_all(folder_); }
 
-    // Runs umbra with `args` in the test's own folder.
+    // Runs umbra with `args` in the test's own folder. Under the sanitizers the umbra
+    // process is checked for memory errors, not leaks: it cannot keep the Vulkan driver
+    // loaded as test_environment.cpp does, so the driver's own leaks would be nameless.
     Result run(const std::vector<std::string>& args, const std::string& environment = "") const {
-        std::string command =
-            "cd " + quote(folder_.string()) + " && " + environment + " " + quote(UMBRA_EXECUTABLE);
+        std::string command = "cd " + quote(folder_.string()) +
+                              " && ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 " + environment +
+                              " " + quote(UMBRA_EXECUTABLE);
         for (const std::string& arg : args) command += " " + quote(arg);
         command += " > stdout.txt 2> stderr.txt < /dev/null";
         const int raw = std::system(command.c_str());
