@@ -21,9 +21,10 @@ add_executable(umbra_unit_tests
   unit/test_intersect.cpp
   unit/test_shade.cpp
   unit/test_raytrace.cpp
-  unit/test_shader.cpp)
+  unit/test_shader.cpp
+  unit/test_validation.cpp)
 target_link_libraries(umbra_unit_tests PRIVATE
-  umbra_core umbra_test_environment GTest::gtest_main ${CMAKE_DL_LIBS})
+  umbra_core umbra_test_environment GTest::gtest_main Vulkan::Headers ${CMAKE_DL_LIBS})
 target_compile_definitions(umbra_unit_tests PRIVATE
   UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 umbra_project_warnings(umbra_unit_tests)
