@@ -22,6 +22,7 @@ set(UMBRA_SHADERS
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/layout.h
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/camera.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/intersect.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/bvh.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/shade.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/raytrace.comp)
 umbra_embed_files(
@@ -36,7 +37,13 @@ umbra_embed_files(
 add_library(umbra_core STATIC
   host/scene/scene.cpp
   host/scene/scene_json.cpp
+  host/scene/mesh.cpp
+  host/scene/obj.cpp
+  host/scene/framing.cpp
+  host/scene/procedural_mesh.cpp
   host/pack/pack.cpp
+  host/bvh/bvh.cpp
+  host/reference/bvh.cpp
   host/reference/camera.cpp
   host/reference/intersect.cpp
   host/reference/shade.cpp

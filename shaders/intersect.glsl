@@ -4,6 +4,10 @@
 
 #include "layout.h"
 
+// IEEE +infinity, for INFINITY: GLSL has no such literal, and glslang does not fold
+// uintBitsToFloat into a const initializer, so a macro.
+#define kInfinity uintBitsToFloat(0x7f800000u)
+
 // Reads the buffers `scene`, `spheres`, `planes` and `triangles` that raytrace.comp
 // declares.
 
@@ -89,7 +93,7 @@ bool intersectTriangle(Triangle triangle, Ray ray, float tMin, out float t,
 }
 
 // --- shading.md §2: closest hit; primitive ids: spheres, then planes, then triangles ---
-bool closestHit(Ray ray, float tMin, out Hit hit) {
+bool closestHitBruteForce(Ray ray, float tMin, out Hit hit) {
     ivec4 counts = scene.counts;
     hit.primitive = kNoPrimitive;
     precise float t = 0.0;
@@ -120,7 +124,7 @@ bool closestHit(Ray ray, float tMin, out Hit hit) {
 }
 
 // --- shading.md §4: any hit in (0, tMax) blocks the light; stop at the first ---
-bool occluded(Ray ray, float tMax) {
+bool occludedBruteForce(Ray ray, float tMax) {
     ivec4 counts = scene.counts;
     precise float t = 0.0;
     for (int i = 0; i < counts.x; ++i) {

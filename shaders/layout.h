@@ -22,6 +22,11 @@ UMBRA_CONST int kBindingTriangles = 3;
 UMBRA_CONST int kBindingMaterials = 4;
 UMBRA_CONST int kBindingLights = 5;
 UMBRA_CONST int kBindingImage = 6;  // storage buffer: vec4 per pixel, row 0 at the top
+UMBRA_CONST int kBindingBvhNodes = 7;
+UMBRA_CONST int kBindingBvhPrimitives = 8;
+
+// The traversal stack of bvh.glsl / bvh.cpp; the builder keeps every tree shallower.
+UMBRA_CONST int kBvhStackSize = 64;
 
 UMBRA_CONST int kProjectionPerspective = 0;
 UMBRA_CONST int kProjectionOrthographic = 1;
@@ -56,6 +61,7 @@ struct SceneUniforms {
     ivec4 image;          // x = width, y = height, z = samples per axis n, w = projection
     ivec4 counts;         // x = spheres, y = planes, z = triangles, w = lights
     ivec4 options;        // x = aov (set by the backend from its RenderSettings)
+    ivec4 bvh;            // x = BVH node count (0: no spheres or triangles)
 };
 
 // Push constants of one dispatch. The image is rendered in tiles (DESIGN.md "Vulkan"), into
@@ -103,6 +109,18 @@ struct Light {
     vec4 cone;         // x = cos(innerAngle), y = cos(outerAngle) (spot)
     ivec4 info;        // x = type (kLightPoint, kLightSpot, kLightDirectional)
 };
+
+// A node of the BVH over the spheres and triangles (planes are unbounded and stay outside),
+// flattened depth-first: an inner node's first child is the next node. The w components
+// hold integers (floatBitsToInt): lower.w = primitive count (0 for an inner node),
+// upper.w = a leaf's first entry in the BVH primitive list, or an inner node's second child.
+struct BvhNode {
+    vec4 lower;  // xyz = the box's minimum corner
+    vec4 upper;  // xyz = the box's maximum corner
+};
+
+// The BVH primitive list (binding kBindingBvhPrimitives) holds primitive ids (above): the
+// leaves' primitives, leaf after leaf. Triangles are stored in the order they appear there.
 
 #ifdef __cplusplus
 }  // namespace umbra::gpu

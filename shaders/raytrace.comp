@@ -6,7 +6,7 @@ layout(local_size_x_id = 0, local_size_y_id = 1) in;  // workgroup size: special
 
 #include "layout.h"
 
-// The buffers, before the includes that read them (camera, intersect, shade).
+// The buffers, before the includes that read them (camera, intersect, bvh, shade).
 layout(std140, set = 0, binding = kBindingScene) uniform SceneBlock { SceneUniforms scene; };
 layout(std430, set = 0, binding = kBindingSpheres) readonly buffer SphereBuffer { Sphere spheres[]; };
 layout(std430, set = 0, binding = kBindingPlanes) readonly buffer PlaneBuffer { Plane planes[]; };
@@ -14,10 +14,13 @@ layout(std430, set = 0, binding = kBindingTriangles) readonly buffer TriangleBuf
 layout(std430, set = 0, binding = kBindingMaterials) readonly buffer MaterialBuffer { Material materials[]; };
 layout(std430, set = 0, binding = kBindingLights) readonly buffer LightBuffer { Light lights[]; };
 layout(std430, set = 0, binding = kBindingImage) writeonly buffer ImageBuffer { vec4 pixels[]; };
+layout(std430, set = 0, binding = kBindingBvhNodes) readonly buffer BvhNodeBuffer { BvhNode bvhNodes[]; };
+layout(std430, set = 0, binding = kBindingBvhPrimitives) readonly buffer BvhPrimitiveBuffer { int bvhPrimitives[]; };
 layout(push_constant) uniform TilePush { TileConstants tile; };
 
 #include "camera.glsl"
 #include "intersect.glsl"
+#include "bvh.glsl"
 #include "shade.glsl"
 
 // --- shading.md §2, §5 and cli.md --aov: one sample ---

@@ -3,13 +3,11 @@
 #define UMBRA_SHADE_GLSL
 
 #include "layout.h"
+#include "bvh.glsl"
 #include "intersect.glsl"
 
 // Reads the buffers `scene`, `materials` and `lights` that raytrace.comp declares.
 
-// IEEE +infinity, for INFINITY: GLSL has no such literal, and glslang does not fold
-// uintBitsToFloat into a const initializer, so a macro.
-#define kInfinity uintBitsToFloat(0x7f800000u)
 
 // --- shading.md §3: attenuation with the range window ---
 precise float attenuation(Light light, float d) {

@@ -16,13 +16,15 @@ umbra_project_warnings(umbra_test_environment)
 # Known-answer and unit tests of the core library, one file per host folder.
 add_executable(umbra_unit_tests
   unit/test_scene_json.cpp
+  unit/test_obj.cpp
   unit/test_image.cpp
   unit/test_pack.cpp
   unit/test_intersect.cpp
   unit/test_shade.cpp
   unit/test_raytrace.cpp
   unit/test_shader.cpp
-  unit/test_validation.cpp)
+  unit/test_validation.cpp
+  unit/test_bvh.cpp)
 target_link_libraries(umbra_unit_tests PRIVATE
   umbra_core umbra_test_environment GTest::gtest_main Vulkan::Headers ${CMAKE_DL_LIBS})
 target_compile_definitions(umbra_unit_tests PRIVATE
@@ -52,3 +54,8 @@ target_compile_definitions(umbra_parity_tests PRIVATE
   UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 umbra_project_warnings(umbra_parity_tests)
 gtest_discover_tests(umbra_parity_tests DISCOVERY_TIMEOUT 60)
+
+# Measurements, not tests (README "Performance"): built with the rest, never run by ctest.
+add_executable(umbra_mesh_bench bench/mesh_bench.cpp)
+target_link_libraries(umbra_mesh_bench PRIVATE umbra_core)
+umbra_project_warnings(umbra_mesh_bench)

@@ -43,6 +43,7 @@ struct SceneOverrides {
 };
 
 // SCENE, or the built-in default scene when it is empty.
-Scene loadSceneOrDefault(const std::string& scene);
+// `quiet` (cli.md --quiet) drops the loaders' warnings.
+Scene loadSceneOrDefault(const std::string& scene, bool quiet = false);
 
 }  // namespace umbra::cli

@@ -56,8 +56,9 @@ void SceneOverrides::applyTo(Scene& scene) const {
     }
 }
 
-Scene loadSceneOrDefault(const std::string& scene) {
-    return scene.empty() ? defaultScene() : loadScene(scene);
+Scene loadSceneOrDefault(const std::string& scene, bool quiet) {
+    if (scene.empty()) return defaultScene();
+    return loadScene(scene, quiet ? Warnings([](const std::string&) {}) : Warnings(printWarning));
 }
 
 }  // namespace umbra::cli

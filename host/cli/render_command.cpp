@@ -51,7 +51,7 @@ int runRender(const RenderOptions& options) {
         throw InputError("-o " + output.string() + ": unknown image format \"" +
                          output.extension().string() + "\" (use .png, .ppm or .pfm)");
     }
-    Scene scene = loadSceneOrDefault(options.scene);
+    Scene scene = loadSceneOrDefault(options.scene, options.quiet);
     options.overrides.applyTo(scene);
     if (options.encoding) {
         scene.encoding = *options.encoding == "srgb" ? Encoding::Srgb : Encoding::Linear;

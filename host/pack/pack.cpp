@@ -12,7 +12,7 @@ using glm::vec4;
 using glm::ivec4;
 
 // std430 / std140 layout of shaders/layout.h: every member a 16-byte slot.
-static_assert(sizeof(gpu::SceneUniforms) == 144);
+static_assert(sizeof(gpu::SceneUniforms) == 160);
 static_assert(offsetof(gpu::SceneUniforms, cameraPosition) == 0);
 static_assert(offsetof(gpu::SceneUniforms, cameraRight) == 16);
 static_assert(offsetof(gpu::SceneUniforms, cameraUp) == 32);
@@ -22,6 +22,11 @@ static_assert(offsetof(gpu::SceneUniforms, ambient) == 80);
 static_assert(offsetof(gpu::SceneUniforms, image) == 96);
 static_assert(offsetof(gpu::SceneUniforms, counts) == 112);
 static_assert(offsetof(gpu::SceneUniforms, options) == 128);
+static_assert(offsetof(gpu::SceneUniforms, bvh) == 144);
+
+static_assert(sizeof(gpu::BvhNode) == 32);
+static_assert(offsetof(gpu::BvhNode, lower) == 0);
+static_assert(offsetof(gpu::BvhNode, upper) == 16);
 
 static_assert(sizeof(gpu::TileConstants) == 16);
 
@@ -140,6 +145,42 @@ gpu::Light packLight(const Light& light) {
     return packed;
 }
 
+Box sphereBox(const Sphere& sphere) {
+    return {sphere.center - vec3(sphere.radius), sphere.center + vec3(sphere.radius)};
+}
+
+Box triangleBox(const Triangle& triangle) {
+    const vec3* v = triangle.vertices;
+    return {glm::min(v[0], glm::min(v[1], v[2])), glm::max(v[0], glm::max(v[1], v[2]))};
+}
+
+// DESIGN.md: one BVH over every bounded primitive; planes stay outside. The triangles are
+// reordered to leaf order, so a leaf's triangles lie side by side in memory.
+void packBvh(const Scene& scene, PackedScene& packed) {
+    const std::size_t sphereCount = scene.spheres.size();
+    std::vector<Box> boxes;
+    boxes.reserve(sphereCount + scene.triangles.size());
+    for (const Sphere& sphere : scene.spheres) boxes.push_back(sphereBox(sphere));
+    for (const Triangle& triangle : scene.triangles) boxes.push_back(triangleBox(triangle));
+    Bvh bvh = buildBvh(boxes);
+
+    const int firstTriangleId = static_cast<int>(sphereCount + scene.planes.size());
+    packed.bvhPrimitives.reserve(bvh.order.size());
+    packed.triangles.reserve(scene.triangles.size());
+    for (std::uint32_t primitive : bvh.order) {
+        if (primitive < sphereCount) {
+            packed.bvhPrimitives.push_back(static_cast<std::int32_t>(primitive));
+        } else {
+            packed.bvhPrimitives.push_back(firstTriangleId +
+                                           static_cast<int>(packed.triangles.size()));
+            packed.triangles.push_back(packTriangle(scene.triangles[primitive - sphereCount]));
+        }
+    }
+    packed.bvhNodes = std::move(bvh.nodes);
+    packed.bvhStats = bvh.stats;
+    packed.uniforms.bvh = ivec4(static_cast<int>(packed.bvhNodes.size()), 0, 0, 0);
+}
+
 }  // namespace
 
 PackedScene pack(const Scene& scene) {
@@ -154,15 +195,13 @@ PackedScene pack(const Scene& scene) {
         packed.planes.push_back({vec4(plane.point, 0.0f), vec4(glm::normalize(plane.normal), 0.0f),
                                  ivec4(plane.material, 0, 0, 0)});
     }
-    for (const Triangle& triangle : scene.triangles) {
-        packed.triangles.push_back(packTriangle(triangle));
-    }
     for (const Material& material : scene.materials) {
         packed.materials.push_back(packMaterial(material));
     }
     for (const Light& light : scene.lights) {
         packed.lights.push_back(packLight(light));
     }
+    packBvh(scene, packed);
     return packed;
 }
 

@@ -1,8 +1,10 @@
 #pragma once
 // PackedScene: the flat arrays that the GPU reads, built once from a Scene (DESIGN.md).
 // Both backends render from it, so the CPU reference exercises packing too.
+#include <cstdint>
 #include <vector>
 
+#include "bvh/bvh.h"
 #include "scene/scene.h"
 #include "shaders/layout.h"
 
@@ -15,13 +17,17 @@ struct PackedScene {
     std::vector<gpu::Triangle> triangles;
     std::vector<gpu::Material> materials;
     std::vector<gpu::Light> lights;
+    std::vector<gpu::BvhNode> bvhNodes;     // over the spheres and triangles
+    std::vector<std::int32_t> bvhPrimitives;  // primitive ids in leaf order
+    BvhStats bvhStats;
 
     int width() const { return uniforms.image.x; }
     int height() const { return uniforms.image.y; }
 };
 
-// Flattens a valid Scene (as the loaders produce it). uniforms.options is left to the
-// backend, which fills it from its RenderSettings.
+// Flattens a valid Scene (as the loaders produce it) and builds its BVH; the triangles are
+// stored in the BVH's leaf order, which is the order their primitive ids count.
+// uniforms.options is left to the backend, which fills it from its RenderSettings.
 PackedScene pack(const Scene& scene);
 
 }  // namespace umbra

@@ -68,7 +68,7 @@ bool intersectTriangle(const Triangle& triangle, const Ray& ray, float tMin, flo
 }
 
 // --- shading.md §2: closest hit; primitive ids: spheres, then planes, then triangles ---
-bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) {
+bool closestHitBruteForce(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) {
     const ivec4 counts = scene.uniforms.counts;
     hit.primitive = gpu::kNoPrimitive;
     float t = 0.0f;
@@ -99,7 +99,7 @@ bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) 
 }
 
 // --- shading.md §4: any hit in (0, tMax) blocks the light; stop at the first ---
-bool occluded(const PackedScene& scene, const Ray& ray, float tMax) {
+bool occludedBruteForce(const PackedScene& scene, const Ray& ray, float tMax) {
     const ivec4 counts = scene.uniforms.counts;
     float t = 0.0f;
     for (int i = 0; i < counts.x; ++i) {

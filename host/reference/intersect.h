@@ -30,11 +30,12 @@ bool intersectPlane(const Plane& plane, const Ray& ray, float tMin, float& t);
 bool intersectTriangle(const Triangle& triangle, const Ray& ray, float tMin, float& t,
                        vec2& barycentrics);
 
-// The closest hit with t > tMin over every primitive of the scene.
-bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit);
+// The closest hit with t > tMin, testing every primitive of the scene in turn (the
+// reference for the BVH's closestHit of bvh.h, and --define UMBRA_BRUTE_FORCE's path).
+bool closestHitBruteForce(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit);
 
-// Whether any surface is hit at t in (0, tMax).
-bool occluded(const PackedScene& scene, const Ray& ray, float tMax);
+// Whether any surface is hit at t in (0, tMax), testing every primitive in turn.
+bool occludedBruteForce(const PackedScene& scene, const Ray& ray, float tMax);
 
 // The surface at a hit: position, normals (two-sided, shading.md §2) and material.
 Surface hitSurface(const PackedScene& scene, const Ray& ray, const Hit& hit);

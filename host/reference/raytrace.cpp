@@ -6,6 +6,7 @@
 #include <thread>
 #include <vector>
 
+#include "reference/bvh.h"
 #include "reference/camera.h"
 #include "reference/shade.h"
 

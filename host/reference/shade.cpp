@@ -2,6 +2,7 @@
 #include "reference/shade.h"
 
 #include "pack/pack.h"
+#include "reference/bvh.h"
 
 namespace umbra::reference {
 

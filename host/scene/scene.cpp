@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cctype>
+#include <iostream>
 #include <string>
 
 #include "embedded.h"
 #include "errors.h"
+#include "scene/framing.h"
+#include "scene/mesh.h"
+#include "scene/obj.h"
 #include "scene/scene_json.h"
 
 namespace umbra {
@@ -18,14 +22,29 @@ int samplesPerAxis(int samples) {
     return 0;
 }
 
-Scene loadScene(const std::filesystem::path& file) {
+void printWarning(const std::string& message) {
+    std::string line = message;
+    for (char& c : line) {
+        if (c == '\n' || c == '\r') c = ' ';
+    }
+    std::cerr << "umbra: warning: " << line << '\n';
+}
+
+Scene loadScene(const std::filesystem::path& file, const Warnings& warn) {
     std::string extension = file.extension().string();
     std::transform(extension.begin(), extension.end(), extension.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (extension == ".json") return loadSceneJson(file);
-    if (extension == ".gltf" || extension == ".glb" || extension == ".obj") {
-        throw InputError(file.string() + ": " + extension +
-                         " files are not supported yet (meshes come in a later version)");
+    if (extension == ".json") return loadSceneJson(file, warn);
+    if (extension == ".obj") {
+        // cli.md: a model on its own, with framing.h's camera and lights.
+        Scene scene;
+        addMesh(scene, loadObj(file, warn));
+        frameModel(scene, file.string());
+        return scene;
+    }
+    if (extension == ".gltf" || extension == ".glb") {
+        throw InputError(file.string() + ": glTF is not supported yet (" + extension +
+                         " files come in a later version)");
     }
     throw InputError(file.string() + ": unknown scene format \"" + extension +
                      "\" (use .json, .gltf, .glb or .obj)");

@@ -3,6 +3,7 @@
 // it in; pack() flattens it for the backends. Defaults are scene-format.md's.
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -91,9 +92,15 @@ inline constexpr int kMaxSamples = 1024;     // umbra's own cap (32x32): the spe
 // 1..kMaxSamples.
 int samplesPerAxis(int samples);
 
-// Loads a scene file, choosing the loader by extension. Throws InputError with one line
-// naming the file (and the JSON path where there is one).
-Scene loadScene(const std::filesystem::path& file);
+// Where loaders send warnings (a texture ignored, a missing .mtl file): one line each,
+// without the "umbra: warning: " that printWarning adds.
+using Warnings = std::function<void(const std::string&)>;
+void printWarning(const std::string& message);
+
+// Loads a scene file, choosing the loader by extension: a .json scene, or an .obj model
+// with the default framing and lights of framing.h. Throws InputError with one line
+// naming the file (and the JSON path, or the line, where there is one).
+Scene loadScene(const std::filesystem::path& file, const Warnings& warn = printWarning);
 
 // The built-in default scene (scenes/default.json, embedded at build time).
 Scene defaultScene();

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstddef>
@@ -26,6 +27,8 @@
 #include <nlohmann/json.hpp>
 
 #include "errors.h"
+#include "scene/mesh.h"
+#include "scene/obj.h"
 
 namespace umbra {
 namespace {
@@ -394,6 +397,8 @@ constexpr std::string_view kObjectKeys[] = {"type",   "material", "center",  "ra
 constexpr std::string_view kSphereKeys[] = {"type", "material", "center", "radius"};
 constexpr std::string_view kPlaneKeys[] = {"type", "material", "point", "normal"};
 constexpr std::string_view kTriangleKeys[] = {"type", "material", "vertices", "normals"};
+constexpr std::string_view kMeshKeys[] = {"type", "file", "transform", "material"};
+constexpr std::string_view kTransformKeys[] = {"translate", "rotate", "scale"};
 
 enum class ObjectType { Sphere, Plane, Triangle, Mesh };
 
@@ -536,7 +541,69 @@ int readMaterialName(const Object& o, const MaterialIndex& materials) {
     return found->second;
 }
 
-void readObject(const Object& o, const MaterialIndex& materials, Scene& scene) {
+// Where mesh files are found, and where their warnings go.
+struct MeshFiles {
+    const std::filesystem::path& baseDir;
+    const Warnings& warn;
+};
+
+// scene-format.md: mesh `transform`. Every scale component must be non-zero (a zero would
+// flatten the mesh and leave its normals undefined).
+MeshTransform readTransform(const Object& t) {
+    t.allowOnly(kTransformKeys);
+    MeshTransform transform;
+    if (auto v = t.get("translate")) transform.translate = v->vector();
+    if (auto v = t.get("rotate")) transform.rotate = v->vector();
+    if (auto v = t.get("scale")) {
+        if (v->value().is_number()) {
+            transform.scale = vec3(v->number());
+            if (transform.scale.x == 0.0f) v->fail("must not be 0");
+        } else if (v->value().is_array()) {
+            transform.scale = v->vector();
+            for (std::size_t i = 0; i < 3; ++i) {
+                if (transform.scale[static_cast<int>(i)] == 0.0f)
+                    v->element(i).fail("must not be 0");
+            }
+        } else {
+            v->fail("must be a number or an array of 3 numbers");
+        }
+    }
+    return transform;
+}
+
+void readMesh(const Object& o, const MaterialIndex& materials, const MeshFiles& files,
+              Scene& scene) {
+    o.allowOnly(kMeshKeys, "a mesh");
+    const Node fileNode = o.need("file");
+    const std::string file = fileNode.text();
+    std::string extension = std::filesystem::path(file).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (extension == ".gltf" || extension == ".glb") {
+        fileNode.fail("glTF is not supported yet (" + jsonQuoted(file) + ")");
+    }
+    if (extension != ".obj")
+        fileNode.fail("must be a .gltf, .glb or .obj file, not " + jsonQuoted(file));
+    MeshTransform transform;
+    if (auto v = o.get("transform")) transform = readTransform(Object(*v));
+    std::optional<int> material;
+    if (o.get("material")) material = readMaterialName(o, materials);
+
+    Mesh mesh;
+    try {
+        mesh = loadObj(files.baseDir / file, files.warn);
+    } catch (const InputError& error) {
+        fileNode.fail(error.what());  // "objects[2].file: models/box.obj:12: ..."
+    }
+    if (!transformMesh(mesh, transformMatrix(transform))) {
+        o.self().failAt("transform",
+                        "moves a vertex of " + jsonQuoted(file) + " out of float range");
+    }
+    addMesh(scene, mesh, material);
+}
+
+void readObject(const Object& o, const MaterialIndex& materials, const MeshFiles& files,
+                Scene& scene) {
     o.allowOnly(kObjectKeys);
     switch (o.need("type").oneOf(kObjectTypes)) {
         case ObjectType::Sphere: {
@@ -574,11 +641,12 @@ void readObject(const Object& o, const MaterialIndex& materials, Scene& scene) {
             break;
         }
         case ObjectType::Mesh:
-            o.self().fail("mesh objects (.gltf/.glb/.obj) are not supported yet");
+            readMesh(o, materials, files, scene);
+            break;
     }
 }
 
-Scene readScene(const Object& root) {
+Scene readScene(const Object& root, const MeshFiles& files) {
     root.allowOnly(kRootKeys);
     Scene scene;
     scene.camera = readCamera(Object(root.need("camera")));
@@ -597,7 +665,7 @@ Scene readScene(const Object& root) {
     }
     if (auto v = root.get("objects")) {
         for (std::size_t i = 0; i < v->arraySize(); ++i) {
-            readObject(Object(v->element(i)), materials, scene);
+            readObject(Object(v->element(i)), materials, files, scene);
         }
     }
     return scene;
@@ -630,16 +698,15 @@ std::string readFile(const std::filesystem::path& file, const std::string& fileN
 
 }  // namespace
 
-// baseDir resolves the files of mesh objects, which are not supported yet.
 Scene parseSceneJson(std::string_view text, const std::string& fileName,
-                     const std::filesystem::path& /*baseDir*/) {
+                     const std::filesystem::path& baseDir, const Warnings& warn) {
     const json tree = parseTree(text, fileName);
-    return readScene(Object(Node(tree, "", fileName)));
+    return readScene(Object(Node(tree, "", fileName)), MeshFiles{baseDir, warn});
 }
 
-Scene loadSceneJson(const std::filesystem::path& file) {
+Scene loadSceneJson(const std::filesystem::path& file, const Warnings& warn) {
     const std::string fileName = file.string();
-    return parseSceneJson(readFile(file, fileName), fileName, file.parent_path());
+    return parseSceneJson(readFile(file, fileName), fileName, file.parent_path(), warn);
 }
 
 }  // namespace umbra

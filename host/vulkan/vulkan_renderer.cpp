@@ -77,10 +77,19 @@ void fullBarrier(const vk::raii::CommandBuffer& commands) {
                              barrier, {}, {});
 }
 
+// One storage buffer of the scene: what it holds and how big its buffer is.
+struct SceneArray {
+    int binding;
+    const void* data;
+    vk::DeviceSize dataBytes;
+    vk::DeviceSize bufferBytes;  // a buffer may not be empty: an empty array gets 16 bytes
+    const char* name;
+};
+
 template <typename T>
-vk::DeviceSize bytesOf(const std::vector<T>& items) {
-    // A buffer may not be empty: an empty array is bound as one unused element.
-    return std::max<vk::DeviceSize>(1, items.size()) * sizeof(T);
+SceneArray arrayOf(int binding, const std::vector<T>& items, const char* name) {
+    const vk::DeviceSize bytes = items.size() * sizeof(T);
+    return {binding, items.data(), bytes, std::max<vk::DeviceSize>(16, bytes), name};
 }
 
 }  // namespace
@@ -119,7 +128,8 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
         bindings.emplace_back(gpu::kBindingScene, vk::DescriptorType::eUniformBuffer, 1,
                               vk::ShaderStageFlagBits::eCompute);
         for (int binding : {gpu::kBindingSpheres, gpu::kBindingPlanes, gpu::kBindingTriangles,
-                            gpu::kBindingMaterials, gpu::kBindingLights, gpu::kBindingImage}) {
+                            gpu::kBindingMaterials, gpu::kBindingLights, gpu::kBindingImage,
+                            gpu::kBindingBvhNodes, gpu::kBindingBvhPrimitives}) {
             bindings.emplace_back(binding, vk::DescriptorType::eStorageBuffer, 1,
                                   vk::ShaderStageFlagBits::eCompute);
         }
@@ -228,16 +238,23 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
     Image image(width, height, imageKindOf(settings.aov));
     timings = GpuTimings{};
 
-    // Scene arrays must each fit one storage buffer binding; the image is split into bands
-    // of rows that do.
+    // The storage buffers of the scene (shaders/layout.h bindings). Each must fit one
+    // binding; the image is split into bands of rows that do.
+    const SceneArray arrays[] = {
+        arrayOf(gpu::kBindingSpheres, scene.spheres, "umbra spheres"),
+        arrayOf(gpu::kBindingPlanes, scene.planes, "umbra planes"),
+        arrayOf(gpu::kBindingTriangles, scene.triangles, "umbra triangles"),
+        arrayOf(gpu::kBindingMaterials, scene.materials, "umbra materials"),
+        arrayOf(gpu::kBindingLights, scene.lights, "umbra lights"),
+        arrayOf(gpu::kBindingBvhNodes, scene.bvhNodes, "umbra BVH nodes"),
+        arrayOf(gpu::kBindingBvhPrimitives, scene.bvhPrimitives, "umbra BVH primitives"),
+    };
     const vk::DeviceSize range = limits.maxStorageBufferRange;
-    const vk::DeviceSize arrays[] = {bytesOf(scene.spheres), bytesOf(scene.planes),
-                                     bytesOf(scene.triangles), bytesOf(scene.materials),
-                                     bytesOf(scene.lights)};
-    for (vk::DeviceSize bytes : arrays) {
-        if (bytes > range) {
-            throw DeviceError("the scene needs a storage buffer of " + std::to_string(bytes) +
-                              " bytes; the device allows " + std::to_string(range));
+    for (const SceneArray& array : arrays) {
+        if (array.bufferBytes > range) {
+            throw DeviceError(std::string(array.name) + " need a storage buffer of " +
+                              std::to_string(array.bufferBytes) + " bytes; " +
+                              context.info.name + " allows " + std::to_string(range));
         }
     }
     const vk::DeviceSize rowBytes = static_cast<vk::DeviceSize>(width) * sizeof(glm::vec4);
@@ -249,25 +266,15 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
 
     try {
         using Usage = vk::BufferUsageFlagBits;
-        const auto storage = Usage::eStorageBuffer | Usage::eTransferDst;
         Buffer uniformBuffer = createBuffer(context, sizeof(uniforms),
                                             Usage::eUniformBuffer | Usage::eTransferDst, false,
                                             "umbra scene uniforms");
-        Buffer sceneBuffers[] = {
-            createBuffer(context, arrays[0], storage, false, "umbra spheres"),
-            createBuffer(context, arrays[1], storage, false, "umbra planes"),
-            createBuffer(context, arrays[2], storage, false, "umbra triangles"),
-            createBuffer(context, arrays[3], storage, false, "umbra materials"),
-            createBuffer(context, arrays[4], storage, false, "umbra lights"),
-        };
-        const void* sources[] = {scene.spheres.data(), scene.planes.data(),
-                                 scene.triangles.data(), scene.materials.data(),
-                                 scene.lights.data()};
-        const vk::DeviceSize used[] = {
-            scene.spheres.size() * sizeof(gpu::Sphere), scene.planes.size() * sizeof(gpu::Plane),
-            scene.triangles.size() * sizeof(gpu::Triangle),
-            scene.materials.size() * sizeof(gpu::Material),
-            scene.lights.size() * sizeof(gpu::Light)};
+        std::vector<Buffer> sceneBuffers;
+        for (const SceneArray& array : arrays) {
+            sceneBuffers.push_back(createBuffer(context, array.bufferBytes,
+                                                Usage::eStorageBuffer | Usage::eTransferDst,
+                                                false, array.name));
+        }
         Buffer band = createBuffer(context, bandBytes, Usage::eStorageBuffer | Usage::eTransferSrc,
                                    false, "umbra image band");
         Buffer readback = createBuffer(context, bandBytes, Usage::eTransferDst, true,
@@ -275,27 +282,27 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
 
         // --- Upload: one staging buffer, one copy per array ---
         vk::DeviceSize stagingBytes = sizeof(uniforms);
-        for (vk::DeviceSize bytes : arrays) stagingBytes += bytes;
+        for (const SceneArray& array : arrays) stagingBytes += array.bufferBytes;
         Buffer staging = createBuffer(context, stagingBytes, Usage::eTransferSrc, true,
                                       "umbra upload staging");
         auto* bytes = static_cast<char*>(staging.mapped);
         std::memset(bytes, 0, stagingBytes);
         std::memcpy(bytes, &uniforms, sizeof(uniforms));
-        vk::DeviceSize offset = sizeof(uniforms);
         std::vector<vk::DeviceSize> offsets;
-        for (int i = 0; i < 5; ++i) {
-            if (used[i] > 0) std::memcpy(bytes + offset, sources[i], used[i]);
+        vk::DeviceSize offset = sizeof(uniforms);
+        for (const SceneArray& array : arrays) {
+            if (array.dataBytes > 0) std::memcpy(bytes + offset, array.data, array.dataBytes);
             offsets.push_back(offset);
-            offset += arrays[i];
+            offset += array.bufferBytes;
         }
         const auto uploadStart = std::chrono::steady_clock::now();
         submitAndWait(
             [&](const vk::raii::CommandBuffer& commands) {
                 commands.copyBuffer(*staging.buffer, *uniformBuffer.buffer,
                                     vk::BufferCopy(0, 0, sizeof(uniforms)));
-                for (int i = 0; i < 5; ++i) {
+                for (std::size_t i = 0; i < sceneBuffers.size(); ++i) {
                     commands.copyBuffer(*staging.buffer, *sceneBuffers[i].buffer,
-                                        vk::BufferCopy(offsets[i], 0, arrays[i]));
+                                        vk::BufferCopy(offsets[i], 0, arrays[i].bufferBytes));
                 }
             },
             "the upload");
@@ -304,8 +311,9 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
                              .count();
 
         // --- Descriptors ---
+        const std::uint32_t storageCount = static_cast<std::uint32_t>(sceneBuffers.size() + 1);
         const vk::DescriptorPoolSize poolSizes[] = {{vk::DescriptorType::eUniformBuffer, 1},
-                                                    {vk::DescriptorType::eStorageBuffer, 6}};
+                                                    {vk::DescriptorType::eStorageBuffer, storageCount}};
         const vk::raii::DescriptorPool descriptorPool(
             context.device,
             vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
@@ -319,15 +327,13 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
         std::vector<vk::DescriptorBufferInfo> storageInfos;
         for (const Buffer& buffer : sceneBuffers) storageInfos.emplace_back(*buffer.buffer, 0, VK_WHOLE_SIZE);
         storageInfos.emplace_back(*band.buffer, 0, VK_WHOLE_SIZE);
-        const int storageBindings[] = {gpu::kBindingSpheres, gpu::kBindingPlanes,
-                                       gpu::kBindingTriangles, gpu::kBindingMaterials,
-                                       gpu::kBindingLights, gpu::kBindingImage};
         std::vector<vk::WriteDescriptorSet> writes;
         writes.emplace_back(*set, gpu::kBindingScene, 0, vk::DescriptorType::eUniformBuffer,
                             nullptr, uniformInfo);
-        for (int i = 0; i < 6; ++i) {
-            writes.emplace_back(*set, storageBindings[i], 0, vk::DescriptorType::eStorageBuffer,
-                                nullptr, storageInfos[i]);
+        for (std::size_t i = 0; i < storageInfos.size(); ++i) {
+            const int binding = i < sceneBuffers.size() ? arrays[i].binding : gpu::kBindingImage;
+            writes.emplace_back(*set, binding, 0, vk::DescriptorType::eStorageBuffer, nullptr,
+                                storageInfos[i]);
         }
         context.device.updateDescriptorSets(writes, {});
 

@@ -226,10 +226,57 @@ TEST_F(Cli, EmptySceneFileIsBadInput) {
     expectOneLineError(run({"render", "empty.json"}), 2, "empty.json");
 }
 
-TEST_F(Cli, MeshFilesAreNotSupportedYet) {
+TEST_F(Cli, GltfFilesAreNotSupportedYet) {
     write("model.gltf", "{}");
-    expectOneLineError(run({"render", "model.gltf"}), 2, "not supported yet");
+    expectOneLineError(run({"render", "model.gltf"}), 2, "glTF is not supported yet");
     EXPECT_EQ(files().size(), 1u);
+}
+
+constexpr const char* kQuadObj = "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3 4\n";
+
+TEST_F(Cli, RendersAnObjOnItsOwn) {
+    write("quad.obj", kQuadObj);
+    const Result result =
+        run({"render", "quad.obj", "--backend", "cpu", "--width", "16", "--height", "12", "-q"});
+    EXPECT_EQ(result.status, 0) << result.err;
+    EXPECT_TRUE(result.err.empty()) << result.err;
+    EXPECT_TRUE(fs::exists(folder_ / "quad.png"));  // cli.md: the model's name with .png
+    // The framing camera looks at the quad's centre: the middle pixel sees it, lit (not the
+    // dark grey background, 0.05 in sRGB: 63).
+    ASSERT_EQ(run({"render", "quad.obj", "--backend", "cpu", "--width", "16", "--height", "12",
+                   "-o", "quad.ppm", "-q"})
+                  .status,
+              0);
+    const std::string ppm = readFile(folder_ / "quad.ppm");
+    const std::string header = "P6\n16 12\n255\n";
+    ASSERT_EQ(ppm.substr(0, header.size()), header);
+    const auto centre = static_cast<unsigned char>(ppm[header.size() + (6 * 16 + 8) * 3]);
+    const auto corner = static_cast<unsigned char>(ppm[header.size()]);
+    EXPECT_EQ(corner, 63);
+    EXPECT_GT(centre, 63);
+}
+
+TEST_F(Cli, BadObjIsBadInputWithItsLine) {
+    write("bad.obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\n");
+    expectOneLineError(run({"render", "bad.obj", "--backend", "cpu"}), 2,
+                       "bad.obj:3: face index 3 is out of range (2 vertices)");
+    EXPECT_FALSE(fs::exists(folder_ / "bad.png"));
+}
+
+TEST_F(Cli, ObjWithAMissingMtlRendersWithOneWarning) {
+    write("quad.obj", std::string("mtllib gone.mtl\nusemtl red\n") + kQuadObj);
+    const Result result =
+        run({"render", "quad.obj", "--backend", "cpu", "--width", "8", "--height", "6"});
+    EXPECT_EQ(result.status, 0) << result.err;
+    EXPECT_EQ(result.err.rfind("umbra: warning: quad.obj:1: ", 0), 0u) << result.err;
+    EXPECT_NE(result.err.find("gone.mtl"), std::string::npos) << result.err;
+    EXPECT_EQ(result.err.find('\n'), result.err.size() - 1) << result.err;
+    EXPECT_TRUE(fs::exists(folder_ / "quad.png"));
+    // cli.md: --quiet prints nothing but errors.
+    const Result quiet = run({"render", "quad.obj", "--backend", "cpu", "--width", "8",
+                              "--height", "6", "-o", "quiet.png", "-q"});
+    EXPECT_EQ(quiet.status, 0) << quiet.err;
+    EXPECT_TRUE(quiet.err.empty()) << quiet.err;
 }
 
 TEST_F(Cli, UnknownOutputFormatIsBadUsage) {

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "reference/bvh.h"
 #include "reference/intersect.h"
 #include "scene_builders.h"
 
@@ -207,6 +208,25 @@ TEST(ClosestHit, NearestSurfaceWinsAndIdsCountSpheresPlanesTriangles) {
     EXPECT_FLOAT_EQ(hit.t, 20.0f);
     EXPECT_FALSE(reference::closestHit(packed, {{0, 0, 0}, {0, 0, 1}}, 0.0f, hit));
     EXPECT_EQ(hit.primitive, gpu::kNoPrimitive);
+}
+
+TEST(ClosestHit, BruteForceFindsTheSameHits) {
+    Scene scene;
+    scene.spheres.push_back({vec3(0, 0, -10), 1.0f, 0});
+    scene.planes.push_back({vec3(0, 0, -20), vec3(0, 0, 1), 0});
+    scene.triangles.push_back({{vec3(-1, -1, -5), vec3(1, -1, -5), vec3(0, 1, -5)}, {}, 0});
+    const PackedScene packed = pack(scene);
+    for (const Ray& ray : {Ray{{0, 0, 0}, {0, 0, -1}}, Ray{{5, 0, 0}, {0, 0, -1}},
+                           Ray{{0, 0, 0}, {0, 0, 1}}}) {
+        Hit bvh;
+        Hit brute;
+        EXPECT_EQ(reference::closestHit(packed, ray, 0.0f, bvh),
+                  reference::closestHitBruteForce(packed, ray, 0.0f, brute));
+        EXPECT_EQ(bvh.primitive, brute.primitive);
+        if (brute.primitive != gpu::kNoPrimitive) {
+            EXPECT_EQ(bvh.t, brute.t);
+        }
+    }
 }
 
 TEST(Occluded, OnlyHitsBeforeTMaxBlock) {

@@ -74,7 +74,7 @@ void expectError(const std::string& text, std::string_view path, std::string_vie
 
 // ---- Valid scenes ----------------------------------------------------------------------------
 
-// scene-format.md's example, less the mesh object (not supported yet).
+// scene-format.md's example, less the mesh object (glTF is not supported yet).
 constexpr std::string_view kSpecExample = R"({
   "camera": {
     "position": [0, 1, 6], "target": [0, 0.5, 0], "up": [0, 1, 0],
@@ -520,9 +520,10 @@ TEST(SceneJson, TriangleNormalsMustBeThreeNonZeroVectors) {
                 "objects[0].normals[2]", "must not be zero");
 }
 
-TEST(SceneJson, MeshObjectsAreNotSupportedYet) {
+// OBJ mesh objects: test_obj.cpp.
+TEST(SceneJson, GltfMeshObjectsAreNotSupportedYet) {
     expectError(withObject(R"({"type": "mesh", "file": "models/Suzanne.gltf", "material": "red"})"),
-                "objects[0]", "mesh objects (.gltf/.glb/.obj) are not supported yet");
+                "objects[0].file", "glTF is not supported yet");
 }
 
 // ---- Camera ----------------------------------------------------------------------------------

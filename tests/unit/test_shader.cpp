@@ -175,6 +175,8 @@ TEST(Layout, ShaderAndHostAgreeOnEveryOffsetAndSize) {
     UMBRA_EXPECT_MEMBER("lights", Light, attenuation);
     UMBRA_EXPECT_MEMBER("lights", Light, cone);
     UMBRA_EXPECT_MEMBER("lights", Light, info);
+    UMBRA_EXPECT_MEMBER("bvhNodes", BvhNode, lower);
+    UMBRA_EXPECT_MEMBER("bvhNodes", BvhNode, upper);
 #undef UMBRA_EXPECT_MEMBER
 #define UMBRA_EXPECT_MEMBER(block, Type, member) \
     expect(block "." #member, offsetof(gpu::Type, member), 0)
@@ -187,9 +189,11 @@ TEST(Layout, ShaderAndHostAgreeOnEveryOffsetAndSize) {
     UMBRA_EXPECT_MEMBER("scene", SceneUniforms, image);
     UMBRA_EXPECT_MEMBER("scene", SceneUniforms, counts);
     UMBRA_EXPECT_MEMBER("scene", SceneUniforms, options);
+    UMBRA_EXPECT_MEMBER("scene", SceneUniforms, bvh);
     UMBRA_EXPECT_MEMBER("tile", TileConstants, origin);
 #undef UMBRA_EXPECT_MEMBER
     expect("pixels", 0, sizeof(glm::vec4));
+    expect("bvhPrimitives", 0, sizeof(std::int32_t));
 }
 
 }  // namespace

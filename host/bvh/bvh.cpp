@@ -1,0 +1,305 @@
+#include "bvh/bvh.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <bit>
+#include <chrono>
+#include <future>
+#include <limits>
+#include <numeric>
+#include <thread>
+
+#include <glm/common.hpp>
+
+#include "errors.h"
+
+namespace umbra {
+
+namespace {
+
+using glm::vec3;
+
+constexpr int kBins = 32;
+constexpr int kMaxLeafSize = 8;      // leaves never hold more, unless the SAH cannot split
+constexpr int kSmallestSplit = 2;    // fewer primitives always make a leaf
+constexpr float kTraversalCost = 1.0f;  // relative to one primitive test
+// Past this depth the builder splits at the object median, so that no tree is deeper than
+// log2(n) more levels: 40 + 24 < kBvhStackSize for 16M primitives.
+constexpr int kSahDepthLimit = 40;
+// Subtrees this large are built on a thread of their own.
+constexpr std::size_t kParallelThreshold = 64 * 1024;
+
+Box emptyBox() {
+    const float inf = std::numeric_limits<float>::infinity();
+    return {vec3(inf), vec3(-inf)};
+}
+
+void grow(Box& box, const Box& other) {
+    box.lower = glm::min(box.lower, other.lower);
+    box.upper = glm::max(box.upper, other.upper);
+}
+
+void grow(Box& box, vec3 point) {
+    box.lower = glm::min(box.lower, point);
+    box.upper = glm::max(box.upper, point);
+}
+
+float halfArea(const Box& box) {
+    const vec3 d = glm::max(box.upper - box.lower, vec3(0.0f));
+    return d.x * d.y + d.y * d.z + d.z * d.x;
+}
+
+vec3 centroid(const Box& box) { return 0.5f * (box.lower + box.upper); }
+
+gpu::BvhNode makeNode(const Box& box, int count, int index) {
+    return {glm::vec4(box.lower, std::bit_cast<float>(count)),
+            glm::vec4(box.upper, std::bit_cast<float>(index))};
+}
+
+// A set of primitives' bounds and the bounds of their centroids.
+struct Extent {
+    Box bounds;
+    Box centroids;
+};
+
+struct Split {
+    int axis = -1;
+    int bin = 0;  // primitives in bins 0..bin go first
+    float cost = std::numeric_limits<float>::infinity();
+    Extent first;
+    Extent second;
+};
+
+class Builder {
+public:
+    Builder(std::span<const Box> boxes, std::vector<std::uint32_t>& order, unsigned threads)
+        : boxes_(boxes), order_(order), spareThreads_(threads > 0 ? threads - 1 : 0) {
+        centroids_.reserve(boxes.size());
+        for (const Box& box : boxes) centroids_.push_back(centroid(box));
+    }
+
+    // Appends the subtree over order_[begin, end) to `nodes` depth-first; its inner nodes'
+    // second-child indices are relative to `base`, the index `nodes[0]` will have in the
+    // final list.
+    void build(std::size_t begin, std::size_t end, int depth, const Extent& extent,
+               std::vector<gpu::BvhNode>& nodes, int base) {
+        const Box& bounds = extent.bounds;
+        const Box& centroidBounds = extent.centroids;
+        const std::size_t count = end - begin;
+        const auto leaf = [&] {
+            nodes.push_back(makeNode(bounds, static_cast<int>(count), static_cast<int>(begin)));
+        };
+        if (count < kSmallestSplit) return leaf();
+
+        std::size_t middle = begin;
+        Split split = depth < kSahDepthLimit ? bestSplit(begin, end, extent) : Split{};
+        if (split.axis >= 0 && (split.cost < static_cast<float>(count) || count > kMaxLeafSize)) {
+            const BinMapping mapping(centroidBounds, count);
+            middle = static_cast<std::size_t>(
+                std::partition(order_.begin() + begin, order_.begin() + end,
+                               [&](std::uint32_t i) {
+                                   return mapping.bin(centroids_[i], split.axis) <= split.bin;
+                               }) -
+                order_.begin());
+        } else if (count <= kMaxLeafSize) {
+            return leaf();
+        }
+        if (middle == begin || middle == end) {
+            // No useful SAH split (coincident centroids, or too deep): the object median
+            // along the widest centroid axis keeps the depth logarithmic.
+            const vec3 extent = centroidBounds.upper - centroidBounds.lower;
+            const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0
+                             : extent.y >= extent.z                       ? 1
+                                                                          : 2;
+            middle = begin + count / 2;
+            std::nth_element(order_.begin() + begin, order_.begin() + middle,
+                             order_.begin() + end, [&](std::uint32_t a, std::uint32_t b) {
+                                 return centroids_[a][axis] < centroids_[b][axis];
+                             });
+            split.first = extentOf(begin, middle);
+            split.second = extentOf(middle, end);
+        }
+
+        const std::size_t self = nodes.size();
+        nodes.push_back({});
+        if (count >= kParallelThreshold && takeThread()) {
+            // The second subtree goes to a thread of its own, into a list of its own that
+            // is appended once both are done.
+            std::vector<gpu::BvhNode> second;
+            auto future = std::async(std::launch::async, [&] {
+                build(middle, end, depth + 1, split.second, second, 0);
+            });
+            build(begin, middle, depth + 1, split.first, nodes, base);
+            future.get();
+            const int secondIndex = base + static_cast<int>(nodes.size());
+            nodes[self] = makeNode(bounds, 0, secondIndex);
+            for (gpu::BvhNode node : second) {
+                if (std::bit_cast<int>(node.lower.w) == 0) {
+                    node.upper.w = std::bit_cast<float>(std::bit_cast<int>(node.upper.w) +
+                                                        secondIndex);
+                }
+                nodes.push_back(node);
+            }
+        } else {
+            build(begin, middle, depth + 1, split.first, nodes, base);
+            const int secondIndex = base + static_cast<int>(nodes.size());
+            nodes[self] = makeNode(bounds, 0, secondIndex);
+            build(middle, end, depth + 1, split.second, nodes, base);
+        }
+    }
+
+    Extent extentOf(std::size_t begin, std::size_t end) const {
+        Extent extent = {emptyBox(), emptyBox()};
+        for (std::size_t i = begin; i < end; ++i) {
+            grow(extent.bounds, boxes_[order_[i]]);
+            grow(extent.centroids, centroids_[order_[i]]);
+        }
+        return extent;
+    }
+
+private:
+    // Which of the kBins bins along an axis a centroid falls in; binning and partitioning
+    // use this one function, so the bins' bounds are exactly the children's.
+    // Small nodes get fewer bins: no more than they have primitives.
+    struct BinMapping {
+        BinMapping(const Box& centroidBounds, std::size_t primitives)
+            : lower(centroidBounds.lower),
+              bins(static_cast<int>(std::min<std::size_t>(kBins, primitives))) {
+            const vec3 extent = centroidBounds.upper - centroidBounds.lower;
+            for (int axis = 0; axis < 3; ++axis) {
+                scale[axis] = extent[axis] > 0.0f ? float(bins) / extent[axis] : 0.0f;
+            }
+        }
+        int bin(vec3 centroid, int axis) const {
+            return std::min(bins - 1, static_cast<int>((centroid[axis] - lower[axis]) * scale[axis]));
+        }
+        vec3 lower;
+        int bins;
+        vec3 scale;
+    };
+
+    bool takeThread() {
+        unsigned spare = spareThreads_.load();
+        while (spare > 0) {
+            if (spareThreads_.compare_exchange_weak(spare, spare - 1)) return true;
+        }
+        return false;
+    }
+
+    // The binned surface area heuristic, on every axis in one pass over the primitives. A
+    // parent of zero area (all on a line) gives NaN costs, so no split: the median.
+    Split bestSplit(std::size_t begin, std::size_t end, const Extent& extent) const {
+        const float parentArea = halfArea(extent.bounds);
+        const BinMapping mapping(extent.centroids, end - begin);
+        const int binCount = mapping.bins;
+        std::array<std::array<Extent, kBins>, 3> bins;
+        std::array<std::array<int, kBins>, 3> counts;
+        for (int axis = 0; axis < 3; ++axis) {
+            for (int bin = 0; bin < binCount; ++bin) {
+                bins[axis][bin] = {emptyBox(), emptyBox()};
+                counts[axis][bin] = 0;
+            }
+        }
+        for (std::size_t i = begin; i < end; ++i) {
+            const std::uint32_t primitive = order_[i];
+            for (int axis = 0; axis < 3; ++axis) {
+                const int bin = mapping.bin(centroids_[primitive], axis);
+                grow(bins[axis][bin].bounds, boxes_[primitive]);
+                grow(bins[axis][bin].centroids, centroids_[primitive]);
+                ++counts[axis][bin];
+            }
+        }
+        Split best;
+        for (int axis = 0; axis < 3; ++axis) {
+            if (!(mapping.scale[axis] > 0.0f)) continue;
+            // Sweep from the right, then from the left, costing each of the kBins - 1 planes.
+            std::array<Extent, kBins> right;
+            std::array<int, kBins> rightCount;
+            Extent sweep = {emptyBox(), emptyBox()};
+            int sum = 0;
+            for (int bin = binCount - 1; bin > 0; --bin) {
+                grow(sweep.bounds, bins[axis][bin].bounds);
+                grow(sweep.centroids, bins[axis][bin].centroids);
+                sum += counts[axis][bin];
+                right[bin] = sweep;
+                rightCount[bin] = sum;
+            }
+            sweep = {emptyBox(), emptyBox()};
+            sum = 0;
+            for (int bin = 0; bin < binCount - 1; ++bin) {
+                grow(sweep.bounds, bins[axis][bin].bounds);
+                grow(sweep.centroids, bins[axis][bin].centroids);
+                sum += counts[axis][bin];
+                if (sum == 0 || rightCount[bin + 1] == 0) continue;
+                const float cost =
+                    kTraversalCost + (halfArea(sweep.bounds) * float(sum) +
+                                      halfArea(right[bin + 1].bounds) * float(rightCount[bin + 1])) /
+                                         parentArea;
+                if (cost < best.cost) best = {axis, bin, cost, sweep, right[bin + 1]};
+            }
+        }
+        return best;
+    }
+
+    std::span<const Box> boxes_;
+    std::vector<vec3> centroids_;
+    std::vector<std::uint32_t>& order_;
+    std::atomic<unsigned> spareThreads_;
+};
+
+void measure(const std::vector<gpu::BvhNode>& nodes, BvhStats& stats) {
+    stats.nodes = static_cast<int>(nodes.size());
+    const auto area = [&](int i) {
+        return halfArea({vec3(nodes[i].lower), vec3(nodes[i].upper)});
+    };
+    const float rootArea = area(0);
+    // Depth-first walk with an explicit stack of (node, depth).
+    std::vector<std::pair<int, int>> stack = {{0, 0}};
+    double cost = 0.0;
+    while (!stack.empty()) {
+        const auto [index, depth] = stack.back();
+        stack.pop_back();
+        stats.depth = std::max(stats.depth, depth);
+        const double share = rootArea > 0.0f ? area(index) / rootArea : 1.0;
+        const int count = std::bit_cast<int>(nodes[index].lower.w);
+        if (count > 0) {
+            ++stats.leaves;
+            stats.largestLeaf = std::max(stats.largestLeaf, count);
+            cost += share * count;
+        } else {
+            cost += share * kTraversalCost * 2.0;  // both children's boxes are tested
+            stack.push_back({index + 1, depth + 1});
+            stack.push_back({std::bit_cast<int>(nodes[index].upper.w), depth + 1});
+        }
+    }
+    stats.sahCost = cost;
+}
+
+}  // namespace
+
+Bvh buildBvh(std::span<const Box> boxes, unsigned threads) {
+    const auto start = std::chrono::steady_clock::now();
+    Bvh bvh;
+    if (boxes.empty()) return bvh;
+    if (boxes.size() > (std::size_t{1} << 31) - 1) {
+        throw InputError("too many primitives for one BVH (at most 2^31 - 1)");
+    }
+    bvh.order.resize(boxes.size());
+    std::iota(bvh.order.begin(), bvh.order.end(), 0u);
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    Builder builder(boxes, bvh.order, threads == 0 ? cores : threads);
+    bvh.nodes.reserve(2 * boxes.size());
+    builder.build(0, boxes.size(), 0, builder.extentOf(0, boxes.size()), bvh.nodes, 0);
+    measure(bvh.nodes, bvh.stats);
+    if (bvh.stats.depth >= gpu::kBvhStackSize) {
+        throw InputError("the BVH is " + std::to_string(bvh.stats.depth) +
+                         " levels deep, more than the traversal stack (" +
+                         std::to_string(gpu::kBvhStackSize) + ") holds");
+    }
+    bvh.stats.buildSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return bvh;
+}
+
+}  // namespace umbra

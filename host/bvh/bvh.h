@@ -1,0 +1,40 @@
+#pragma once
+// A binned-SAH bounding volume hierarchy over boxes, flattened depth-first into the
+// gpu::BvhNode layout of shaders/layout.h (DESIGN.md: built once per scene, part of the
+// PackedScene, traversed by both backends).
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "shaders/layout.h"
+
+namespace umbra {
+
+struct Box {
+    glm::vec3 lower;
+    glm::vec3 upper;
+};
+
+struct BvhStats {
+    int nodes = 0;
+    int leaves = 0;
+    int depth = 0;        // levels below the root
+    int largestLeaf = 0;  // primitives
+    double sahCost = 0.0;  // expected cost of a random ray: 1 per box test, 1 per primitive
+    double buildSeconds = 0.0;
+};
+
+struct Bvh {
+    std::vector<gpu::BvhNode> nodes;
+    std::vector<std::uint32_t> order;  // leaf order: indices into the boxes given to buildBvh
+    BvhStats stats;
+};
+
+// Builds the tree over `boxes` (each primitive's bounds), using up to `threads` threads
+// (0: every core). The result's depth is below gpu::kBvhStackSize; it throws InputError if
+// the primitives cannot be arranged so (more than 2^40 of them).
+Bvh buildBvh(std::span<const Box> boxes, unsigned threads = 0);
+
+}  // namespace umbra

@@ -1,0 +1,22 @@
+#pragma once
+// Mirrors shaders/bvh.glsl: closest-hit and any-hit queries through the PackedScene's BVH
+// (planes, which are unbounded, are tested one by one beside it).
+#include "reference/intersect.h"
+
+namespace umbra::reference {
+
+// Where the ray enters the node's box, if it does within (tMin, tMax); else infinity.
+float boxEntry(const gpu::BvhNode& node, vec3 origin, vec3 inverseDirection, float tMin,
+               float tMax);
+
+// 1 / direction, with components too small to invert replaced by ±1e-30, so that the slab
+// test never multiplies 0 by infinity.
+vec3 inverseOf(vec3 direction);
+
+// The closest hit with t > tMin (shading.md §2): the same hit as closestHitBruteForce.
+bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit);
+
+// Whether any surface is hit at t in (0, tMax) (shading.md §4); stops at the first.
+bool occluded(const PackedScene& scene, const Ray& ray, float tMax);
+
+}  // namespace umbra::reference

@@ -1,0 +1,44 @@
+#pragma once
+// A triangle mesh read from a model file (OBJ today, glTF later), before it joins a Scene:
+// its own materials, its triangles, and the transform a scene gives it (scene-format.md
+// `mesh` objects).
+#include <array>
+#include <optional>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
+
+#include "scene/scene.h"
+
+namespace umbra {
+
+struct Mesh {
+    std::vector<Material> materials;
+    std::vector<Triangle> triangles;  // Triangle::material indexes `materials`
+    // Per triangle, parallel to `triangles`: the corners' texture coordinates with v = 0 at
+    // the top (shading.md §3a), kept for texture support; absent where a face has none.
+    std::vector<std::optional<std::array<glm::vec2, 3>>> texcoords;
+};
+
+// scene-format.md: `transform` of a mesh object.
+struct MeshTransform {
+    vec3 translate{0.0f, 0.0f, 0.0f};
+    vec3 rotate{0.0f, 0.0f, 0.0f};  // Euler degrees about the fixed x, then y, then z axes
+    vec3 scale{1.0f, 1.0f, 1.0f};   // no component 0
+};
+
+// translate * Rz * Ry * Rx * scale. Multiples of 90 degrees rotate exactly.
+glm::dmat4 transformMatrix(const MeshTransform& transform);
+
+// Moves the mesh by `matrix`: positions by it, normals by its inverse transpose
+// (normalized); a negative determinant swaps two corners of every triangle so that the
+// front stays the counter-clockwise side. False, and the mesh unchanged, when a vertex would
+// leave float range.
+bool transformMesh(Mesh& mesh, const glm::dmat4& matrix);
+
+// Appends the mesh's triangles to the scene, with its materials after the scene's; or, with
+// `material` (an index into scene.materials), every triangle in that one.
+void addMesh(Scene& scene, const Mesh& mesh, std::optional<int> material = std::nullopt);
+
+}  // namespace umbra

@@ -1,0 +1,240 @@
+// The BVH (host/bvh, host/reference/bvh.cpp, shaders/bvh.glsl) finds exactly what testing
+// every primitive finds: the same closest primitive at the same t, the same occlusion.
+#include <bit>
+#include <cstdint>
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "bvh/bvh.h"
+#include "reference/bvh.h"
+#include "scene/procedural_mesh.h"
+#include "scene_builders.h"
+
+namespace umbra {
+namespace {
+
+using reference::Hit;
+using reference::Ray;
+
+class Random {
+public:
+    explicit Random(std::uint32_t seed) : engine_(seed) {}
+    float uniform(float low, float high) {
+        return low + (high - low) * float(engine_() >> 8) * 0x1p-24f;
+    }
+    vec3 inBox(vec3 lower, vec3 upper) {
+        return {uniform(lower.x, upper.x), uniform(lower.y, upper.y), uniform(lower.z, upper.z)};
+    }
+    vec3 direction() {
+        for (;;) {
+            const vec3 v = inBox(vec3(-1.0f), vec3(1.0f));
+            if (glm::dot(v, v) > 1e-4f && glm::dot(v, v) <= 1.0f) return glm::normalize(v);
+        }
+    }
+
+private:
+    std::mt19937 engine_;
+};
+
+Scene sceneWithMaterial() {
+    Scene scene;
+    scene.materials.push_back(test::material(vec3(0.8f)));
+    return scene;
+}
+
+// `rays` random rays starting inside and outside `[lower, upper]` (half each): the BVH and
+// brute force agree on the closest hit, and on occlusion up to a random distance. Ties (two
+// primitives at the same t) may pick either: at most `tieShare` of the rays may have one.
+void expectBvhMatchesBruteForce(const Scene& scene, vec3 lower, vec3 upper, int rays,
+                                double tieShare = 0.01, double hitShare = 0.25) {
+    const PackedScene packed = pack(scene);
+    ASSERT_LT(packed.bvhStats.depth, gpu::kBvhStackSize);
+    Random random(1234);
+    const vec3 size = upper - lower;
+    int hits = 0;
+    int ties = 0;
+    for (int i = 0; i < rays; ++i) {
+        const bool inside = i % 2 == 0;
+        const vec3 origin = inside ? random.inBox(lower, upper)
+                                   : random.inBox(lower - 2.0f * size, upper + 2.0f * size);
+        // From outside, aim at a point of the box, so that most rays hit something.
+        const vec3 direction =
+            inside ? random.direction() : glm::normalize(random.inBox(lower, upper) - origin);
+        const Ray ray = {origin, direction};
+        Hit bvh;
+        Hit brute;
+        const bool bvhHit = reference::closestHit(packed, ray, 0.0f, bvh);
+        ASSERT_EQ(bvhHit, reference::closestHitBruteForce(packed, ray, 0.0f, brute)) << "ray " << i;
+        if (bvhHit) {
+            ++hits;
+            ASSERT_EQ(bvh.t, brute.t) << "ray " << i;
+            // Equal t on two primitives is unspecified (shading.md §2): a tie, not an error.
+            if (bvh.primitive != brute.primitive) ++ties;
+        }
+        const float tMax = random.uniform(0.0f, 3.0f * glm::length(size));
+        ASSERT_EQ(reference::occluded(packed, ray, tMax),
+                  reference::occludedBruteForce(packed, ray, tMax))
+            << "ray " << i;
+    }
+    EXPECT_GT(hits, hitShare * rays) << "too few rays hit anything to test much";
+    EXPECT_LE(ties, tieShare * rays);
+}
+
+TEST(BvhBuild, EveryPrimitiveIsInExactlyOneLeaf) {
+    Scene scene = sceneWithMaterial();
+    addBumpySphere(scene, 5000, vec3(0.0f), 1.0f, 0);
+    for (int i = 0; i < 20; ++i) scene.spheres.push_back({vec3(float(i), 2, 0), 0.3f, 0});
+    const PackedScene packed = pack(scene);
+    const std::size_t primitives = scene.triangles.size() + scene.spheres.size();
+    ASSERT_EQ(packed.bvhPrimitives.size(), primitives);
+    std::set<int> seen(packed.bvhPrimitives.begin(), packed.bvhPrimitives.end());
+    EXPECT_EQ(seen.size(), primitives);
+    // Leaves cover the primitive list in order, without gaps.
+    std::size_t covered = 0;
+    for (const gpu::BvhNode& node : packed.bvhNodes) {
+        covered += static_cast<std::size_t>(std::bit_cast<int>(node.lower.w));
+    }
+    EXPECT_EQ(covered, primitives);
+    EXPECT_EQ(packed.bvhStats.nodes, static_cast<int>(packed.bvhNodes.size()));
+    EXPECT_LE(packed.bvhStats.largestLeaf, 8);
+    EXPECT_LT(packed.bvhStats.depth, 40);
+    EXPECT_GT(packed.bvhStats.sahCost, 0.0);
+}
+
+TEST(BvhBuild, TrianglesAreStoredInLeafOrder) {
+    Scene scene = sceneWithMaterial();
+    addBumpySphere(scene, 2000, vec3(0.0f), 1.0f, 0);
+    const PackedScene packed = pack(scene);
+    for (std::size_t i = 0; i < packed.bvhPrimitives.size(); ++i) {
+        EXPECT_EQ(packed.bvhPrimitives[i], static_cast<int>(i));  // no spheres, no planes
+    }
+}
+
+TEST(BvhBuild, PathologicalSpacingStaysWithinTheStack) {
+    // Triangles at exponentially growing distances: the SAH would peel them off one by one.
+    Scene scene = sceneWithMaterial();
+    for (int i = 0; i < 2000; ++i) {
+        const float x = std::ldexp(1.0f, i / 20 - 40) * (1.0f + float(i % 20));
+        scene.triangles.push_back({{vec3(x, 0, 0), vec3(x, 1e-3f, 0), vec3(x, 0, 1e-3f)}, {}, 0});
+    }
+    const PackedScene packed = pack(scene);
+    EXPECT_LT(packed.bvhStats.depth, gpu::kBvhStackSize);
+}
+
+TEST(BvhTraversal, BumpySphereFromInsideAndOutside) {
+    Scene scene = sceneWithMaterial();
+    addBumpySphere(scene, 4000, vec3(0.0f), 1.0f, 0);
+    expectBvhMatchesBruteForce(scene, vec3(-1.2f), vec3(1.2f), 100000);
+}
+
+TEST(BvhTraversal, HundredThousandTriangles) {
+    // 100k triangles × rays is brute force's cost: 4000 rays keep this test to seconds.
+    Scene scene = sceneWithMaterial();
+    addBumpySphere(scene, 100000, vec3(0.0f), 1.0f, 0);
+    ASSERT_GE(scene.triangles.size(), 99000u);
+    expectBvhMatchesBruteForce(scene, vec3(-1.2f), vec3(1.2f), 4000);
+}
+
+TEST(BvhTraversal, SpheresTrianglesAndPlanesMixed) {
+    Scene scene = sceneWithMaterial();
+    Random random(7);
+    for (int i = 0; i < 300; ++i) {
+        scene.spheres.push_back({random.inBox(vec3(-5.0f), vec3(5.0f)), random.uniform(0.05f, 0.8f), 0});
+        const vec3 a = random.inBox(vec3(-5.0f), vec3(5.0f));
+        scene.triangles.push_back({{a, a + random.inBox(vec3(-1.0f), vec3(1.0f)),
+                                    a + random.inBox(vec3(-1.0f), vec3(1.0f))},
+                                   {},
+                                   0});
+    }
+    scene.planes.push_back({vec3(0, -6, 0), vec3(0, 1, 0), 0});
+    expectBvhMatchesBruteForce(scene, vec3(-5.0f), vec3(5.0f), 100000);
+}
+
+TEST(BvhTraversal, DegenerateTriangles) {
+    Scene scene = sceneWithMaterial();
+    Random random(11);
+    for (int i = 0; i < 500; ++i) {
+        const vec3 a = random.inBox(vec3(-2.0f), vec3(2.0f));
+        const vec3 b = random.inBox(vec3(-2.0f), vec3(2.0f));
+        scene.triangles.push_back({{a, a, b}, {}, 0});                     // repeated vertex
+        scene.triangles.push_back({{a, 0.5f * (a + b), b}, {}, 0});        // zero area, a line
+        scene.triangles.push_back({{a, a, a}, {}, 0});                     // a point
+        scene.triangles.push_back({{a, b, random.inBox(vec3(-2.0f), vec3(2.0f))}, {}, 0});
+    }
+    expectBvhMatchesBruteForce(scene, vec3(-2.0f), vec3(2.0f), 100000);
+}
+
+TEST(BvhTraversal, EveryPrimitiveInOnePoint) {
+    Scene scene = sceneWithMaterial();
+    for (int i = 0; i < 200; ++i) {
+        scene.triangles.push_back({{vec3(1, 1, 1), vec3(1, 1, 1), vec3(1, 1, 1)}, {}, 0});
+        scene.spheres.push_back({vec3(1, 1, 1), 0.5f, 0});
+    }
+    // Every hit is a tie between 200 coincident spheres.
+    expectBvhMatchesBruteForce(scene, vec3(0.0f), vec3(2.0f), 20000, /*tieShare=*/1.0,
+                               /*hitShare=*/0.1);
+    EXPECT_LT(pack(scene).bvhStats.depth, gpu::kBvhStackSize);
+}
+
+TEST(BvhTraversal, HugeAndTinyCoordinates) {
+    // Not smaller: shading.md §2's absolute determinant bound (1e-12) makes triangles with
+    // edges under about 1e-6 miss every ray, on both paths alike.
+    for (const float scale : {1e6f, 1e-3f}) {
+        Scene scene = sceneWithMaterial();
+        addBumpySphere(scene, 3000, vec3(3.0f * scale), scale, 0);
+        scene.spheres.push_back({vec3(2.0f * scale), 0.5f * scale, 0});
+        expectBvhMatchesBruteForce(scene, vec3(2.2f * scale), vec3(3.8f * scale), 50000);
+    }
+}
+
+// The shader's BVH against its own brute force (--define UMBRA_BRUTE_FORCE): camera rays
+// from outside and from inside the mesh, and their shadow rays.
+class GpuBvh : public ::testing::TestWithParam<bool> {};
+
+TEST_P(GpuBvh, SameHitsAsBruteForce) {
+    const bool inside = GetParam();
+    Scene scene = sceneWithMaterial();
+    addBumpySphere(scene, 6000, vec3(0.0f), 1.0f, 0);
+    for (int i = 0; i < 8; ++i) scene.spheres.push_back({vec3(float(i) - 3.5f, 1.3f, 0.5f), 0.3f, 0});
+    scene.planes.push_back({vec3(0, -1.2f, 0), vec3(0, 1, 0), 0});
+    scene.lights.push_back(test::pointLight({3, 4, 5}));
+    scene.lights.push_back(test::directionalLight({-0.3f, -1.0f, 0.2f}));
+    scene.camera.position = inside ? vec3(0.1f, 0.2f, 0.1f) : vec3(0.5f, 1.0f, 4.0f);
+    scene.camera.target = inside ? vec3(1.0f, 0.3f, 0.5f) : vec3(0.0f);
+    scene.camera.fov = inside ? 120.0f : 45.0f;
+    scene.camera.width = 320;
+    scene.camera.height = 320;  // 102400 rays
+    const PackedScene packed = pack(scene);
+
+    GpuOptions bruteOptions;
+    bruteOptions.validation = true;
+    bruteOptions.defines = {ShaderDefine::parse("UMBRA_BRUTE_FORCE")};
+    VulkanRenderer brute(bruteOptions);
+    VulkanRenderer& bvh = test::sharedRenderer();
+    const auto renderBoth = [&](Aov aov) {
+        RenderSettings settings;
+        settings.aov = aov;
+        return std::pair{bvh.render(packed, settings), brute.render(packed, settings)};
+    };
+    const auto [bvhIds, bruteIds] = renderBoth(Aov::Primitive);
+    const auto [bvhDepth, bruteDepth] = renderBoth(Aov::Depth);
+    const auto [bvhShadow, bruteShadow] = renderBoth(Aov::Shadow);
+    std::size_t ties = 0;
+    for (std::size_t i = 0; i < bvhIds.pixels.size(); ++i) {
+        ASSERT_EQ(bvhDepth.pixels[i].x, bruteDepth.pixels[i].x) << "pixel " << i;
+        if (bvhIds.pixels[i].x != bruteIds.pixels[i].x) {
+            ++ties;
+            continue;
+        }
+        ASSERT_EQ(bvhShadow.pixels[i].x, bruteShadow.pixels[i].x) << "pixel " << i;
+    }
+    EXPECT_LE(ties, bvhIds.pixels.size() / 1000);
+}
+
+INSTANTIATE_TEST_SUITE_P(, GpuBvh, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "Inside" : "Outside"; });
+
+}  // namespace
+}  // namespace umbra

@@ -1,0 +1,842 @@
+// OBJ and MTL (README "Meshes"), JSON `mesh` objects (scene-format.md) and rendering an
+// .obj on its own (framing.h). Each test writes its tiny files into a folder of its own;
+// the expected numbers follow from the file text by hand.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+
+#include "errors.h"
+#include "scene/framing.h"
+#include "scene/mesh.h"
+#include "scene/obj.h"
+#include "scene/scene.h"
+#include "scene/scene_json.h"
+
+namespace umbra {
+namespace {
+
+namespace fs = std::filesystem;
+
+::testing::AssertionResult same(vec3 actual, vec3 expected) {
+    if (actual == expected) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure()
+           << "(" << actual.x << ", " << actual.y << ", " << actual.z << ") != (" << expected.x
+           << ", " << expected.y << ", " << expected.z << ")";
+}
+
+::testing::AssertionResult near(vec3 actual, vec3 expected, float tolerance = 1e-6f) {
+    if (glm::length(actual - expected) <= tolerance) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure()
+           << "(" << actual.x << ", " << actual.y << ", " << actual.z << ") is not near ("
+           << expected.x << ", " << expected.y << ", " << expected.z << ")";
+}
+
+vec3 faceNormal(const Triangle& t) {
+    return glm::normalize(glm::cross(t.vertices[1] - t.vertices[0], t.vertices[2] - t.vertices[0]));
+}
+
+std::string modelsDir() {
+    return std::string(UMBRA_SOURCE_DIR) + "/scenes/models/";
+}
+
+// A folder of the test's own, files written into it, and the warnings a load gave.
+class Obj : public ::testing::Test {
+protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        folder = fs::temp_directory_path() / (std::string("umbra-obj-") + info->test_suite_name() +
+                                              "-" + info->name() + "-" + std::to_string(getpid()));
+        fs::remove_all(folder);
+        fs::create_directories(folder);
+    }
+    void TearDown() override { fs::remove_all(folder); }
+
+    fs::path write(const std::string& name, std::string_view text) const {
+        const fs::path file = folder / name;
+        fs::create_directories(file.parent_path());
+        std::ofstream(file, std::ios::binary) << text;
+        return file;
+    }
+
+    Warnings collect() {
+        return [this](const std::string& message) { warnings.push_back(message); };
+    }
+
+    // Writes model.obj (and nothing else) and loads it.
+    Mesh load(std::string_view obj) { return loadObj(write("model.obj", obj), collect()); }
+
+    // Loading `obj` as model.obj fails with one line "<folder>/<file>:<line>: <...fragment...>".
+    void expectError(std::string_view obj, const std::string& file, int line,
+                     std::string_view fragment) {
+        SCOPED_TRACE(std::string(obj));
+        try {
+            load(obj);
+            ADD_FAILURE() << "loaded without an error; expected one at " << file << ":" << line;
+        } catch (const InputError& error) {
+            const std::string message = error.what();
+            const std::string start = (folder / file).string() + ":" + std::to_string(line) + ": ";
+            EXPECT_TRUE(message.starts_with(start)) << message;
+            EXPECT_NE(message.find(fragment), std::string::npos) << message;
+            EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+        }
+    }
+    void expectError(std::string_view obj, int line, std::string_view fragment) {
+        expectError(obj, "model.obj", line, fragment);
+    }
+
+    fs::path folder;
+    std::vector<std::string> warnings;
+};
+
+constexpr std::string_view kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+
+// ---- Faces ---------------------------------------------------------------------------------
+
+TEST_F(Obj, OneTriangleWithTheDefaultMaterial) {
+    const Mesh mesh = load(std::string(kTriangle) + "f 1 2 3\n");
+    ASSERT_EQ(mesh.triangles.size(), 1u);
+    const Triangle& t = mesh.triangles[0];
+    EXPECT_TRUE(same(t.vertices[0], {0.0f, 0.0f, 0.0f}));
+    EXPECT_TRUE(same(t.vertices[1], {1.0f, 0.0f, 0.0f}));
+    EXPECT_TRUE(same(t.vertices[2], {0.0f, 1.0f, 0.0f}));
+    EXPECT_FALSE(t.normals.has_value());
+    ASSERT_EQ(mesh.texcoords.size(), 1u);
+    EXPECT_FALSE(mesh.texcoords[0].has_value());
+    // scene-format.md's material defaults.
+    ASSERT_EQ(mesh.materials.size(), 1u);
+    EXPECT_EQ(t.material, 0);
+    const Material& m = mesh.materials[0];
+    EXPECT_EQ(m.name, "default");
+    EXPECT_TRUE(same(m.diffuse, vec3(0.8f)));
+    EXPECT_TRUE(same(m.ambient, vec3(0.8f)));
+    EXPECT_TRUE(same(m.specular, vec3(0.0f)));
+    EXPECT_TRUE(same(m.emissive, vec3(0.0f)));
+    EXPECT_EQ(m.shininess, 1.0f);
+    EXPECT_TRUE(warnings.empty());
+}
+
+TEST_F(Obj, EachFaceFormKeepsWhatItNames) {
+    const Mesh mesh = load(std::string(kTriangle) +
+                           "vt 0.25 0.75\nvt 0.5 0\nvt 1 1\n"
+                           "vn 0 0 2\n"  // normalized when read
+                           "f 1 2 3\n"
+                           "f 1/1 2/2 3/3\n"
+                           "f 1//1 2//1 3//1\n"
+                           "f 1/1/1 2/2/1 3/3/1\n");
+    ASSERT_EQ(mesh.triangles.size(), 4u);
+    ASSERT_EQ(mesh.texcoords.size(), 4u);
+    for (const Triangle& t : mesh.triangles) EXPECT_TRUE(same(t.vertices[1], {1.0f, 0.0f, 0.0f}));
+
+    EXPECT_FALSE(mesh.triangles[0].normals);
+    EXPECT_FALSE(mesh.texcoords[0]);
+
+    EXPECT_FALSE(mesh.triangles[1].normals);
+    ASSERT_TRUE(mesh.texcoords[1]);
+    // shading.md §3a: v becomes 1 - v.
+    EXPECT_EQ((*mesh.texcoords[1])[0], glm::vec2(0.25f, 0.25f));
+    EXPECT_EQ((*mesh.texcoords[1])[1], glm::vec2(0.5f, 1.0f));
+    EXPECT_EQ((*mesh.texcoords[1])[2], glm::vec2(1.0f, 0.0f));
+
+    ASSERT_TRUE(mesh.triangles[2].normals);
+    for (const vec3& n : *mesh.triangles[2].normals) EXPECT_TRUE(same(n, {0.0f, 0.0f, 1.0f}));
+    EXPECT_FALSE(mesh.texcoords[2]);
+
+    ASSERT_TRUE(mesh.triangles[3].normals);
+    ASSERT_TRUE(mesh.texcoords[3]);
+    EXPECT_EQ((*mesh.texcoords[3])[2], glm::vec2(1.0f, 0.0f));
+}
+
+TEST_F(Obj, TexcoordWithOnlyUHasVZero) {
+    const Mesh mesh = load(std::string(kTriangle) + "vt 0.5\nf 1/1 2/1 3/1\n");
+    ASSERT_TRUE(mesh.texcoords[0]);
+    EXPECT_EQ((*mesh.texcoords[0])[0], glm::vec2(0.5f, 1.0f));
+}
+
+TEST_F(Obj, NegativeIndicesCountBackFromTheLastVertexSoFar) {
+    const Mesh mesh = load(std::string(kTriangle) +
+                           "f -3 -2 -1\n"
+                           "v 0 0 1\n"
+                           "vn 1 0 0\n"
+                           "f -1 -3//-1 -2//-1\n");
+    ASSERT_EQ(mesh.triangles.size(), 2u);
+    EXPECT_TRUE(same(mesh.triangles[0].vertices[0], {0.0f, 0.0f, 0.0f}));
+    EXPECT_TRUE(same(mesh.triangles[0].vertices[2], {0.0f, 1.0f, 0.0f}));
+    // Four vertices now: -1 is (0, 0, 1), -3 is (1, 0, 0), -2 is (0, 1, 0).
+    EXPECT_TRUE(same(mesh.triangles[1].vertices[0], {0.0f, 0.0f, 1.0f}));
+    EXPECT_TRUE(same(mesh.triangles[1].vertices[1], {1.0f, 0.0f, 0.0f}));
+    EXPECT_TRUE(same(mesh.triangles[1].vertices[2], {0.0f, 1.0f, 0.0f}));
+    // One corner without a normal: the face normal for the whole face.
+    EXPECT_FALSE(mesh.triangles[1].normals);
+}
+
+TEST_F(Obj, QuadIsFanTriangulatedIntoTwoTriangles) {
+    const Mesh mesh = load("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
+    ASSERT_EQ(mesh.triangles.size(), 2u);
+    const vec3 a(0.0f, 0.0f, 0.0f), b(1.0f, 0.0f, 0.0f), c(1.0f, 1.0f, 0.0f), d(0.0f, 1.0f, 0.0f);
+    // (a, b, c) and (a, c, d), both counter-clockwise like the quad.
+    EXPECT_TRUE(same(mesh.triangles[0].vertices[0], a));
+    EXPECT_TRUE(same(mesh.triangles[0].vertices[1], b));
+    EXPECT_TRUE(same(mesh.triangles[0].vertices[2], c));
+    EXPECT_TRUE(same(mesh.triangles[1].vertices[0], a));
+    EXPECT_TRUE(same(mesh.triangles[1].vertices[1], c));
+    EXPECT_TRUE(same(mesh.triangles[1].vertices[2], d));
+    for (const Triangle& t : mesh.triangles) EXPECT_TRUE(same(faceNormal(t), {0.0f, 0.0f, 1.0f}));
+}
+
+TEST_F(Obj, PolygonOfNCornersGivesNMinusTwoTriangles) {
+    const Mesh mesh = load(
+        "v 0 0 0\nv 2 0 0\nv 3 1 0\nv 1 2 0\nv -1 1 0\nv -1 0.5 0\n"
+        "f 1 2 3 4 5 6\n");
+    ASSERT_EQ(mesh.triangles.size(), 4u);
+    EXPECT_TRUE(same(mesh.triangles[3].vertices[0], {0.0f, 0.0f, 0.0f}));
+    EXPECT_TRUE(same(mesh.triangles[3].vertices[1], {-1.0f, 1.0f, 0.0f}));
+    EXPECT_TRUE(same(mesh.triangles[3].vertices[2], {-1.0f, 0.5f, 0.0f}));
+}
+
+TEST_F(Obj, CrlfTabsCommentsAndBlankLinesAreFine) {
+    const Mesh mesh = load(
+        "# a comment\r\n\r\n  v\t0 0 0 \r\nv 1 0 0 # trailing comment\r\n"
+        "\tv 0 1 0\r\n   \r\no thing\r\ng group one\r\ns off\r\ns 1\r\n"
+        "f 1 2 3 \r\nf 1 2 3");  // the last line without a line ending
+    EXPECT_EQ(mesh.triangles.size(), 2u);
+    EXPECT_TRUE(same(mesh.triangles[1].vertices[2], {0.0f, 1.0f, 0.0f}));
+    EXPECT_TRUE(warnings.empty());
+}
+
+TEST_F(Obj, VertexNormalsOnlyWhereEveryCornerHasOne) {
+    const Mesh mesh = load(std::string(kTriangle) +
+                           "vn 0 0 1\nvn 0 0.6 0.8\nvn 0 0 0\n"
+                           "f 1//1 2//2 3//1\n"  // all three: used, in corner order
+                           "f 1//1 2//1 3\n"     // one missing: the face normal
+                           "f 1//1 2//1 3//3\n"  // a zero normal is unusable: the face normal
+                           "f 1//1 2//2 3//1 1//2\n");  // a quad: both triangles keep theirs
+    ASSERT_EQ(mesh.triangles.size(), 5u);
+    ASSERT_TRUE(mesh.triangles[0].normals);
+    EXPECT_TRUE(near((*mesh.triangles[0].normals)[1], {0.0f, 0.6f, 0.8f}));
+    EXPECT_FALSE(mesh.triangles[1].normals);
+    EXPECT_FALSE(mesh.triangles[2].normals);
+    ASSERT_TRUE(mesh.triangles[3].normals);
+    ASSERT_TRUE(mesh.triangles[4].normals);
+    // (c0, c2, c3) of the quad: normals 1, 1, 2.
+    EXPECT_TRUE(same((*mesh.triangles[4].normals)[1], {0.0f, 0.0f, 1.0f}));
+    EXPECT_TRUE(near((*mesh.triangles[4].normals)[2], {0.0f, 0.6f, 0.8f}));
+}
+
+TEST_F(Obj, VertexWithWOrColourIsAccepted) {
+    const Mesh mesh = load("v 0 0 0 1\nv 1 0 0 0.5 0.5 0.5\nv 0 1 0\nf 1 2 3\n");
+    ASSERT_EQ(mesh.triangles.size(), 1u);
+    EXPECT_TRUE(same(mesh.triangles[0].vertices[1], {1.0f, 0.0f, 0.0f}));
+}
+
+TEST_F(Obj, EmptyFileHasNoTriangles) {
+    EXPECT_TRUE(load("").triangles.empty());
+    EXPECT_TRUE(load("# only a comment\n\n").triangles.empty());
+    EXPECT_TRUE(load("v 1 2 3\n").triangles.empty());
+    EXPECT_TRUE(load("").materials.empty());
+    EXPECT_TRUE(warnings.empty());
+}
+
+TEST_F(Obj, UnknownStatementsAreIgnoredWithOneWarningPerKind) {
+    const Mesh mesh =
+        load(std::string(kTriangle) + "curv 0 1 1 2\nl 1 2\nl 2 3\nvp 0.5\nf 1 2 3\n");
+    EXPECT_EQ(mesh.triangles.size(), 1u);
+    ASSERT_EQ(warnings.size(), 3u);
+    EXPECT_EQ(warnings[0], (folder / "model.obj").string() + ":4: ignoring \"curv\" statements");
+    EXPECT_NE(warnings[1].find(":5: ignoring \"l\" statements"), std::string::npos) << warnings[1];
+    EXPECT_NE(warnings[2].find("\"vp\""), std::string::npos) << warnings[2];
+}
+
+TEST_F(Obj, ManyUnknownKindsStopWarningAfterTen) {
+    std::string obj;
+    for (int i = 0; i < 30; ++i) obj += "unknown" + std::to_string(i) + " 1\n";
+    load(obj);
+    EXPECT_EQ(warnings.size(), 11u);  // ten kinds and one "and any further"
+    EXPECT_NE(warnings.back().find("further"), std::string::npos) << warnings.back();
+}
+
+// ---- Materials -----------------------------------------------------------------------------
+
+constexpr std::string_view kMtl =
+    "# two materials\n"
+    "newmtl red\n"
+    "  Ka 0.125 0.25 0.5\n"
+    "  Kd 1 0 0\n"
+    "  Ks 0.5 0.5 0.5\n"
+    "  Ns 50\n"
+    "  Ke 0 0 2\n"
+    "  Ni 1.5\n  d 1\n  Tr 0\n  Tf 1 1 1\n  illum 2\n"
+    "newmtl grey\n"
+    "  Kd 0.5\n";  // one number: r = g = b; no Ka: ambient = diffuse
+
+TEST_F(Obj, MtlValuesMapToTheMaterial) {
+    write("model.mtl", kMtl);
+    const Mesh mesh = load(std::string("mtllib model.mtl\n") + std::string(kTriangle) +
+                           "f 1 2 3\n"  // before any usemtl: the default material
+                           "usemtl grey\nf 1 2 3\nusemtl red\nf 1 2 3\nusemtl grey\nf 1 2 3\n");
+    ASSERT_EQ(mesh.triangles.size(), 4u);
+    // In order of first use: default, grey, red.
+    ASSERT_EQ(mesh.materials.size(), 3u);
+    EXPECT_EQ(mesh.triangles[0].material, 0);
+    EXPECT_EQ(mesh.triangles[1].material, 1);
+    EXPECT_EQ(mesh.triangles[2].material, 2);
+    EXPECT_EQ(mesh.triangles[3].material, 1);
+    EXPECT_EQ(mesh.materials[0].name, "default");
+
+    const Material& grey = mesh.materials[1];
+    EXPECT_EQ(grey.name, "grey");
+    EXPECT_TRUE(same(grey.diffuse, vec3(0.5f)));
+    EXPECT_TRUE(same(grey.ambient, vec3(0.5f)));
+    EXPECT_TRUE(same(grey.specular, vec3(0.0f)));
+    EXPECT_EQ(grey.shininess, 1.0f);
+
+    const Material& red = mesh.materials[2];
+    EXPECT_EQ(red.name, "red");
+    EXPECT_TRUE(same(red.ambient, {0.125f, 0.25f, 0.5f}));
+    EXPECT_TRUE(same(red.diffuse, {1.0f, 0.0f, 0.0f}));
+    EXPECT_TRUE(same(red.specular, vec3(0.5f)));
+    EXPECT_TRUE(same(red.emissive, {0.0f, 0.0f, 2.0f}));
+    EXPECT_EQ(red.shininess, 50.0f);
+    EXPECT_EQ(red.model, ShadingModel::Phong);
+    EXPECT_TRUE(warnings.empty());  // Ni, d, Tr, Tf, illum are ignored silently
+}
+
+TEST_F(Obj, MtllibIsRelativeToTheObjFolderAndMayListSeveralFiles) {
+    write("sub/a.mtl", "newmtl a\nKd 1 0 0\n");
+    write("sub/b.mtl", "newmtl b\nKd 0 1 0\n");
+    const fs::path obj =
+        write("sub/model.obj", std::string("mtllib a.mtl b.mtl\n") + std::string(kTriangle) +
+                                   "usemtl b\nf 1 2 3\nusemtl a\nf 1 2 3\n");
+    const Mesh mesh = loadObj(obj, collect());
+    ASSERT_EQ(mesh.materials.size(), 2u);
+    EXPECT_TRUE(same(mesh.materials[0].diffuse, {0.0f, 1.0f, 0.0f}));
+    EXPECT_TRUE(same(mesh.materials[1].diffuse, {1.0f, 0.0f, 0.0f}));
+    EXPECT_TRUE(warnings.empty());
+}
+
+TEST_F(Obj, UsemtlMayComeBeforeItsMtllib) {
+    write("late.mtl", "newmtl late\nKd 0 0 1\n");
+    const Mesh mesh = load(std::string(kTriangle) + "usemtl late\nf 1 2 3\nmtllib late.mtl\n");
+    ASSERT_EQ(mesh.materials.size(), 1u);
+    EXPECT_TRUE(same(mesh.materials[0].diffuse, {0.0f, 0.0f, 1.0f}));
+}
+
+TEST_F(Obj, MissingMtlGivesTheDefaultMaterialAndOneWarning) {
+    const Mesh mesh = load(std::string("mtllib nowhere.mtl\n") + std::string(kTriangle) +
+                           "usemtl red\nf 1 2 3\nusemtl blue\nf 1 2 3\n");
+    ASSERT_EQ(mesh.triangles.size(), 2u);
+    ASSERT_EQ(mesh.materials.size(), 1u);
+    EXPECT_EQ(mesh.materials[0].name, "default");
+    EXPECT_EQ(mesh.triangles[0].material, 0);
+    EXPECT_EQ(mesh.triangles[1].material, 0);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_TRUE(warnings[0].starts_with((folder / "model.obj").string() + ":1: ")) << warnings[0];
+    EXPECT_NE(warnings[0].find("nowhere.mtl: cannot read"), std::string::npos) << warnings[0];
+    EXPECT_NE(warnings[0].find("default material"), std::string::npos) << warnings[0];
+}
+
+TEST_F(Obj, UnknownMaterialNameGivesTheDefaultMaterialAndOneWarning) {
+    write("model.mtl", kMtl);
+    const Mesh mesh = load(std::string("mtllib model.mtl\n") + std::string(kTriangle) +
+                           "usemtl green\nf 1 2 3\nusemtl red\nf 1 2 3\nusemtl green\nf 1 2 3\n");
+    ASSERT_EQ(mesh.materials.size(), 2u);  // default (for green), red
+    EXPECT_EQ(mesh.materials[mesh.triangles[0].material].name, "default");
+    EXPECT_EQ(mesh.materials[mesh.triangles[1].material].name, "red");
+    EXPECT_EQ(mesh.triangles[2].material, mesh.triangles[0].material);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find(":5: material \"green\" is not defined"), std::string::npos)
+        << warnings[0];
+}
+
+TEST_F(Obj, TexturesAreIgnoredWithOneWarningPerFile) {
+    write("model.mtl", "newmtl a\nmap_Kd a.png\nmap_Ke e.png\nnewmtl b\nmap_Kd b.png\n");
+    const Mesh mesh =
+        load(std::string("mtllib model.mtl\n") + std::string(kTriangle) + "usemtl a\nf 1 2 3\n");
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_TRUE(warnings[0].starts_with((folder / "model.mtl").string() + ":2: ")) << warnings[0];
+    EXPECT_NE(warnings[0].find("textures are not supported yet"), std::string::npos);
+    EXPECT_TRUE(same(mesh.materials[0].diffuse, vec3(0.8f)));
+}
+
+TEST_F(Obj, RepeatedNewmtlKeepsTheFirstWithAWarning) {
+    const std::vector<Material> materials =
+        parseMtl("newmtl a\nKd 1 0 0\nnewmtl a\nKd 0 1 0\n", "x.mtl", collect());
+    ASSERT_EQ(materials.size(), 1u);
+    EXPECT_TRUE(same(materials[0].diffuse, {1.0f, 0.0f, 0.0f}));
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_TRUE(warnings[0].starts_with("x.mtl:3: ")) << warnings[0];
+}
+
+// ---- Bad files: one line naming the file and line ------------------------------------------
+
+TEST_F(Obj, IndexZeroIsAnError) {
+    expectError(std::string(kTriangle) + "f 0 1 2\n", 4, "face index 0 is invalid");
+    expectError(std::string(kTriangle) + "vt 0 0\nf 1/0 2/1 3/1\n", 5,
+                "texture coordinate index 0 is invalid");
+    expectError(std::string(kTriangle) + "vn 0 0 1\nf 1//1 2//0 3//1\n", 5, "normal index 0");
+}
+
+TEST_F(Obj, IndexOutOfRangeIsAnError) {
+    try {
+        load(std::string(kTriangle) + "\nf 1 2 9\n");
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& error) {
+        EXPECT_EQ(std::string(error.what()), (folder / "model.obj").string() +
+                                                 ":5: face index 9 is out of range (3 vertices)");
+    }
+    expectError(std::string(kTriangle) + "f 1 2 4\n", 4, "face index 4 is out of range");
+    // Only what is defined so far counts.
+    expectError(std::string(kTriangle) + "f 1 2 4\nv 1 1 1\n", 4, "face index 4 is out of range");
+    expectError(std::string(kTriangle) + "vt 0 0\nf 1/1 2/2 3/1\n", 5,
+                "texture coordinate index 2 is out of range (1 texture coordinate)");
+    expectError(std::string(kTriangle) + "f 1//1 2//1 3//1\n", 4,
+                "normal index 1 is out of range (0 normals)");
+    expectError(std::string(kTriangle) + "f 1 2 99999999999999999999999\n", 4, "out of range");
+}
+
+TEST_F(Obj, NegativeIndexOutOfRangeIsAnError) {
+    expectError(std::string(kTriangle) + "f -1 -2 -4\n", 4,
+                "face index -4 is out of range (3 vertices)");
+    expectError(std::string(kTriangle) + "vn 0 0 1\nf 1//-2 2//-1 3//-1\n", 5,
+                "normal index -2 is out of range (1 normal)");
+    expectError(std::string(kTriangle) + "f 1 2 -9223372036854775808\n", 4, "out of range");
+}
+
+TEST_F(Obj, FaceOfFewerThanThreeVerticesIsAnError) {
+    expectError(std::string(kTriangle) + "f 1 2\n", 4, "a face needs at least 3 vertices");
+    expectError(std::string(kTriangle) + "f\n", 4, "this one has 0");
+}
+
+TEST_F(Obj, MalformedFaceVertexIsAnError) {
+    for (const char* corner :
+         {"1/", "1/1/", "/1", "1/1/1/1", "1//", "x", "1x", "+1", "1.5", "--1"}) {
+        expectError(std::string(kTriangle) + "vt 0 0\nvn 0 0 1\nf 1 2 " + corner + "\n", 6,
+                    "is not a face vertex");
+    }
+}
+
+TEST_F(Obj, BadNumberIsAnError) {
+    expectError("v 1 2 x\n", 1, "\"x\" is not a number");
+    expectError("v 1 2 3\nv 1 2 3.0.0\n", 2, "\"3.0.0\" is not a number");
+    expectError("v 1 2 nan\n", 1, "is not a number");
+    expectError("v 1 2 +-3\n", 1, "is not a number");
+    expectError("v 1 2 1e39\n", 1, "out of float range");
+    expectError("v 1 2 inf\n", 1, "out of float range");
+    expectError("vn 1 0 1e999\n", 1, "out of float range");
+    expectError("v 1 2\n", 1, "v needs 3 numbers (x y z), not 2");
+    expectError("v 1 2 3 4 5\n", 1, "v needs 3 numbers");
+    expectError("v 1 2 3 4 5 6 7\n", 1, "v has more than 6 numbers");
+    expectError("vn 1 0\n", 1, "vn needs 3 numbers");
+    expectError("vt\n", 1, "vt needs 1 to 3 numbers");
+    // Too small for float (or even double) is 0, not an error.
+    EXPECT_EQ(load("v 1e-50 1e-400 -1E-999\nv 0 0 0\nv 1 1 1\nf 1 2 3\n").triangles[0].vertices[0],
+              vec3(0.0f));
+    // A '+' sign is allowed, as C's strtod allows it.
+    EXPECT_EQ(load("v +1 -2 3e0\nv 0 0 0\nv 1 1 1\nf 1 2 3\n").triangles[0].vertices[0],
+              vec3(1.0f, -2.0f, 3.0f));
+}
+
+TEST_F(Obj, GarbageBytesAreAnError) {
+    expectError(std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16), 1, "not an OBJ/MTL statement");
+    expectError(std::string(kTriangle) + std::string("f 1 2 3\0\n", 9), 4, "is not a face vertex");
+    expectError(std::string(kTriangle) + "{\"json\": true}\n", 4, "not an OBJ/MTL statement");
+    expectError("1 2 3\n", 1, "not an OBJ/MTL statement: \"1\"");
+}
+
+TEST_F(Obj, MessagesStayOneLineAndShort) {
+    const std::string long_token(1000, 'x');
+    try {
+        load("v 1 2 " + long_token + "\x01\n");
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& error) {
+        const std::string message = error.what();
+        EXPECT_LT(message.size(), (folder / "model.obj").string().size() + 100) << message;
+        for (const char c : message) EXPECT_GE(static_cast<unsigned char>(c), 0x20);
+    }
+}
+
+TEST_F(Obj, BadMtlIsAnErrorNamingTheMtlFile) {
+    const std::string obj = std::string("mtllib model.mtl\n") + std::string(kTriangle);
+    write("model.mtl", "Kd 1 0 0\n");
+    expectError(obj, "model.mtl", 1, "Kd comes before any newmtl");
+    write("model.mtl", "newmtl a\nKd 1 -1 0\n");
+    expectError(obj, "model.mtl", 2, "Kd must not be negative");
+    write("model.mtl", "newmtl a\n\nKs 1 1\n");
+    expectError(obj, "model.mtl", 3, "Ks needs 3 numbers (r g b), not 2");
+    write("model.mtl", "newmtl a\nKd spectral file.rfl\n");
+    expectError(obj, "model.mtl", 2, "spectral colours are not supported");
+    write("model.mtl", "newmtl a\nNs -2\n");
+    expectError(obj, "model.mtl", 2, "Ns must not be negative");
+    write("model.mtl", "newmtl a\nNs high\n");
+    expectError(obj, "model.mtl", 2, "\"high\" is not a number");
+    write("model.mtl", "newmtl\n");
+    expectError(obj, "model.mtl", 1, "newmtl needs a name");
+    expectError("usemtl\n", 1, "usemtl needs a name");
+    expectError("mtllib   \n", 1, "mtllib needs a file name");
+}
+
+TEST_F(Obj, UnreadableFileIsAnError) {
+    const fs::path missing = folder / "missing.obj";
+    try {
+        loadObj(missing, collect());
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& error) {
+        EXPECT_EQ(std::string(error.what()),
+                  missing.string() + ": cannot read: No such file or directory");
+    }
+    fs::create_directories(folder / "dir.obj");
+    try {
+        loadObj(folder / "dir.obj", collect());
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& error) {
+        EXPECT_NE(std::string(error.what()).find("dir.obj: cannot read: is a directory"),
+                  std::string::npos);
+    }
+}
+
+// Not a fuzzer, but its promise: mutated files are loaded or refused, never a crash.
+TEST_F(Obj, MutatedFilesAreLoadedOrRefused) {
+    const std::string seed =
+        "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 1\n"
+        "vn 0 0 1\nusemtl a\nf 1/1/1 2/2/1 3/1/1 4/2/1\nf -1 -2 -3\n";
+    write("m.mtl", "newmtl a\nKd 1 0.5 0\nKs 1 1 1\nNs 20\n");
+    const std::string alphabet = "0123456789 -+./\n\r#efvntslxmu\0\xff";
+    std::uint32_t state = 12345;
+    const auto random = [&state](std::uint32_t n) {
+        state = state * 1664525u + 1013904223u;
+        return (state >> 8) % n;
+    };
+    int loaded = 0;
+    for (int round = 0; round < 3000; ++round) {
+        std::string text = seed;
+        for (std::uint32_t edits = 1 + random(4); edits > 0; --edits) {
+            const std::size_t at = random(static_cast<std::uint32_t>(text.size()));
+            const char c = alphabet[random(static_cast<std::uint32_t>(alphabet.size()))];
+            switch (random(3)) {
+                case 0:
+                    text[at] = c;
+                    break;
+                case 1:
+                    text.insert(at, 1, c);
+                    break;
+                default:
+                    text.erase(at, 1);
+                    break;
+            }
+        }
+        try {
+            parseObj(text, "fuzz.obj", folder, [](const std::string&) {});
+            ++loaded;
+        } catch (const InputError& error) {
+            const std::string message = error.what();
+            EXPECT_TRUE(message.starts_with("fuzz.obj:") ||
+                        message.find(".mtl") != std::string::npos)
+                << message;
+            EXPECT_EQ(message.find('\n'), std::string::npos);
+        }
+    }
+    EXPECT_GT(loaded, 0);
+}
+
+// ---- The shipped models --------------------------------------------------------------------
+
+TEST_F(Obj, CornellBoxHas36TrianglesAndItsEightMaterials) {
+    // 18 faces in the file, all quads (one with a trailing space): 36 triangles.
+    const Mesh mesh = loadObj(modelsDir() + "CornellBox/CornellBox-Original.obj", collect());
+    EXPECT_EQ(mesh.triangles.size(), 36u);
+    ASSERT_EQ(mesh.materials.size(), 8u);
+    EXPECT_EQ(mesh.materials[0].name, "floor");
+    EXPECT_EQ(mesh.materials[7].name, "light");
+    EXPECT_TRUE(same(mesh.materials[7].emissive, {17.0f, 12.0f, 4.0f}));
+    EXPECT_TRUE(same(mesh.materials[4].diffuse, {0.63f, 0.065f, 0.05f}));  // leftWall
+    EXPECT_EQ(mesh.materials[4].name, "leftWall");
+    EXPECT_EQ(mesh.materials[4].shininess, 10.0f);
+    // The floor's first vertex is -1.01 0.00 0.99.
+    EXPECT_TRUE(same(mesh.triangles[0].vertices[0], {-1.01f, 0.0f, 0.99f}));
+    EXPECT_TRUE(warnings.empty()) << warnings[0];
+}
+
+TEST_F(Obj, SpotQuadsGiveAsManyTrianglesAsItsTriangulation) {
+    // 2928 quads, 5856 triangles; vt but no vn.
+    const Mesh quads = loadObj(modelsDir() + "keenan-spot/spot_quadrangulated.obj", collect());
+    const Mesh triangles = loadObj(modelsDir() + "keenan-spot/spot_triangulated.obj", collect());
+    EXPECT_EQ(quads.triangles.size(), 5856u);
+    EXPECT_EQ(triangles.triangles.size(), 5856u);
+    EXPECT_FALSE(triangles.triangles[0].normals);
+    EXPECT_TRUE(triangles.texcoords[0]);
+    const Mesh low = loadObj(modelsDir() + "odedstein-spot/spot_low_resolution.obj", collect());
+    EXPECT_EQ(low.triangles.size(), 1654u);
+    EXPECT_TRUE(low.triangles[0].normals);
+    const Mesh cube = loadObj(modelsDir() + "odedstein-cube/cube.obj", collect());
+    EXPECT_EQ(cube.triangles.size(), 48u);
+    EXPECT_TRUE(warnings.empty());
+}
+
+// ---- JSON mesh objects ---------------------------------------------------------------------
+
+// (1,0,0), (0,1,0), (0,0,0): counter-clockwise seen from +z, vertex normals +z.
+constexpr std::string_view kNormalTriangle =
+    "v 1 0 0\nv 0 1 0\nv 0 0 0\nvn 0 0 1\n"
+    "f 1//1 2//1 3//1\n";
+
+class MeshObject : public Obj {
+protected:
+    // A scene with material "red" and one mesh object of tri.obj; `fields` are added to it.
+    Scene scene(std::string_view fields) {
+        write("tri.obj", kNormalTriangle);
+        const std::string text =
+            R"({"camera": {"position": [0, 0, 5], "target": [0, 0, 0]},
+                "materials": {"red": {"diffuse": [1, 0, 0]}},
+                "objects": [{"type": "mesh", "file": "tri.obj")" +
+            std::string(fields.empty() ? "" : ", ") + std::string(fields) + "}]}";
+        return parseSceneJson(text, "test.json", folder, collect());
+    }
+
+    void expectSceneError(std::string_view fields, std::string_view path,
+                          std::string_view fragment) {
+        SCOPED_TRACE(std::string(fields));
+        try {
+            scene(fields);
+            ADD_FAILURE() << "no error; expected one at " << path;
+        } catch (const InputError& error) {
+            const std::string message = error.what();
+            EXPECT_TRUE(message.starts_with("test.json: " + std::string(path) + ": ")) << message;
+            EXPECT_NE(message.find(fragment), std::string::npos) << message;
+            EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+        }
+    }
+};
+
+TEST_F(MeshObject, WithoutTransformKeepsTheFileAndItsMaterials) {
+    const Scene s = scene("");
+    ASSERT_EQ(s.triangles.size(), 1u);
+    EXPECT_TRUE(same(s.triangles[0].vertices[0], {1.0f, 0.0f, 0.0f}));
+    // The file's default material follows the scene's "red".
+    ASSERT_EQ(s.materials.size(), 2u);
+    EXPECT_EQ(s.materials[0].name, "red");
+    EXPECT_EQ(s.triangles[0].material, 1);
+    EXPECT_EQ(s.materials[1].name, "default");
+}
+
+TEST_F(MeshObject, ScaleThenRotateThenTranslate) {
+    // p -> 2p -> about y by 90: (x, y, z) -> (z, y, -x) -> + (1, 2, 3).
+    const Scene s =
+        scene(R"("transform": {"translate": [1, 2, 3], "rotate": [0, 90, 0], "scale": 2})");
+    ASSERT_EQ(s.triangles.size(), 1u);
+    const Triangle& t = s.triangles[0];
+    EXPECT_TRUE(same(t.vertices[0], {1.0f, 2.0f, 1.0f}));  // (1,0,0) -> (2,0,0) -> (0,0,-2)
+    EXPECT_TRUE(same(t.vertices[1], {1.0f, 4.0f, 3.0f}));  // (0,1,0) -> (0,2,0)
+    EXPECT_TRUE(same(t.vertices[2], {1.0f, 2.0f, 3.0f}));  // the origin
+    ASSERT_TRUE(t.normals);
+    for (const vec3& n : *t.normals) EXPECT_TRUE(same(n, {1.0f, 0.0f, 0.0f}));  // +z turned
+    EXPECT_TRUE(same(faceNormal(t), {1.0f, 0.0f, 0.0f}));
+}
+
+TEST_F(MeshObject, RotatesAboutXThenYThenZ) {
+    // x by 90: (x, y, z) -> (x, -z, y); then y by 90: -> (z, y, -x).
+    // (0,1,0) -> (0,0,1) -> (1,0,0); rotating y first would give (0,0,1).
+    const Scene s = scene(R"("transform": {"rotate": [90, 90, 0]})");
+    const Triangle& t = s.triangles[0];
+    EXPECT_TRUE(same(t.vertices[0], {0.0f, 0.0f, -1.0f}));
+    EXPECT_TRUE(same(t.vertices[1], {1.0f, 0.0f, 0.0f}));
+    // The normal +z: -> (0,-1,0) -> (0,-1,0).
+    EXPECT_TRUE(same((*t.normals)[0], {0.0f, -1.0f, 0.0f}));
+    // z by 90 last: (x, y, z) -> (-y, x, z).
+    const Scene z = scene(R"("transform": {"rotate": [0, 0, 90]})");
+    EXPECT_TRUE(same(z.triangles[0].vertices[0], {0.0f, 1.0f, 0.0f}));
+}
+
+TEST_F(MeshObject, ArbitraryAnglesRotateToo) {
+    // About z by 30: (1,0,0) -> (cos 30, sin 30, 0).
+    const Scene s = scene(R"("transform": {"rotate": [0, 0, 30]})");
+    EXPECT_TRUE(near(s.triangles[0].vertices[0], {std::sqrt(3.0f) / 2.0f, 0.5f, 0.0f}));
+    EXPECT_TRUE(near((*s.triangles[0].normals)[0], {0.0f, 0.0f, 1.0f}));
+}
+
+TEST_F(MeshObject, NormalsUseTheInverseTranspose) {
+    // A normal (0, 1, 1)/sqrt 2 under scale (1, 2, 1) becomes (0, 1/2, 1) normalized,
+    // (0, 1, 2)/sqrt 5; transforming it like a position would give (0, 2, 1)/sqrt 5.
+    write("slope.obj", "v 0 0 0\nv 0 -1 1\nv 1 0 0\nvn 0 1 1\nf 1//1 2//1 3//1\n");
+    const std::string text =
+        R"({"camera": {"position": [0, 0, 5], "target": [0, 0, 0]},
+            "objects": [{"type": "mesh", "file": "slope.obj",
+                         "transform": {"scale": [1, 2, 1]}}]})";
+    const Scene s = parseSceneJson(text, "test.json", folder, collect());
+    const float r5 = std::sqrt(5.0f);
+    EXPECT_TRUE(near((*s.triangles[0].normals)[0], {0.0f, 1.0f / r5, 2.0f / r5}));
+    // It stays perpendicular to the scaled surface.
+    EXPECT_TRUE(near(faceNormal(s.triangles[0]), {0.0f, 1.0f / r5, 2.0f / r5}));
+}
+
+TEST_F(MeshObject, NegativeScaleKeepsTheFrontCounterClockwise) {
+    // Mirrored in x: (1,0,0) -> (-1,0,0). Without the swap of two corners the face normal
+    // would be -z while the vertex normals stay +z.
+    const Scene s = scene(R"("transform": {"scale": [-1, 1, 1]})");
+    const Triangle& t = s.triangles[0];
+    EXPECT_TRUE(same(t.vertices[0], {-1.0f, 0.0f, 0.0f}));
+    EXPECT_TRUE(same(t.vertices[1], {0.0f, 0.0f, 0.0f}));
+    EXPECT_TRUE(same(t.vertices[2], {0.0f, 1.0f, 0.0f}));
+    EXPECT_TRUE(same(faceNormal(t), {0.0f, 0.0f, 1.0f}));
+    for (const vec3& n : *t.normals) EXPECT_TRUE(same(n, {0.0f, 0.0f, 1.0f}));
+    // Two negative components are a rotation: no swap.
+    const Scene twice = scene(R"("transform": {"scale": [-1, -1, 1]})");
+    EXPECT_TRUE(same(twice.triangles[0].vertices[1], {0.0f, -1.0f, 0.0f}));
+    EXPECT_TRUE(same(faceNormal(twice.triangles[0]), {0.0f, 0.0f, 1.0f}));
+}
+
+TEST_F(MeshObject, MaterialOverridesEveryMaterialOfTheFile) {
+    write("two.mtl", "newmtl a\nKd 0 1 0\nnewmtl b\nKd 0 0 1\n");
+    write("two.obj",
+          "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
+          "usemtl a\nf 1 2 3\nusemtl b\nf 1 2 3\n");
+    const std::string text = R"({"camera": {"position": [0, 0, 5], "target": [0, 0, 0]},
+        "materials": {"red": {"diffuse": [1, 0, 0]}},
+        "objects": [{"type": "mesh", "file": "two.obj", "material": "red"},
+                    {"type": "mesh", "file": "two.obj"}]})";
+    const Scene s = parseSceneJson(text, "test.json", folder, collect());
+    ASSERT_EQ(s.triangles.size(), 4u);
+    ASSERT_EQ(s.materials.size(), 3u);  // red, then the second object's a and b
+    EXPECT_EQ(s.triangles[0].material, 0);
+    EXPECT_EQ(s.triangles[1].material, 0);
+    EXPECT_EQ(s.triangles[2].material, 1);
+    EXPECT_EQ(s.triangles[3].material, 2);
+    EXPECT_TRUE(same(s.materials[2].diffuse, {0.0f, 0.0f, 1.0f}));
+}
+
+TEST_F(MeshObject, BadFieldsAreErrorsNamingThePath) {
+    expectSceneError(R"("transform": {"shear": 1})", "objects[0].transform.shear", "unknown key");
+    expectSceneError(R"("transform": {"scale": 0})", "objects[0].transform.scale", "must not be 0");
+    expectSceneError(R"("transform": {"scale": [1, 0, 1]})", "objects[0].transform.scale[1]",
+                     "must not be 0");
+    expectSceneError(R"("transform": {"scale": "big"})", "objects[0].transform.scale",
+                     "must be a number or an array of 3 numbers");
+    expectSceneError(R"("transform": {"rotate": [0, 90]})", "objects[0].transform.rotate",
+                     "must be an array of 3 numbers");
+    expectSceneError(R"("transform": [1, 2, 3])", "objects[0].transform", "must be an object");
+    expectSceneError(R"("material": "blue")", "objects[0].material", "unknown material");
+    expectSceneError(R"("radius": 1)", "objects[0].radius", "not a field of a mesh");
+    expectSceneError(R"("transform": {"scale": 1e38, "translate": [3e38, 0, 0]})",
+                     "objects[0].transform", "out of float range");
+}
+
+TEST_F(MeshObject, FileErrorsNameTheJsonPath) {
+    const auto sceneWithFile = [&](const std::string& file) {
+        return R"({"camera": {"position": [0, 0, 5], "target": [0, 0, 0]},
+                   "objects": [{"type": "mesh", "file": )" +
+               file + "}]}";
+    };
+    const auto expectFileError = [&](const std::string& file, std::string_view fragment) {
+        SCOPED_TRACE(file);
+        try {
+            parseSceneJson(sceneWithFile(file), "test.json", folder, collect());
+            ADD_FAILURE() << "no error";
+        } catch (const InputError& error) {
+            const std::string message = error.what();
+            EXPECT_TRUE(message.starts_with("test.json: objects[0].file: ")) << message;
+            EXPECT_NE(message.find(fragment), std::string::npos) << message;
+            EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+        }
+    };
+    expectFileError(R"("nowhere.obj")",
+                    (folder / "nowhere.obj").string() + ": cannot read: No such file");
+    expectFileError(R"("models/Suzanne.gltf")", "glTF is not supported yet");
+    expectFileError(R"("scan.GLB")", "glTF is not supported yet");
+    expectFileError(R"("part.stl")", "must be a .gltf, .glb or .obj file");
+    expectFileError("7", "must be a string");
+    write("bad.obj", "v 0 0 0\nf 1 2 3\n");
+    expectFileError(R"("bad.obj")", (folder / "bad.obj").string() + ":2: face index 2 is out");
+    try {
+        parseSceneJson(R"({"camera": {"position": [0, 0, 5], "target": [0, 0, 0]},
+                           "objects": [{"type": "mesh"}]})",
+                       "test.json", folder, collect());
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& error) {
+        EXPECT_EQ(std::string(error.what()), "test.json: objects[0].file: missing required field");
+    }
+}
+
+TEST_F(MeshObject, CornellBoxSceneLoads) {
+    const Scene s =
+        loadScene(std::string(UMBRA_SOURCE_DIR) + "/scenes/cornell-box.json", collect());
+    EXPECT_EQ(s.triangles.size(), 36u);
+    EXPECT_EQ(s.materials.size(), 8u);
+    EXPECT_TRUE(warnings.empty());
+}
+
+// ---- An .obj on its own: framing.h -----------------------------------------------------------
+
+TEST_F(Obj, LoadSceneFramesAnObjOnItsOwn) {
+    // Two triangles spanning the box (0,0,0)..(2,2,2): centre (1,1,1), radius sqrt 3.
+    const fs::path file = write("box.obj", "v 0 0 0\nv 2 0 0\nv 2 2 2\nv 0 2 2\nf 1 2 3 4\n");
+    const Scene s = loadScene(file, collect());
+    ASSERT_EQ(s.triangles.size(), 2u);
+    EXPECT_TRUE(same(s.camera.target, {1.0f, 1.0f, 1.0f}));
+    EXPECT_EQ(s.camera.projection, Projection::Perspective);
+    EXPECT_EQ(s.camera.fov, 45.0f);
+    EXPECT_EQ(s.camera.width, 640);
+    EXPECT_EQ(s.camera.height, 480);
+    // The bounding sphere just fits the height: distance = sqrt 3 / sin 22.5 degrees.
+    const vec3 view = s.camera.position - s.camera.target;
+    EXPECT_NEAR(glm::length(view), std::sqrt(3.0f) / std::sin(glm::radians(22.5f)), 1e-5f);
+    EXPECT_TRUE(near(glm::normalize(view), glm::normalize(vec3(0.4f, 0.35f, 1.0f))));
+    // Every vertex is in the view cone.
+    for (const Triangle& t : s.triangles) {
+        for (const vec3& v : t.vertices) {
+            const float cosine =
+                glm::dot(glm::normalize(v - s.camera.position), glm::normalize(-view));
+            EXPECT_GE(cosine, std::cos(glm::radians(22.5f)) - 1e-6f);
+        }
+    }
+    // The light rig, and the image settings.
+    ASSERT_EQ(s.lights.size(), 2u);
+    EXPECT_EQ(s.lights[0].type, LightType::Point);
+    EXPECT_TRUE(near(s.lights[0].position - s.camera.target,
+                     3.0f * std::sqrt(3.0f) * glm::normalize(vec3(0.6f, 1.2f, 1.0f)), 1e-5f));
+    EXPECT_GT(s.lights[0].position.y, 2.0f);  // above the model
+    EXPECT_EQ(s.lights[1].type, LightType::Directional);
+    EXPECT_GT(s.lights[1].direction.x, 0.0f);  // from the left
+    EXPECT_TRUE(same(s.ambient, vec3(0.1f)));
+    EXPECT_TRUE(same(s.background, vec3(0.05f)));
+    EXPECT_EQ(s.samples, 4);
+    EXPECT_EQ(s.encoding, Encoding::Srgb);
+    ASSERT_EQ(s.materials.size(), 1u);
+}
+
+TEST_F(Obj, LoadSceneOfAnObjWithoutFacesIsAnError) {
+    const fs::path file = write("points.obj", "v 0 0 0\n");
+    try {
+        loadScene(file, collect());
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& error) {
+        EXPECT_EQ(std::string(error.what()), file.string() + ": has no faces to render");
+    }
+}
+
+TEST_F(Obj, FlatOrTinyModelsStillGetACamera) {
+    // A single degenerate triangle at one point: a radius of its own, a usable camera.
+    const Scene s = loadScene(write("dot.obj", "v 5 5 5\nf 1 1 1\n"), collect());
+    EXPECT_TRUE(same(s.camera.target, vec3(5.0f)));
+    EXPECT_GT(glm::length(s.camera.position - s.camera.target), 0.0f);
+}
+
+TEST_F(Obj, GltfIsNotSupportedYet) {
+    const fs::path file = write("model.gltf", "{}");
+    try {
+        loadScene(file, collect());
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& error) {
+        EXPECT_NE(std::string(error.what()).find("glTF is not supported yet"), std::string::npos);
+    }
+}
+
+}  // namespace
+}  // namespace umbra
