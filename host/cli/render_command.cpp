@@ -28,6 +28,7 @@ struct RenderOptions {
     GpuFlags gpu;
     unsigned threads = 0;
     bool quiet = false;
+    bool verbose = false;
 };
 
 const std::map<std::string, Aov> kAovNames = {
@@ -57,6 +58,14 @@ int runRender(const RenderOptions& options) {
         scene.encoding = *options.encoding == "srgb" ? Encoding::Srgb : Encoding::Linear;
     }
     const PackedScene packed = pack(scene);
+    if (options.verbose) {
+        const BvhStats& bvh = packed.bvhStats;
+        std::cout << "bvh: " << scene.spheres.size() + scene.triangles.size()
+                  << " primitives, " << bvh.nodes << " nodes (" << bvh.leaves
+                  << " leaves, largest " << bvh.largestLeaf << "), depth " << bvh.depth
+                  << ", SAH cost " << bvh.sahCost << ", built in " << bvh.buildSeconds
+                  << " s\n";
+    }
 
     RenderSettings settings;
     settings.aov = options.aov ? kAovNames.at(*options.aov) : Aov::None;
@@ -113,6 +122,8 @@ Command addRenderCommand(CLI::App& app) {
                        "CPU reference threads (default: every core)")
         ->check(CLI::Range(0u, 1024u));
     render->add_flag("-q,--quiet", options->quiet, "print nothing but errors");
+    render->add_flag("-v,--verbose", options->verbose,
+                     "also print the BVH's size, depth, SAH cost and build time");
     return [options] { return runRender(*options); };
 }
 

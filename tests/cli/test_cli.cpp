@@ -390,6 +390,15 @@ TEST_F(Cli, BadShaderFlagsAreBadUsage) {
     EXPECT_EQ(files().size(), 0u);
 }
 
+TEST_F(Cli, VerboseReportsTheBvh) {
+    const Result result = run({"render", scenePath("spot.json"), "--backend", "cpu", "--width",
+                               "16", "--height", "12", "-v"});
+    EXPECT_EQ(result.status, 0) << result.err;
+    // spot.json: the cow's 5856 triangles, no spheres.
+    EXPECT_NE(result.out.find("bvh: 5856 primitives, "), std::string::npos) << result.out;
+    EXPECT_NE(result.out.find("SAH cost"), std::string::npos) << result.out;
+}
+
 TEST_F(Cli, BenchIsNotAvailableYet) {
     expectOneLineError(run({"bench", scenePath("default.json")}), 2, "not available");
 }

@@ -1,6 +1,8 @@
 // The BVH (host/bvh, host/reference/bvh.cpp, shaders/bvh.glsl) finds exactly what testing
 // every primitive finds: the same closest primitive at the same t, the same occlusion.
 #include <bit>
+#include <cctype>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <set>
@@ -188,6 +190,33 @@ TEST(BvhTraversal, HugeAndTinyCoordinates) {
         expectBvhMatchesBruteForce(scene, vec3(2.2f * scale), vec3(3.8f * scale), 50000);
     }
 }
+
+// The real models of scenes/models, as their scenes place them.
+class RealModel : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RealModel, BvhMatchesBruteForce) {
+    const Scene scene = loadScene(std::string(UMBRA_SOURCE_DIR) + "/scenes/" + GetParam());
+    ASSERT_FALSE(scene.triangles.empty());
+    Box box = {vec3(INFINITY), vec3(-INFINITY)};
+    for (const Triangle& triangle : scene.triangles) {
+        for (const vec3& v : triangle.vertices) {
+            box.lower = glm::min(box.lower, v);
+            box.upper = glm::max(box.upper, v);
+        }
+    }
+    expectBvhMatchesBruteForce(scene, box.lower, box.upper, 100000);
+}
+
+INSTANTIATE_TEST_SUITE_P(, RealModel,
+                         ::testing::Values("spot.json", "cornell-box.json",
+                                           "models/odedstein-cube/cube.obj"),
+                         [](const auto& info) {
+                             std::string name = info.param;
+                             for (char& c : name) {
+                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                             }
+                             return name;
+                         });
 
 // The shader's BVH against its own brute force (--define UMBRA_BRUTE_FORCE): camera rays
 // from outside and from inside the mesh, and their shadow rays.
