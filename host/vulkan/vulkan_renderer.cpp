@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstring>
 #include <functional>
+#include <span>
 
 #include "errors.h"
 #include "vulkan/context.h"
@@ -98,6 +99,7 @@ struct VulkanRenderer::Impl {
     Impl(const GpuOptions& options);
 
     void checkOptions() const;
+    void checkMemory(std::span<const SceneArray> arrays, vk::DeviceSize bandBytes) const;
     void submitAndWait(const std::function<void(const vk::raii::CommandBuffer&)>& record,
                        const char* what);
     double elapsedSeconds() const;  // between the two timestamps of the last submission
@@ -180,6 +182,13 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
 }
 
 void VulkanRenderer::Impl::checkOptions() const {
+    // A tile is at most kTileSize pixels square: at most that many workgroups per axis
+    // (Vulkan guarantees 65535, so this guards against a broken driver only).
+    if (static_cast<std::uint32_t>(kTileSize) > limits.maxComputeWorkGroupCount[0] ||
+        static_cast<std::uint32_t>(kTileSize) > limits.maxComputeWorkGroupCount[1]) {
+        throw DeviceError(context.info.name + " dispatches fewer than " +
+                          std::to_string(kTileSize) + " workgroups per axis");
+    }
     const int width = options.workgroupWidth;
     const int height = options.workgroupHeight;
     const std::string flag = "--workgroup " + std::to_string(width) + "x" + std::to_string(height);
@@ -195,12 +204,31 @@ void VulkanRenderer::Impl::checkOptions() const {
     }
 }
 
+// Refuses, with the numbers, a render whose buffers cannot fit the device's memory heaps,
+// rather than letting an allocation fail half-way.
+void VulkanRenderer::Impl::checkMemory(std::span<const SceneArray> arrays,
+                                       vk::DeviceSize bandBytes) const {
+    vk::DeviceSize needed = 2 * bandBytes + sizeof(gpu::SceneUniforms);  // band + read-back
+    for (const SceneArray& array : arrays) needed += 2 * array.bufferBytes;  // + staging
+    const auto memory = context.physicalDevice.getMemoryProperties();
+    vk::DeviceSize largestHeap = 0;
+    for (std::uint32_t i = 0; i < memory.memoryHeapCount; ++i) {
+        largestHeap = std::max(largestHeap, memory.memoryHeaps[i].size);
+    }
+    if (needed > largestHeap) {
+        throw DeviceError("the scene and image need " + std::to_string(needed >> 20) +
+                          " MiB of buffers; " + context.info.name + "'s largest memory heap has " +
+                          std::to_string(largestHeap >> 20) + " MiB");
+    }
+}
+
 void VulkanRenderer::Impl::submitAndWait(
     const std::function<void(const vk::raii::CommandBuffer&)>& record, const char* what) {
     vk::raii::CommandBuffers buffers(
         context.device,
         vk::CommandBufferAllocateInfo(*commandPool, vk::CommandBufferLevel::ePrimary, 1));
     const vk::raii::CommandBuffer& commands = buffers.front();
+    context.name(commands, std::string("umbra commands: ") + what);
     commands.begin(vk::CommandBufferBeginInfo(vk::CommandBufferUsageFlagBits::eOneTimeSubmit));
     fullBarrier(commands);
     if (timestamps) {
@@ -215,6 +243,7 @@ void VulkanRenderer::Impl::submitAndWait(
     commands.end();
 
     const vk::raii::Fence fence(context.device, vk::FenceCreateInfo());
+    context.name(fence, std::string("umbra fence: ") + what);
     const vk::CommandBuffer handle = *commands;
     context.queue.submit(vk::SubmitInfo({}, {}, handle), *fence);
     if (context.device.waitForFences(*fence, VK_TRUE, kFenceTimeoutNs) != vk::Result::eSuccess) {
@@ -260,6 +289,7 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
     const vk::DeviceSize rowBytes = static_cast<vk::DeviceSize>(width) * sizeof(glm::vec4);
     const int bandRows = static_cast<int>(std::min<vk::DeviceSize>(height, range / rowBytes));
     const vk::DeviceSize bandBytes = rowBytes * bandRows;
+    checkMemory(arrays, bandBytes);
 
     gpu::SceneUniforms uniforms = scene.uniforms;
     uniforms.options.x = aovConstant(settings.aov);

@@ -14,6 +14,13 @@ namespace umbra::test {
 
 enum class Backend { Cpu, Gpu };
 
+// Each component within `eps` (known answers are computed in float by hand).
+inline void expectVec(vec3 actual, vec3 expected, float eps = 1e-6f) {
+    EXPECT_NEAR(actual.x, expected.x, eps);
+    EXPECT_NEAR(actual.y, expected.y, eps);
+    EXPECT_NEAR(actual.z, expected.z, eps);
+}
+
 // One Vulkan renderer per test process (creating one compiles the shader), with the
 // validation layer always on: any message fails the render, so the test (DESIGN.md).
 inline VulkanRenderer& sharedRenderer() {

@@ -15,13 +15,7 @@ using reference::Ray;
 using reference::Surface;
 using reference::vec2;
 
-constexpr float kEps = 1e-6f;
-
-void expectVec(vec3 actual, vec3 expected, float eps = kEps) {
-    EXPECT_NEAR(actual.x, expected.x, eps);
-    EXPECT_NEAR(actual.y, expected.y, eps);
-    EXPECT_NEAR(actual.z, expected.z, eps);
-}
+using test::expectVec;
 
 gpu::Sphere unitSphere() { return {glm::vec4(0.0f, 0.0f, 0.0f, 1.0f), glm::ivec4(0)}; }
 
@@ -102,7 +96,7 @@ TEST(IntersectPlane, SlantedRayHitsAtTheDistanceAlongTheRay) {
     const vec3 direction = glm::normalize(vec3(1, -1, 0));
     float t = 0.0f;
     ASSERT_TRUE(reference::intersectPlane(plane, {{0, 2, 0}, direction}, 0.0f, t));
-    EXPECT_NEAR(t, 2.0f * std::sqrt(2.0f), kEps);
+    EXPECT_NEAR(t, 2.0f * std::sqrt(2.0f), 1e-6f);
 }
 
 TEST(IntersectPlane, ParallelRayMisses) {

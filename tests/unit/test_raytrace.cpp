@@ -12,13 +12,7 @@ namespace {
 
 using test::material;
 
-constexpr float kEps = 1e-6f;
-
-void expectVec(vec3 actual, vec3 expected, float eps = kEps) {
-    EXPECT_NEAR(actual.x, expected.x, eps);
-    EXPECT_NEAR(actual.y, expected.y, eps);
-    EXPECT_NEAR(actual.z, expected.z, eps);
-}
+using test::expectVec;
 
 // A camera at the origin looking down -z with a 90° field of view: h = tan 45° = 1.
 Scene squareCameraScene(int width, int height) {

@@ -17,14 +17,8 @@ using test::material;
 using test::onePixelScene;
 using test::pointLight;
 
-constexpr float kEps = 1e-6f;
+using test::expectVec;
 constexpr float kPi = 3.14159265358979f;
-
-void expectColor(vec3 actual, vec3 expected, float eps = kEps) {
-    EXPECT_NEAR(actual.x, expected.x, eps);
-    EXPECT_NEAR(actual.y, expected.y, eps);
-    EXPECT_NEAR(actual.z, expected.z, eps);
-}
 
 // A unit vector in the x-z plane at `degrees` from +z towards +x.
 vec3 tilted(float degrees) {
@@ -53,7 +47,7 @@ TEST_P(Shade, AmbientOnlyIsAmbientLightTimesAmbientColour) {
     m.ambient = {0.5f, 0.5f, 1.0f};
     Scene scene = planeScene(m);
     scene.ambient = {0.2f, 0.4f, 0.3f};
-    expectColor(renderOnePixel(scene), {0.1f, 0.2f, 0.3f});
+    expectVec(renderOnePixel(scene), {0.1f, 0.2f, 0.3f});
 }
 
 TEST_P(Shade, EmissiveAddsToAmbientAndNeedsNoLight) {
@@ -62,14 +56,14 @@ TEST_P(Shade, EmissiveAddsToAmbientAndNeedsNoLight) {
     m.emissive = {0.25f, 0.0f, 0.5f};
     Scene scene = planeScene(m);
     scene.ambient = vec3(0.2f);
-    expectColor(renderOnePixel(scene), {0.35f, 0.1f, 0.6f});
+    expectVec(renderOnePixel(scene), {0.35f, 0.1f, 0.6f});
 }
 
 TEST_P(Shade, DiffuseAt60DegreesIsHalf) {
     Scene scene = planeScene(material(vec3(0.8f, 0.6f, 0.4f)));
     // L = tilted(60): L · N = cos 60° = 0.5; diff = 0.5 * (1, 1, 1) ⊗ D_M.
     scene.lights.push_back(directionalLight(-tilted(60.0f), vec3(1.0f), vec3(0.0f)));
-    expectColor(renderOnePixel(scene), {0.4f, 0.3f, 0.2f});
+    expectVec(renderOnePixel(scene), {0.4f, 0.3f, 0.2f});
 }
 
 TEST_P(Shade, SpecularPeakIsTheFullSpecularColour) {
@@ -77,7 +71,7 @@ TEST_P(Shade, SpecularPeakIsTheFullSpecularColour) {
         Scene scene = planeScene(material(vec3(0.0f), vec3(0.5f, 0.25f, 1.0f), shininess));
         // L = N = V: R = V, sStr = 1, pow(1, s) = 1 for every shininess.
         scene.lights.push_back(directionalLight({0, 0, -1}));
-        expectColor(renderOnePixel(scene), {0.5f, 0.25f, 1.0f});
+        expectVec(renderOnePixel(scene), {0.5f, 0.25f, 1.0f});
     }
 }
 
@@ -87,7 +81,7 @@ TEST_P(Shade, SpecularFallsOffAsCosineOfTwiceTheAngleToThePower) {
     for (const auto& [shininess, value] : expected) {
         Scene scene = planeScene(material(vec3(0.0f), vec3(1.0f), shininess));
         scene.lights.push_back(directionalLight(-tilted(20.0f), vec3(0.0f), vec3(1.0f)));
-        expectColor(renderOnePixel(scene), vec3(value), 2e-6f);
+        expectVec(renderOnePixel(scene), vec3(value), 2e-6f);
     }
 }
 
@@ -97,7 +91,7 @@ TEST_P(Shade, BlinnUsesTheHalfVector) {
     Scene scene = planeScene(m);
     // L 40° off N, V = N: H is 20° off N, N · H = cos 20°, pow(cos 20°, 10) = 0.5368564.
     scene.lights.push_back(directionalLight(-tilted(40.0f), vec3(0.0f), vec3(1.0f)));
-    expectColor(renderOnePixel(scene), vec3(0.5368564f), 2e-6f);
+    expectVec(renderOnePixel(scene), vec3(0.5368564f), 2e-6f);
 }
 
 TEST(ShadeReference, NoLightAndNoSpecularFromBehindTheSurface) {
@@ -117,7 +111,7 @@ TEST(ShadeReference, NoLightAndNoSpecularFromBehindTheSurface) {
     const reference::Surface surface = {vec3(0.0f), N, N, 0};
     int visible = -1;
     const vec3 lit = reference::shade(packed, {V * 5.0f, -V}, surface, visible);
-    expectColor(lit, vec3(0.0f));
+    expectVec(lit, vec3(0.0f));
     EXPECT_EQ(visible, 0);
 }
 
@@ -126,7 +120,7 @@ TEST_P(Shade, AttenuationDividesByTheQuadratic) {
     Light light = pointLight({0, 0, 2}, vec3(1.0f), vec3(0.0f));
     light.attenuation = {1.0f, 0.5f, 0.25f};  // d = 2: 1 + 1 + 1 = 3
     scene.lights.push_back(light);
-    expectColor(renderOnePixel(scene), vec3(1.0f / 3.0f));
+    expectVec(renderOnePixel(scene), vec3(1.0f / 3.0f));
 }
 
 TEST(ShadeReference, RangeWindowFadesToZeroAtTheRange) {
@@ -151,7 +145,7 @@ TEST_P(Shade, LightBeyondItsRangeGivesOnlyAmbient) {
     Light light = pointLight({0, 0, 3});
     light.range = 2.5f;
     scene.lights.push_back(light);
-    expectColor(renderOnePixel(scene), vec3(0.1f));
+    expectVec(renderOnePixel(scene), vec3(0.1f));
 }
 
 // A spot at (0, 0, 2) aimed `offAxisDegrees` away from P, cone 10°..20°.
@@ -167,17 +161,17 @@ Scene spotScene(float offAxisDegrees) {
 }
 
 TEST_P(Shade, SpotInsideTheInnerConeIsFull) {
-    expectColor(renderOnePixel(spotScene(0.0f)), vec3(1.0f));
-    expectColor(renderOnePixel(spotScene(9.0f)), vec3(1.0f));
+    expectVec(renderOnePixel(spotScene(0.0f)), vec3(1.0f));
+    expectVec(renderOnePixel(spotScene(9.0f)), vec3(1.0f));
 }
 
 TEST_P(Shade, SpotBetweenTheConesIsTheSquaredSmoothstep) {
     // 15° off axis: s = (cos 15° - cos 20°) / (cos 10° - cos 20°) = 0.581468, s² = 0.338105.
-    expectColor(renderOnePixel(spotScene(15.0f)), vec3(0.338105f), 2e-5f);
+    expectVec(renderOnePixel(spotScene(15.0f)), vec3(0.338105f), 2e-5f);
 }
 
 TEST_P(Shade, SpotOutsideTheOuterConeIsDark) {
-    expectColor(renderOnePixel(spotScene(21.0f)), vec3(0.0f));
+    expectVec(renderOnePixel(spotScene(21.0f)), vec3(0.0f));
 }
 
 TEST_P(Shade, SpotWithEqualAnglesHasAHardEdge) {
@@ -185,22 +179,22 @@ TEST_P(Shade, SpotWithEqualAnglesHasAHardEdge) {
     Light& spot = scene.lights[0];
     spot.innerAngle = spot.outerAngle = 6.0f;
     // cos 5° - cos 6° = 0.00166 over max(0.001, 0) = 0.001: clamped to 1.
-    expectColor(renderOnePixel(scene), vec3(1.0f));
+    expectVec(renderOnePixel(scene), vec3(1.0f));
     spot.innerAngle = spot.outerAngle = 4.0f;
-    expectColor(renderOnePixel(scene), vec3(0.0f));
+    expectVec(renderOnePixel(scene), vec3(0.0f));
 }
 
 TEST_P(Shade, PointLightIsNotAttenuatedByDefault) {
     Scene scene = planeScene(material(vec3(0.5f)));
     scene.lights.push_back(pointLight({0, 0, 100}, vec3(1.0f), vec3(0.0f)));
-    expectColor(renderOnePixel(scene), vec3(0.5f));
+    expectVec(renderOnePixel(scene), vec3(0.5f));
 }
 
 TEST_P(Shade, LightsAddUp) {
     Scene scene = planeScene(material(vec3(1.0f)));
     scene.lights.push_back(directionalLight({0, 0, -1}, vec3(0.25f, 0.0f, 0.0f), vec3(0.0f)));
     scene.lights.push_back(pointLight({0, 0, 1}, vec3(0.0f, 0.5f, 0.0f), vec3(0.0f)));
-    expectColor(renderOnePixel(scene), {0.25f, 0.5f, 0.0f});
+    expectVec(renderOnePixel(scene), {0.25f, 0.5f, 0.0f});
 }
 
 TEST_P(Shadow, OccluderBetweenSurfaceAndLightBlocksIt) {
@@ -211,7 +205,7 @@ TEST_P(Shadow, OccluderBetweenSurfaceAndLightBlocksIt) {
     // The light is off to the side (out of the camera ray's way), the sphere halfway to it.
     scene.lights.push_back(pointLight({4, 0, 4}, vec3(1.0f), vec3(0.0f)));
     scene.spheres.push_back({vec3(2, 0, 2), 0.5f, 0});
-    expectColor(renderOnePixel(scene), vec3(0.1f));
+    expectVec(renderOnePixel(scene), vec3(0.1f));
 }
 
 TEST_P(Shadow, OccluderBeyondThePointLightCastsNoShadow) {
@@ -222,7 +216,7 @@ TEST_P(Shadow, OccluderBeyondThePointLightCastsNoShadow) {
     // L = (1, 0, 1)/√2, d = 2√2; the sphere on that line at distance 4√2 is past the light.
     scene.lights.push_back(pointLight({2, 0, 2}, vec3(1.0f), vec3(0.0f)));
     scene.spheres.push_back({vec3(4, 0, 4), 0.5f, 0});
-    expectColor(renderOnePixel(scene), vec3(0.1f + std::sqrt(0.5f)));
+    expectVec(renderOnePixel(scene), vec3(0.1f + std::sqrt(0.5f)));
 }
 
 TEST_P(Shadow, DirectionalLightIsBlockedAtAnyDistance) {
@@ -233,7 +227,7 @@ TEST_P(Shadow, DirectionalLightIsBlockedAtAnyDistance) {
     scene.lights.push_back(directionalLight(-glm::normalize(vec3(1, 0, 1)), vec3(1.0f),
                                             vec3(0.0f)));
     scene.spheres.push_back({vec3(400, 0, 400), 5.0f, 0});
-    expectColor(renderOnePixel(scene), vec3(0.1f));
+    expectVec(renderOnePixel(scene), vec3(0.1f));
 }
 
 TEST_P(Shadow, TheSurfaceItselfDoesNotShadowItsLitSide) {
@@ -241,7 +235,7 @@ TEST_P(Shadow, TheSurfaceItselfDoesNotShadowItsLitSide) {
     Scene scene = planeScene(material(vec3(1.0f)));
     scene.lights.push_back(directionalLight(-glm::normalize(vec3(1, 0, 1)), vec3(1.0f),
                                             vec3(0.0f)));
-    expectColor(renderOnePixel(scene), vec3(std::sqrt(0.5f)));
+    expectVec(renderOnePixel(scene), vec3(std::sqrt(0.5f)));
 }
 
 TEST_P(Shadow, HitsWithinTheBiasOfTheLightDoNotBlock) {
@@ -253,22 +247,22 @@ TEST_P(Shadow, HitsWithinTheBiasOfTheLightDoNotBlock) {
     // Shadow ray from z = 0.01 towards z = 2: d - bias = 1.99, the ray's tMax.
     // A sphere whose near surface is at z = 2.005 (t = 1.995) is beyond it.
     scene.spheres.push_back({vec3(0, 0, 2.505f), 0.5f, 0});
-    expectColor(renderOnePixel(scene), vec3(1.0f), 1e-5f);
+    expectVec(renderOnePixel(scene), vec3(1.0f), 1e-5f);
     // Moved to near surface z = 1.985 (t = 1.975 < 1.99): blocked.
     scene.spheres[0].center.z = 2.485f;
-    expectColor(renderOnePixel(scene), vec3(0.0f));
+    expectVec(renderOnePixel(scene), vec3(0.0f));
 }
 
 TEST_P(Clamp, ColoursOverOneAreClampedPerChannel) {
     Scene scene = planeScene(material(vec3(1.0f, 0.5f, 0.1f)));
     scene.lights.push_back(directionalLight({0, 0, -1}, vec3(4.0f), vec3(0.0f)));
-    expectColor(renderOnePixel(scene), {1.0f, 1.0f, 0.4f});
+    expectVec(renderOnePixel(scene), {1.0f, 1.0f, 0.4f});
 }
 
 TEST_P(Clamp, BackgroundIsClampedToo) {
     Scene scene = onePixelScene();
     scene.background = {2.0f, -1.0f, 0.5f};
-    expectColor(renderOnePixel(scene), {1.0f, 0.0f, 0.5f});
+    expectVec(renderOnePixel(scene), {1.0f, 0.0f, 0.5f});
 }
 
 }  // namespace
