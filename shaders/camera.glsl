@@ -30,7 +30,7 @@ precise Ray cameraRay(float pixelX, float pixelY) {
 
     precise Ray ray;
     if (scene.image.w == kProjectionOrthographic) {
-        ray.origin = position + (u * right + v * up);
+        ray.origin = position + u * right + v * up;
         ray.direction = forward;
     } else {
         ray.origin = position;

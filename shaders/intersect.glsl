@@ -155,7 +155,7 @@ Surface hitSurface(Ray ray, Hit hit) {
         surface.material = sphere.info.x;
     } else if (hit.primitive < counts.x + counts.y) {
         Plane plane = planes[hit.primitive - counts.x];
-        surface.geometricNormal = vec3(plane.normal);
+        surface.geometricNormal = normalize(vec3(plane.normal));
         surface.normal = surface.geometricNormal;
         surface.material = plane.info.x;
     } else {

@@ -78,7 +78,7 @@ struct Sphere {
 
 struct Plane {
     vec4 point;   // xyz = Q
-    vec4 normal;  // xyz = n, unit length
+    vec4 normal;  // xyz = n, as given (any non-zero length)
     ivec4 info;   // x = material
 };
 

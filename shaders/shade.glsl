@@ -62,7 +62,7 @@ precise vec3 shade(Ray ray, Surface surface, out int visibleLights) {
 
         // §3: no light, and no specular, from behind the surface; §4: then no shadow test.
         precise float dStr = dot(L, N);
-        if (dStr <= 0.0) continue;
+        if (!(dStr > 0.0)) continue;  // written so that NaN (a light at P) counts as behind
 
         // §4: the shadow ray leaves from P + Ng * bias; point and spot lights only block
         // up to d - bias, directional lights at any distance.

@@ -50,7 +50,8 @@ float halfArea(const Box& box) {
     return d.x * d.y + d.y * d.z + d.z * d.x;
 }
 
-vec3 centroid(const Box& box) { return 0.5f * (box.lower + box.upper); }
+// Halves first: lower + upper may overflow for coordinates near the float limit.
+vec3 centroid(const Box& box) { return 0.5f * box.lower + 0.5f * box.upper; }
 
 gpu::BvhNode makeNode(const Box& box, int count, int index) {
     return {glm::vec4(box.lower, std::bit_cast<float>(count)),
@@ -171,8 +172,11 @@ private:
                 scale[axis] = extent[axis] > 0.0f ? float(bins) / extent[axis] : 0.0f;
             }
         }
+        // Written so that NaN or infinity (extents beyond float range) land in a valid bin.
         int bin(vec3 centroid, int axis) const {
-            return std::min(bins - 1, static_cast<int>((centroid[axis] - lower[axis]) * scale[axis]));
+            const float position = (centroid[axis] - lower[axis]) * scale[axis];
+            if (!(position > 0.0f)) return 0;
+            return position < float(bins) ? static_cast<int>(position) : bins - 1;
         }
         vec3 lower;
         int bins;

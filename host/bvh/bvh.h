@@ -33,8 +33,8 @@ struct Bvh {
 };
 
 // Builds the tree over `boxes` (each primitive's bounds), using up to `threads` threads
-// (0: every core). The result's depth is below gpu::kBvhStackSize; it throws InputError if
-// the primitives cannot be arranged so (more than 2^40 of them).
+// (0: every core). The result's depth is below gpu::kBvhStackSize (the builder falls back to
+// median splits to keep it so); it throws InputError if it is not.
 Bvh buildBvh(std::span<const Box> boxes, unsigned threads = 0);
 
 }  // namespace umbra

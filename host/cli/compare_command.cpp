@@ -74,10 +74,20 @@ int runCompare(const CompareOptions& options) {
         std::error_code error;
         std::filesystem::create_directories(folder, error);
         if (error) throw InputError("--report " + folder.string() + ": " + error.message());
-        writeImage(gpu.colour, folder / "gpu.png", scene.encoding);
-        writeImage(cpu.colour, folder / "cpu.png", scene.encoding);
-        writeImage(differenceHeatMap(gpu.colour, cpu.colour), folder / "diff.png",
-                   Encoding::Linear);
+        // cli.md: no partial output, so a failure removes what this report wrote before it.
+        const std::filesystem::path files[] = {folder / "gpu.png", folder / "cpu.png",
+                                               folder / "diff.png"};
+        const Image images[] = {gpu.colour, cpu.colour,
+                                differenceHeatMap(gpu.colour, cpu.colour)};
+        const Encoding encodings[] = {scene.encoding, scene.encoding, Encoding::Linear};
+        for (int i = 0; i < 3; ++i) {
+            try {
+                writeImage(images[i], files[i], encodings[i]);
+            } catch (const InputError&) {
+                for (int j = 0; j < i; ++j) std::filesystem::remove(files[j], error);
+                throw;
+            }
+        }
         std::cout << "report: " << (folder / "gpu.png").string() << ", cpu.png, diff.png\n";
     }
     return agreement.agree ? kExitOk : kExitDisagree;

@@ -58,7 +58,7 @@ int runRender(const RenderOptions& options) {
         scene.encoding = *options.encoding == "srgb" ? Encoding::Srgb : Encoding::Linear;
     }
     const PackedScene packed = pack(scene);
-    if (options.verbose) {
+    if (options.verbose && !options.quiet) {
         const BvhStats& bvh = packed.bvhStats;
         std::cout << "bvh: " << scene.spheres.size() + scene.triangles.size()
                   << " primitives, " << bvh.nodes << " nodes (" << bvh.leaves

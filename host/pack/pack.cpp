@@ -2,9 +2,12 @@
 
 #include <cmath>
 #include <cstddef>
+#include <string>
 
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
+
+#include "errors.h"
 
 namespace umbra {
 
@@ -184,6 +187,14 @@ void packBvh(const Scene& scene, PackedScene& packed) {
 }  // namespace
 
 PackedScene pack(const Scene& scene) {
+    // Primitive ids travel as floats (the primitive AOV, PFM): exact up to 2^24.
+    constexpr std::size_t kMaxPrimitives = std::size_t{1} << 24;
+    const std::size_t primitives =
+        scene.spheres.size() + scene.planes.size() + scene.triangles.size();
+    if (primitives > kMaxPrimitives) {
+        throw InputError("the scene has " + std::to_string(primitives) +
+                         " primitives; umbra renders at most 16777216 (2^24)");
+    }
     PackedScene packed;
     packed.uniforms = packUniforms(scene);
     for (const Sphere& sphere : scene.spheres) {
@@ -191,8 +202,8 @@ PackedScene pack(const Scene& scene) {
             {vec4(sphere.center, sphere.radius), ivec4(sphere.material, 0, 0, 0)});
     }
     for (const Plane& plane : scene.planes) {
-        // shading.md §2: Ng = normalize(n).
-        packed.planes.push_back({vec4(plane.point, 0.0f), vec4(glm::normalize(plane.normal), 0.0f),
+        // shading.md §2 uses n as given for t and the parallel test; Ng = normalize(n).
+        packed.planes.push_back({vec4(plane.point, 0.0f), vec4(plane.normal, 0.0f),
                                  ivec4(plane.material, 0, 0, 0)});
     }
     for (const Material& material : scene.materials) {

@@ -26,7 +26,7 @@ Ray cameraRay(const SceneUniforms& scene, float pixelX, float pixelY) {
 
     Ray ray;
     if (scene.image.w == gpu::kProjectionOrthographic) {
-        ray.origin = position + (u * right + v * up);
+        ray.origin = position + u * right + v * up;
         ray.direction = forward;
     } else {
         ray.origin = position;

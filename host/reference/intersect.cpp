@@ -130,7 +130,7 @@ Surface hitSurface(const PackedScene& scene, const Ray& ray, const Hit& hit) {
         surface.material = sphere.info.x;
     } else if (hit.primitive < counts.x + counts.y) {
         const Plane plane = scene.planes[hit.primitive - counts.x];
-        surface.geometricNormal = vec3(plane.normal);
+        surface.geometricNormal = normalize(vec3(plane.normal));
         surface.normal = surface.geometricNormal;
         surface.material = plane.info.x;
     } else {

@@ -60,7 +60,7 @@ vec3 shade(const PackedScene& scene, const Ray& ray, const Surface& surface,
 
         // §3: no light, and no specular, from behind the surface; §4: then no shadow test.
         const float dStr = dot(L, N);
-        if (dStr <= 0.0f) continue;
+        if (!(dStr > 0.0f)) continue;  // written so that NaN (a light at P) counts as behind
 
         // §4: the shadow ray leaves from P + Ng * bias; point and spot lights only block
         // up to d - bias, directional lights at any distance.

@@ -17,8 +17,9 @@ using vulkan::Context;
 
 // A submission that has not finished by then is taken for a hung device (cli.md exit 3).
 constexpr std::uint64_t kFenceTimeoutNs = 60ull * 1000 * 1000 * 1000;
-// Pixels per tile side, rounded to whole workgroups: small enough that no submission runs
-// long, large enough that a CPU device (lavapipe) keeps all its threads busy.
+// Pixels per tile side at one sample, rounded to whole workgroups: small enough that no
+// submission runs long, large enough that a CPU device (lavapipe) keeps all its threads
+// busy. With n x n samples the side is divided by n, so every tile casts about as many rays.
 constexpr int kTileSize = 256;
 constexpr std::uint32_t kTimestampQueries = 2;
 
@@ -368,8 +369,10 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
         context.device.updateDescriptorSets(writes, {});
 
         // --- Tiles, band by band; each band read back before the next ---
-        const int tileWidth = std::max(1, kTileSize / options.workgroupWidth) * options.workgroupWidth;
-        const int tileHeight = std::max(1, kTileSize / options.workgroupHeight) * options.workgroupHeight;
+        const int tileSide = std::max(1, kTileSize / scene.uniforms.image.z);
+        const int tileWidth = std::max(1, tileSide / options.workgroupWidth) * options.workgroupWidth;
+        const int tileHeight =
+            std::max(1, tileSide / options.workgroupHeight) * options.workgroupHeight;
         const int tilesAcross = (width + tileWidth - 1) / tileWidth;
         const int tilesTotal = tilesAcross * ((height + tileHeight - 1) / tileHeight);
         int tilesDone = 0;

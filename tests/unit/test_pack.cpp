@@ -52,13 +52,13 @@ TEST(Pack, CountsBackgroundAmbientAndBias) {
     EXPECT_EQ(packed.spheres[0].centerRadius, glm::vec4(1, 2, 3, 4));
 }
 
-TEST(Pack, PlaneNormalsAndLightDirectionsAreNormalized) {
+TEST(Pack, PlaneNormalsStayAsGivenAndLightDirectionsAreNormalized) {
     Scene scene;
     scene.planes.push_back({vec3(0.0f), vec3(0, 0, 3), 2});
     Light light = test::directionalLight({0, -4, 0});
     scene.lights.push_back(light);
     const PackedScene packed = pack(scene);
-    EXPECT_EQ(packed.planes[0].normal, glm::vec4(0, 0, 1, 0));
+    EXPECT_EQ(packed.planes[0].normal, glm::vec4(0, 0, 3, 0));  // shading.md §2: n as given
     EXPECT_EQ(packed.planes[0].info.x, 2);
     EXPECT_EQ(packed.lights[0].direction, glm::vec4(0, -1, 0, 0));
     EXPECT_EQ(packed.lights[0].info.x, gpu::kLightDirectional);
