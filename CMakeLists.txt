@@ -39,6 +39,7 @@ add_library(umbra_core STATIC
   host/scene/scene_json.cpp
   host/scene/mesh.cpp
   host/scene/obj.cpp
+  host/scene/gltf.cpp
   host/scene/framing.cpp
   host/scene/procedural_mesh.cpp
   host/pack/pack.cpp

@@ -17,6 +17,7 @@ umbra_project_warnings(umbra_test_environment)
 add_executable(umbra_unit_tests
   unit/test_scene_json.cpp
   unit/test_obj.cpp
+  unit/test_gltf.cpp
   unit/test_image.cpp
   unit/test_pack.cpp
   unit/test_intersect.cpp

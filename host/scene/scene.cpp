@@ -8,6 +8,7 @@
 #include "embedded.h"
 #include "errors.h"
 #include "scene/framing.h"
+#include "scene/gltf.h"
 #include "scene/mesh.h"
 #include "scene/obj.h"
 #include "scene/scene_json.h"
@@ -43,8 +44,8 @@ Scene loadScene(const std::filesystem::path& file, const Warnings& warn) {
         return scene;
     }
     if (extension == ".gltf" || extension == ".glb") {
-        throw InputError(file.string() + ": glTF is not supported yet (" + extension +
-                         " files come in a later version)");
+        // Its own camera and KHR_lights_punctual lights where it has them (gltf.h).
+        return gltfScene(loadGltf(file, warn), file.string());
     }
     throw InputError(file.string() + ": unknown scene format \"" + extension +
                      "\" (use .json, .gltf, .glb or .obj)");

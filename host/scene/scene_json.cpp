@@ -27,6 +27,7 @@
 #include <nlohmann/json.hpp>
 
 #include "errors.h"
+#include "scene/gltf.h"
 #include "scene/mesh.h"
 #include "scene/obj.h"
 
@@ -579,10 +580,8 @@ void readMesh(const Object& o, const MaterialIndex& materials, const MeshFiles& 
     std::string extension = std::filesystem::path(file).extension().string();
     std::transform(extension.begin(), extension.end(), extension.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (extension == ".gltf" || extension == ".glb") {
-        fileNode.fail("glTF is not supported yet (" + jsonQuoted(file) + ")");
-    }
-    if (extension != ".obj")
+    const bool gltf = extension == ".gltf" || extension == ".glb";
+    if (!gltf && extension != ".obj")
         fileNode.fail("must be a .gltf, .glb or .obj file, not " + jsonQuoted(file));
     MeshTransform transform;
     if (auto v = o.get("transform")) transform = readTransform(Object(*v));
@@ -591,7 +590,9 @@ void readMesh(const Object& o, const MaterialIndex& materials, const MeshFiles& 
 
     Mesh mesh;
     try {
-        mesh = loadObj(files.baseDir / file, files.warn);
+        // A glTF file's lights and cameras are ignored here (scene-format.md).
+        mesh = gltf ? loadGltf(files.baseDir / file, files.warn).mesh
+                    : loadObj(files.baseDir / file, files.warn);
     } catch (const InputError& error) {
         fileNode.fail(error.what());  // "objects[2].file: models/box.obj:12: ..."
     }

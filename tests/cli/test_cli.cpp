@@ -226,9 +226,9 @@ TEST_F(Cli, EmptySceneFileIsBadInput) {
     expectOneLineError(run({"render", "empty.json"}), 2, "empty.json");
 }
 
-TEST_F(Cli, GltfFilesAreNotSupportedYet) {
+TEST_F(Cli, InvalidGltfIsExit2) {
     write("model.gltf", "{}");
-    expectOneLineError(run({"render", "model.gltf"}), 2, "glTF is not supported yet");
+    expectOneLineError(run({"render", "model.gltf"}), 2, "model.gltf: ");
     EXPECT_EQ(files().size(), 1u);
 }
 

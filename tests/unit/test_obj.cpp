@@ -748,8 +748,8 @@ TEST_F(MeshObject, FileErrorsNameTheJsonPath) {
     };
     expectFileError(R"("nowhere.obj")",
                     (folder / "nowhere.obj").string() + ": cannot read: No such file");
-    expectFileError(R"("models/Suzanne.gltf")", "glTF is not supported yet");
-    expectFileError(R"("scan.GLB")", "glTF is not supported yet");
+    expectFileError(R"("models/Suzanne.gltf")", "Suzanne.gltf: cannot read: does not exist");
+    expectFileError(R"("scan.GLB")", "scan.GLB: cannot read: does not exist");
     expectFileError(R"("part.stl")", "must be a .gltf, .glb or .obj file");
     expectFileError("7", "must be a string");
     write("bad.obj", "v 0 0 0\nf 1 2 3\n");
@@ -828,13 +828,14 @@ TEST_F(Obj, FlatOrTinyModelsStillGetACamera) {
     EXPECT_GT(glm::length(s.camera.position - s.camera.target), 0.0f);
 }
 
-TEST_F(Obj, GltfIsNotSupportedYet) {
+// glTF itself: test_gltf.cpp. An invalid one is one error naming the file.
+TEST_F(Obj, InvalidGltfIsAnErrorNamingTheFile) {
     const fs::path file = write("model.gltf", "{}");
     try {
         loadScene(file, collect());
         ADD_FAILURE() << "no error";
     } catch (const InputError& error) {
-        EXPECT_NE(std::string(error.what()).find("glTF is not supported yet"), std::string::npos);
+        EXPECT_TRUE(std::string(error.what()).starts_with(file.string() + ": ")) << error.what();
     }
 }
 

@@ -521,9 +521,10 @@ TEST(SceneJson, TriangleNormalsMustBeThreeNonZeroVectors) {
 }
 
 // OBJ mesh objects: test_obj.cpp.
-TEST(SceneJson, GltfMeshObjectsAreNotSupportedYet) {
+// glTF mesh objects: test_gltf.cpp.
+TEST(SceneJson, GltfMeshObjectFileMustExist) {
     expectError(withObject(R"({"type": "mesh", "file": "models/Suzanne.gltf", "material": "red"})"),
-                "objects[0].file", "glTF is not supported yet");
+                "objects[0].file", "cannot read: does not exist");
 }
 
 // ---- Camera ----------------------------------------------------------------------------------

@@ -1,0 +1,31 @@
+#pragma once
+// glTF 2.0 models (.gltf with external or data-URI buffers, .glb), read with tinygltf and
+// checked by hand before any byte is used (README "Meshes").
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "scene/mesh.h"
+#include "scene/scene.h"
+
+namespace umbra {
+
+// What a glTF file brings: its geometry and materials as a Mesh (world transforms of its
+// node hierarchy already applied), and for rendering it on its own, its KHR_lights_punctual
+// lights and the first camera of its scene.
+struct GltfModel {
+    Mesh mesh;
+    std::vector<Light> lights;
+    std::optional<Camera> camera;
+};
+
+// Reads a .gltf or .glb file (by extension). Buffers are read only from regular files inside
+// the model's folder. Every error is an InputError of one line, "<file>: <what>". Warnings
+// (textures ignored, primitive modes skipped) go to `warn`, at most one per kind and file.
+GltfModel loadGltf(const std::filesystem::path& file, const Warnings& warn = printWarning);
+
+// A glTF file rendered on its own (cli.md): its camera, else framing.h's; its lights, else
+// framing.h's rig; framing.h's ambient, background, samples and encoding.
+Scene gltfScene(const GltfModel& model, const std::string& fileName);
+
+}  // namespace umbra
