@@ -2,6 +2,7 @@
 // Small scenes for known-answer tests, built in code so each test shows every number.
 #include <string>
 
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 #include "image/image.h"
@@ -54,6 +55,19 @@ inline Material material(vec3 diffuse, vec3 specular = vec3(0.0f), float shinine
 
 // The plane z = 0 facing the camera of onePixelScene(), with material 0.
 inline Plane facingPlane() { return Plane{vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 0}; }
+
+// Whether two points are within `tolerance` of each other, saying both when not.
+inline ::testing::AssertionResult near(vec3 actual, vec3 expected, float tolerance = 1e-5f) {
+    if (glm::length(actual - expected) <= tolerance) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure()
+           << "(" << actual.x << ", " << actual.y << ", " << actual.z << ") is not near ("
+           << expected.x << ", " << expected.y << ", " << expected.z << ")";
+}
+
+// The unit normal of the counter-clockwise side.
+inline vec3 faceNormal(const Triangle& t) {
+    return glm::normalize(glm::cross(t.vertices[1] - t.vertices[0], t.vertices[2] - t.vertices[0]));
+}
 
 inline Light directionalLight(vec3 direction, vec3 diffuse = vec3(1.0f),
                               vec3 specular = vec3(1.0f)) {

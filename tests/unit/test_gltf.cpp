@@ -15,6 +15,7 @@
 #include <glm/geometric.hpp>
 
 #include "errors.h"
+#include "scene_builders.h"
 #include "scene/framing.h"
 #include "scene/gltf.h"
 #include "scene/scene.h"
@@ -24,16 +25,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-::testing::AssertionResult near(vec3 actual, vec3 expected, float tolerance = 1e-5f) {
-    if (glm::length(actual - expected) <= tolerance) return ::testing::AssertionSuccess();
-    return ::testing::AssertionFailure()
-           << "(" << actual.x << ", " << actual.y << ", " << actual.z << ") is not near ("
-           << expected.x << ", " << expected.y << ", " << expected.z << ")";
-}
-
-vec3 faceNormal(const Triangle& t) {
-    return glm::normalize(glm::cross(t.vertices[1] - t.vertices[0], t.vertices[2] - t.vertices[0]));
-}
+using test::faceNormal;
+using test::near;
 
 std::string base64(const std::string& bytes) {
     static const char* kAlphabet =

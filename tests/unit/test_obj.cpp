@@ -16,6 +16,7 @@
 #include <glm/trigonometric.hpp>
 
 #include "errors.h"
+#include "scene_builders.h"
 #include "scene/framing.h"
 #include "scene/mesh.h"
 #include "scene/obj.h"
@@ -34,15 +35,11 @@ namespace fs = std::filesystem;
            << ", " << expected.y << ", " << expected.z << ")";
 }
 
-::testing::AssertionResult near(vec3 actual, vec3 expected, float tolerance = 1e-6f) {
-    if (glm::length(actual - expected) <= tolerance) return ::testing::AssertionSuccess();
-    return ::testing::AssertionFailure()
-           << "(" << actual.x << ", " << actual.y << ", " << actual.z << ") is not near ("
-           << expected.x << ", " << expected.y << ", " << expected.z << ")";
-}
+using test::faceNormal;
 
-vec3 faceNormal(const Triangle& t) {
-    return glm::normalize(glm::cross(t.vertices[1] - t.vertices[0], t.vertices[2] - t.vertices[0]));
+// Positions here are exact to 1e-6 unless a test says otherwise.
+::testing::AssertionResult near(vec3 actual, vec3 expected, float tolerance = 1e-6f) {
+    return test::near(actual, expected, tolerance);
 }
 
 std::string modelsDir() {
