@@ -442,38 +442,24 @@ private:
         return result;
     }
 
+    // One component; glTF's normalized integers map to [0, 1] or [-1, 1].
+    template <typename T>
+    static double decode(const unsigned char* p, bool normalized) {
+        T v;
+        std::memcpy(&v, p, sizeof v);
+        if (!normalized) return static_cast<double>(v);
+        return std::max(static_cast<double>(v) / std::numeric_limits<T>::max(), -1.0);
+    }
+
     static double component(const unsigned char* p, int type, bool normalized) {
         switch (type) {
-            case TINYGLTF_COMPONENT_TYPE_BYTE: {
-                std::int8_t v;
-                std::memcpy(&v, p, 1);
-                return normalized ? std::max(v / 127.0, -1.0) : v;
-            }
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
-                std::uint8_t v;
-                std::memcpy(&v, p, 1);
-                return normalized ? v / 255.0 : v;
-            }
-            case TINYGLTF_COMPONENT_TYPE_SHORT: {
-                std::int16_t v;
-                std::memcpy(&v, p, 2);
-                return normalized ? std::max(v / 32767.0, -1.0) : v;
-            }
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-                std::uint16_t v;
-                std::memcpy(&v, p, 2);
-                return normalized ? v / 65535.0 : v;
-            }
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-                std::uint32_t v;
-                std::memcpy(&v, p, 4);
-                return normalized ? v / 4294967295.0 : v;
-            }
-            default: {
-                float v;
-                std::memcpy(&v, p, 4);
-                return v;
-            }
+            case TINYGLTF_COMPONENT_TYPE_BYTE: return decode<std::int8_t>(p, normalized);
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return decode<std::uint8_t>(p, normalized);
+            case TINYGLTF_COMPONENT_TYPE_SHORT: return decode<std::int16_t>(p, normalized);
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+                return decode<std::uint16_t>(p, normalized);
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return decode<std::uint32_t>(p, normalized);
+            default: return decode<float>(p, false);
         }
     }
 
