@@ -15,6 +15,8 @@ find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
 find_package(glslang REQUIRED CONFIG)
 find_package(VulkanHeaders REQUIRED CONFIG)
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
 
 # Text that ships inside the binary, so that umbra works from any folder.
@@ -23,6 +25,7 @@ set(UMBRA_SHADERS
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/camera.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/intersect.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/bvh.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/texture.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/shade.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/raytrace.comp)
 umbra_embed_files(
@@ -40,6 +43,7 @@ add_library(umbra_core STATIC
   host/scene/mesh.cpp
   host/scene/obj.cpp
   host/scene/gltf.cpp
+  host/scene/image_decode.cpp
   host/scene/framing.cpp
   host/scene/procedural_mesh.cpp
   host/pack/pack.cpp
@@ -48,6 +52,7 @@ add_library(umbra_core STATIC
   host/reference/camera.cpp
   host/reference/intersect.cpp
   host/reference/shade.cpp
+  host/reference/texture.cpp
   host/reference/raytrace.cpp
   host/image/image.cpp
   host/image/write.cpp
@@ -64,7 +69,8 @@ target_include_directories(umbra_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(umbra_core
   PUBLIC glm::glm Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json Vulkan::Headers ${CMAKE_DL_LIBS}
-          glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
+          glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
+          PNG::PNG JPEG::JPEG)
 target_compile_definitions(umbra_core PUBLIC UMBRA_VERSION="${PROJECT_VERSION}")
 umbra_project_warnings(umbra_core)
 

@@ -28,6 +28,8 @@ struct Surface {
     vec3 geometricNormal;
     vec3 normal;
     int material;
+    vec4 texcoords;  // shading.md §3a: xy = set 0, zw = set 1
+    vec3 color;      // Cv
 };
 
 // --- shading.md §2: sphere — the smaller root > tMin, else the larger ---
@@ -147,6 +149,8 @@ Surface hitSurface(Ray ray, Hit hit) {
     ivec4 counts = scene.counts;
     precise Surface surface;
     surface.position = ray.origin + hit.t * ray.direction;
+    surface.texcoords = vec4(0.0);
+    surface.color = vec3(1.0);
     if (hit.primitive < counts.x) {
         Sphere sphere = spheres[hit.primitive];
         surface.geometricNormal =
@@ -173,6 +177,17 @@ Surface hitSurface(Ray ray, Hit hit) {
             surface.normal = surface.geometricNormal;
         }
         surface.material = triangle.info.x;
+        if (triangle.info.z != kNoAttributes) {
+            // shading.md §3a: interpolated with the barycentrics, like the normals.
+            TriangleAttributes attributes = triangleAttributes[triangle.info.z];
+            precise float b1 = hit.barycentrics.x;
+            precise float b2 = hit.barycentrics.y;
+            precise float b0 = 1.0 - b1 - b2;
+            surface.texcoords = b0 * attributes.texcoords0 + b1 * attributes.texcoords1 +
+                                b2 * attributes.texcoords2;
+            surface.color = b0 * vec3(attributes.color0) + b1 * vec3(attributes.color1) +
+                            b2 * vec3(attributes.color2);
+        }
     }
     if (dot(surface.geometricNormal, ray.direction) > 0.0) {
         surface.geometricNormal = -surface.geometricNormal;

@@ -24,6 +24,9 @@ UMBRA_CONST int kBindingLights = 5;
 UMBRA_CONST int kBindingImage = 6;  // storage buffer: vec4 per pixel, row 0 at the top
 UMBRA_CONST int kBindingBvhNodes = 7;
 UMBRA_CONST int kBindingBvhPrimitives = 8;
+UMBRA_CONST int kBindingTriangleAttributes = 9;
+UMBRA_CONST int kBindingTextures = 10;
+UMBRA_CONST int kBindingTexels = 11;  // uint per texel: RGBA8, red in the lowest byte
 
 // The traversal stack of bvh.glsl / bvh.cpp; the builder keeps every tree shallower.
 UMBRA_CONST int kBvhStackSize = 64;
@@ -37,6 +40,14 @@ UMBRA_CONST int kLightDirectional = 2;
 
 UMBRA_CONST int kModelPhong = 0;
 UMBRA_CONST int kModelBlinn = 1;
+
+// shading.md §3a: how a texture axis treats coordinates outside [0, 1].
+UMBRA_CONST int kWrapRepeat = 0;
+UMBRA_CONST int kWrapClamp = 1;
+UMBRA_CONST int kWrapMirror = 2;
+
+UMBRA_CONST int kNoTexture = -1;     // Material.textures.x, .z
+UMBRA_CONST int kNoAttributes = -1;  // Triangle.info.z
 
 // Debug outputs (cli.md --aov); kAovNone is the lit colour.
 UMBRA_CONST int kAovNone = 0;
@@ -62,6 +73,9 @@ struct SceneUniforms {
     ivec4 counts;         // x = spheres, y = planes, z = triangles, w = lights
     ivec4 options;        // x = aov (set by the backend from its RenderSettings)
     ivec4 bvh;            // x = BVH node count (0: no spheres or triangles)
+    // shading.md §3a: the linear value of each 8-bit sRGB code c, at [c / 4][c % 4]. One
+    // table that both backends read, so their texels decode identically.
+    vec4 srgbToLinear[64];
 };
 
 // Push constants of one dispatch. The image is rendered in tiles (DESIGN.md "Vulkan"), into
@@ -89,7 +103,19 @@ struct Triangle {
     vec4 normal0;  // xyz vertex normals, when info.y == 1
     vec4 normal1;
     vec4 normal2;
-    ivec4 info;    // x = material, y = 1 if it has vertex normals
+    ivec4 info;    // x = material, y = 1 if it has vertex normals, z = its attributes
+                   // (index into the TriangleAttributes, or kNoAttributes)
+};
+
+// What only some triangles carry (shading.md §3a), kept apart so that plain meshes do not
+// pay for it: per corner the texture coordinates of sets 0 and 1 and the vertex colour.
+struct TriangleAttributes {
+    vec4 texcoords0;  // corner 0: xy = set 0, zw = set 1 ((0, 0) where absent)
+    vec4 texcoords1;
+    vec4 texcoords2;
+    vec4 color0;      // corner 0: xyz = linear RGB (white where absent)
+    vec4 color1;
+    vec4 color2;
 };
 
 struct Material {
@@ -98,6 +124,14 @@ struct Material {
     vec4 specular;  // xyz = S_M, w = shininess
     vec4 emissive;  // xyz = E_M
     ivec4 info;     // x = model (kModelPhong, kModelBlinn)
+    ivec4 textures; // x = diffuse texture (index, or kNoTexture), y = its coordinate set,
+                    // z = emissive texture, w = its coordinate set
+};
+
+// A texture: an image in the texel buffer and its wrap modes.
+struct Texture {
+    ivec4 image;  // x = width, y = height, z = its first texel in the texel buffer
+    ivec4 wrap;   // x = along u (kWrapRepeat, kWrapClamp, kWrapMirror), y = along v
 };
 
 struct Light {

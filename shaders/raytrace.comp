@@ -16,6 +16,9 @@ layout(std430, set = 0, binding = kBindingLights) readonly buffer LightBuffer { 
 layout(std430, set = 0, binding = kBindingImage) writeonly buffer ImageBuffer { vec4 pixels[]; };
 layout(std430, set = 0, binding = kBindingBvhNodes) readonly buffer BvhNodeBuffer { BvhNode bvhNodes[]; };
 layout(std430, set = 0, binding = kBindingBvhPrimitives) readonly buffer BvhPrimitiveBuffer { int bvhPrimitives[]; };
+layout(std430, set = 0, binding = kBindingTriangleAttributes) readonly buffer TriangleAttributeBuffer { TriangleAttributes triangleAttributes[]; };
+layout(std430, set = 0, binding = kBindingTextures) readonly buffer TextureBuffer { Texture textures[]; };
+layout(std430, set = 0, binding = kBindingTexels) readonly buffer TexelBuffer { uint texels[]; };
 layout(push_constant) uniform TilePush { TileConstants tile; };
 
 #include "camera.glsl"

@@ -5,6 +5,7 @@
 #include "layout.h"
 #include "bvh.glsl"
 #include "intersect.glsl"
+#include "texture.glsl"
 
 // Reads the buffers `scene`, `materials` and `lights` that raytrace.comp declares.
 
@@ -41,7 +42,20 @@ precise vec3 shade(Ray ray, Surface surface, out int visibleLights) {
     precise float shininess = material.specular.w;
     precise float shadowBias = scene.ambient.w;
 
-    precise vec3 lit = vec3(material.emissive) + vec3(scene.ambient) * vec3(material.ambient);
+    // shading.md §3a: D_M, A_M and E_M with the vertex colour and the textures.
+    precise vec3 texel = vec3(1.0);
+    if (material.textures.x != kNoTexture) {
+        texel = sampleTexture(material.textures.x, texcoordSet(surface.texcoords, material.textures.y));
+    }
+    precise vec3 ambientColor = vec3(material.ambient) * surface.color * texel;
+    precise vec3 diffuseColor = vec3(material.diffuse) * surface.color * texel;
+    precise vec3 emissiveColor = vec3(material.emissive);
+    if (material.textures.z != kNoTexture) {
+        emissiveColor = emissiveColor *
+                        sampleTexture(material.textures.z, texcoordSet(surface.texcoords, material.textures.w));
+    }
+
+    precise vec3 lit = emissiveColor + vec3(scene.ambient) * ambientColor;
     visibleLights = 0;
     for (int i = 0; i < scene.counts.w; ++i) {
         Light light = lights[i];
@@ -71,7 +85,7 @@ precise vec3 shade(Ray ray, Surface surface, out int visibleLights) {
         if (occluded(shadowRay, tMax)) continue;
         visibleLights = visibleLights + 1;
 
-        precise vec3 diff = dStr * (vec3(light.diffuse) * vec3(material.diffuse));
+        precise vec3 diff = dStr * (vec3(light.diffuse) * diffuseColor);
         precise float sStr;
         if (material.info.x == kModelBlinn) {
             precise vec3 H = normalize(L + V);

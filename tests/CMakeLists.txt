@@ -25,7 +25,10 @@ add_executable(umbra_unit_tests
   unit/test_raytrace.cpp
   unit/test_shader.cpp
   unit/test_validation.cpp
-  unit/test_bvh.cpp)
+  unit/test_bvh.cpp
+  unit/test_texture.cpp
+  unit/encode_image.cpp)
+target_include_directories(umbra_unit_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(umbra_unit_tests PRIVATE
   umbra_core umbra_test_environment GTest::gtest_main Vulkan::Headers ${CMAKE_DL_LIBS})
 target_compile_definitions(umbra_unit_tests PRIVATE
@@ -50,7 +53,7 @@ add_executable(umbra_parity_tests
   parity/test_parity.cpp)
 target_include_directories(umbra_parity_tests PRIVATE unit)
 target_link_libraries(umbra_parity_tests PRIVATE
-  umbra_core umbra_test_environment GTest::gtest_main ${CMAKE_DL_LIBS})
+  umbra_core umbra_test_environment GTest::gtest_main nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(umbra_parity_tests PRIVATE
   UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 umbra_project_warnings(umbra_parity_tests)

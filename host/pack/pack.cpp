@@ -15,7 +15,7 @@ using glm::vec4;
 using glm::ivec4;
 
 // std430 / std140 layout of shaders/layout.h: every member a 16-byte slot.
-static_assert(sizeof(gpu::SceneUniforms) == 160);
+static_assert(sizeof(gpu::SceneUniforms) == 160 + 64 * 16);
 static_assert(offsetof(gpu::SceneUniforms, cameraPosition) == 0);
 static_assert(offsetof(gpu::SceneUniforms, cameraRight) == 16);
 static_assert(offsetof(gpu::SceneUniforms, cameraUp) == 32);
@@ -26,6 +26,7 @@ static_assert(offsetof(gpu::SceneUniforms, image) == 96);
 static_assert(offsetof(gpu::SceneUniforms, counts) == 112);
 static_assert(offsetof(gpu::SceneUniforms, options) == 128);
 static_assert(offsetof(gpu::SceneUniforms, bvh) == 144);
+static_assert(offsetof(gpu::SceneUniforms, srgbToLinear) == 160);
 
 static_assert(sizeof(gpu::BvhNode) == 32);
 static_assert(offsetof(gpu::BvhNode, lower) == 0);
@@ -51,12 +52,25 @@ static_assert(offsetof(gpu::Triangle, normal1) == 64);
 static_assert(offsetof(gpu::Triangle, normal2) == 80);
 static_assert(offsetof(gpu::Triangle, info) == 96);
 
-static_assert(sizeof(gpu::Material) == 80);
+static_assert(sizeof(gpu::TriangleAttributes) == 96);
+static_assert(offsetof(gpu::TriangleAttributes, texcoords0) == 0);
+static_assert(offsetof(gpu::TriangleAttributes, texcoords1) == 16);
+static_assert(offsetof(gpu::TriangleAttributes, texcoords2) == 32);
+static_assert(offsetof(gpu::TriangleAttributes, color0) == 48);
+static_assert(offsetof(gpu::TriangleAttributes, color1) == 64);
+static_assert(offsetof(gpu::TriangleAttributes, color2) == 80);
+
+static_assert(sizeof(gpu::Texture) == 32);
+static_assert(offsetof(gpu::Texture, image) == 0);
+static_assert(offsetof(gpu::Texture, wrap) == 16);
+
+static_assert(sizeof(gpu::Material) == 96);
 static_assert(offsetof(gpu::Material, ambient) == 0);
 static_assert(offsetof(gpu::Material, diffuse) == 16);
 static_assert(offsetof(gpu::Material, specular) == 32);
 static_assert(offsetof(gpu::Material, emissive) == 48);
 static_assert(offsetof(gpu::Material, info) == 64);
+static_assert(offsetof(gpu::Material, textures) == 80);
 
 static_assert(sizeof(gpu::Light) == 112);
 static_assert(offsetof(gpu::Light, position) == 0);
@@ -94,10 +108,33 @@ gpu::SceneUniforms packUniforms(const Scene& scene) {
                             static_cast<int>(scene.triangles.size()),
                             static_cast<int>(scene.lights.size()));
     uniforms.options = ivec4(gpu::kAovNone, 0, 0, 0);
+    for (int code = 0; code < 256; ++code) {
+        // The sRGB transfer function (IEC 61966-2-1), in double, rounded once to float.
+        const double c = code / 255.0;
+        const double linear = c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+        uniforms.srgbToLinear[code / 4][code % 4] = static_cast<float>(linear);
+    }
     return uniforms;
 }
 
-gpu::Triangle packTriangle(const Triangle& triangle) {
+bool hasAttributes(const Triangle& triangle) {
+    return triangle.colors || triangle.texcoords[0] || triangle.texcoords[1];
+}
+
+gpu::TriangleAttributes packAttributes(const Triangle& triangle) {
+    gpu::TriangleAttributes packed{};
+    vec4* texcoords[3] = {&packed.texcoords0, &packed.texcoords1, &packed.texcoords2};
+    vec4* colors[3] = {&packed.color0, &packed.color1, &packed.color2};
+    for (std::size_t k = 0; k < 3; ++k) {
+        const glm::vec2 set0 = triangle.texcoords[0] ? (*triangle.texcoords[0])[k] : glm::vec2(0.0f);
+        const glm::vec2 set1 = triangle.texcoords[1] ? (*triangle.texcoords[1])[k] : glm::vec2(0.0f);
+        *texcoords[k] = vec4(set0, set1);
+        *colors[k] = vec4(triangle.colors ? (*triangle.colors)[k] : vec3(1.0f), 0.0f);
+    }
+    return packed;
+}
+
+gpu::Triangle packTriangle(const Triangle& triangle, int attributes) {
     gpu::Triangle packed{};
     packed.vertex0 = vec4(triangle.vertices[0], 0.0f);
     packed.vertex1 = vec4(triangle.vertices[1], 0.0f);
@@ -108,8 +145,46 @@ gpu::Triangle packTriangle(const Triangle& triangle) {
         packed.normal1 = vec4((*triangle.normals)[1], 0.0f);
         packed.normal2 = vec4((*triangle.normals)[2], 0.0f);
     }
-    packed.info = ivec4(triangle.material, triangle.normals ? 1 : 0, 0, 0);
+    packed.info = ivec4(triangle.material, triangle.normals ? 1 : 0, attributes, 0);
     return packed;
+}
+
+int packWrap(Wrap wrap) {
+    switch (wrap) {
+        case Wrap::Repeat: return gpu::kWrapRepeat;
+        case Wrap::Clamp: return gpu::kWrapClamp;
+        case Wrap::Mirror: return gpu::kWrapMirror;
+    }
+    return gpu::kWrapRepeat;
+}
+
+// Every image once, texel after texel, and each texture's place in them.
+void packTextures(const Scene& scene, PackedScene& packed) {
+    // Texel offsets travel as int.
+    constexpr std::size_t kMaxTexels = std::size_t{1} << 30;
+    std::size_t total = 0;
+    for (const TextureImage& image : scene.images) total += image.rgba.size() / 4;
+    if (total > kMaxTexels) {
+        throw InputError("the scene's textures have " + std::to_string(total) +
+                         " texels; umbra packs at most 2^30");
+    }
+    std::vector<int> firstTexel;
+    packed.texels.reserve(total);
+    for (const TextureImage& image : scene.images) {
+        firstTexel.push_back(static_cast<int>(packed.texels.size()));
+        for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
+            packed.texels.push_back(std::uint32_t{image.rgba[i]} |
+                                    std::uint32_t{image.rgba[i + 1]} << 8 |
+                                    std::uint32_t{image.rgba[i + 2]} << 16 |
+                                    std::uint32_t{image.rgba[i + 3]} << 24);
+        }
+    }
+    for (const Texture& texture : scene.textures) {
+        const TextureImage& image = scene.images[static_cast<std::size_t>(texture.image)];
+        packed.textures.push_back(
+            {ivec4(image.width, image.height, firstTexel[static_cast<std::size_t>(texture.image)], 0),
+             ivec4(packWrap(texture.wrapS), packWrap(texture.wrapT), 0, 0)});
+    }
 }
 
 gpu::Material packMaterial(const Material& material) {
@@ -121,6 +196,10 @@ gpu::Material packMaterial(const Material& material) {
     packed.info = ivec4(material.model == ShadingModel::Blinn ? gpu::kModelBlinn
                                                                : gpu::kModelPhong,
                         0, 0, 0);
+    packed.textures = ivec4(material.diffuseTexture < 0 ? gpu::kNoTexture : material.diffuseTexture,
+                            material.diffuseTexCoord,
+                            material.emissiveTexture < 0 ? gpu::kNoTexture : material.emissiveTexture,
+                            material.emissiveTexCoord);
     return packed;
 }
 
@@ -176,7 +255,13 @@ void packBvh(const Scene& scene, PackedScene& packed) {
         } else {
             packed.bvhPrimitives.push_back(firstTriangleId +
                                            static_cast<int>(packed.triangles.size()));
-            packed.triangles.push_back(packTriangle(scene.triangles[primitive - sphereCount]));
+            const Triangle& triangle = scene.triangles[primitive - sphereCount];
+            int attributes = gpu::kNoAttributes;
+            if (hasAttributes(triangle)) {
+                attributes = static_cast<int>(packed.triangleAttributes.size());
+                packed.triangleAttributes.push_back(packAttributes(triangle));
+            }
+            packed.triangles.push_back(packTriangle(triangle, attributes));
         }
     }
     packed.bvhNodes = std::move(bvh.nodes);
@@ -212,6 +297,7 @@ PackedScene pack(const Scene& scene) {
     for (const Light& light : scene.lights) {
         packed.lights.push_back(packLight(light));
     }
+    packTextures(scene, packed);
     packBvh(scene, packed);
     return packed;
 }

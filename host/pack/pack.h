@@ -15,7 +15,10 @@ struct PackedScene {
     std::vector<gpu::Sphere> spheres;
     std::vector<gpu::Plane> planes;
     std::vector<gpu::Triangle> triangles;
+    std::vector<gpu::TriangleAttributes> triangleAttributes;
     std::vector<gpu::Material> materials;
+    std::vector<gpu::Texture> textures;
+    std::vector<std::uint32_t> texels;  // every image, RGBA8 with red in the lowest byte
     std::vector<gpu::Light> lights;
     std::vector<gpu::BvhNode> bvhNodes;     // over the spheres and triangles
     std::vector<std::int32_t> bvhPrimitives;  // primitive ids in leaf order
@@ -28,6 +31,7 @@ struct PackedScene {
 // Flattens a valid Scene (as the loaders produce it) and builds its BVH; the triangles are
 // stored in the BVH's leaf order, which is the order their primitive ids count.
 // uniforms.options is left to the backend, which fills it from its RenderSettings.
+// Throws InputError when there are more primitives or texels than ids and offsets reach.
 PackedScene pack(const Scene& scene);
 
 }  // namespace umbra

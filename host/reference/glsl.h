@@ -13,6 +13,7 @@
 
 namespace umbra::reference {
 
+using glm::ivec2;
 using glm::ivec4;
 using glm::vec2;
 using glm::vec3;
@@ -21,6 +22,7 @@ using glm::vec4;
 using glm::clamp;
 using glm::cross;
 using glm::dot;
+using glm::floor;
 using glm::length;
 using glm::max;
 using glm::min;
@@ -34,7 +36,9 @@ using gpu::Material;
 using gpu::Plane;
 using gpu::SceneUniforms;
 using gpu::Sphere;
+using gpu::Texture;
 using gpu::Triangle;
+using gpu::TriangleAttributes;
 
 struct Ray {
     vec3 origin;

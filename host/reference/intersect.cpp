@@ -122,6 +122,8 @@ Surface hitSurface(const PackedScene& scene, const Ray& ray, const Hit& hit) {
     const ivec4 counts = scene.uniforms.counts;
     Surface surface;
     surface.position = ray.origin + hit.t * ray.direction;
+    surface.texcoords = vec4(0.0f);
+    surface.color = vec3(1.0f);
     if (hit.primitive < counts.x) {
         const Sphere sphere = scene.spheres[hit.primitive];
         surface.geometricNormal =
@@ -148,6 +150,17 @@ Surface hitSurface(const PackedScene& scene, const Ray& ray, const Hit& hit) {
             surface.normal = surface.geometricNormal;
         }
         surface.material = triangle.info.x;
+        if (triangle.info.z != gpu::kNoAttributes) {
+            // shading.md §3a: interpolated with the barycentrics, like the normals.
+            const TriangleAttributes attributes = scene.triangleAttributes[triangle.info.z];
+            const float b1 = hit.barycentrics.x;
+            const float b2 = hit.barycentrics.y;
+            const float b0 = 1.0f - b1 - b2;
+            surface.texcoords = b0 * attributes.texcoords0 + b1 * attributes.texcoords1 +
+                                b2 * attributes.texcoords2;
+            surface.color = b0 * vec3(attributes.color0) + b1 * vec3(attributes.color1) +
+                            b2 * vec3(attributes.color2);
+        }
     }
     if (dot(surface.geometricNormal, ray.direction) > 0.0f) {
         surface.geometricNormal = -surface.geometricNormal;

@@ -22,6 +22,8 @@ struct Surface {
     vec3 geometricNormal;
     vec3 normal;
     int material;
+    vec4 texcoords{0.0f};  // shading.md §3a: xy = set 0, zw = set 1
+    vec3 color{1.0f};      // Cv
 };
 
 // Each returns whether the ray hits at some t > tMin, and that t.
@@ -37,7 +39,8 @@ bool closestHitBruteForce(const PackedScene& scene, const Ray& ray, float tMin, 
 // Whether any surface is hit at t in (0, tMax), testing every primitive in turn.
 bool occludedBruteForce(const PackedScene& scene, const Ray& ray, float tMax);
 
-// The surface at a hit: position, normals (two-sided, shading.md §2) and material.
+// The surface at a hit: position, normals (two-sided, shading.md §2), material, and the
+// interpolated texture coordinates and vertex colour (§3a).
 Surface hitSurface(const PackedScene& scene, const Ray& ray, const Hit& hit);
 
 }  // namespace umbra::reference

@@ -3,6 +3,7 @@
 
 #include "pack/pack.h"
 #include "reference/bvh.h"
+#include "reference/texture.h"
 
 namespace umbra::reference {
 
@@ -39,7 +40,21 @@ vec3 shade(const PackedScene& scene, const Ray& ray, const Surface& surface,
     const float shininess = material.specular.w;
     const float shadowBias = scene.uniforms.ambient.w;
 
-    vec3 lit = vec3(material.emissive) + vec3(scene.uniforms.ambient) * vec3(material.ambient);
+    // shading.md §3a: D_M, A_M and E_M with the vertex colour and the textures.
+    vec3 texel = vec3(1.0f);
+    if (material.textures.x != gpu::kNoTexture) {
+        texel = sampleTexture(scene, material.textures.x,
+                              texcoordSet(surface.texcoords, material.textures.y));
+    }
+    const vec3 ambientColor = vec3(material.ambient) * surface.color * texel;
+    const vec3 diffuseColor = vec3(material.diffuse) * surface.color * texel;
+    vec3 emissiveColor = vec3(material.emissive);
+    if (material.textures.z != gpu::kNoTexture) {
+        emissiveColor = emissiveColor * sampleTexture(scene, material.textures.z,
+                                                      texcoordSet(surface.texcoords, material.textures.w));
+    }
+
+    vec3 lit = emissiveColor + vec3(scene.uniforms.ambient) * ambientColor;
     visibleLights = 0;
     for (int i = 0; i < scene.uniforms.counts.w; ++i) {
         const Light light = scene.lights[i];
@@ -69,7 +84,7 @@ vec3 shade(const PackedScene& scene, const Ray& ray, const Surface& surface,
         if (occluded(scene, shadowRay, tMax)) continue;
         visibleLights = visibleLights + 1;
 
-        const vec3 diff = dStr * (vec3(light.diffuse) * vec3(material.diffuse));
+        const vec3 diff = dStr * (vec3(light.diffuse) * diffuseColor);
         float sStr;
         if (material.info.x == gpu::kModelBlinn) {
             const vec3 H = normalize(L + V);

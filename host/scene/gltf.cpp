@@ -16,6 +16,7 @@
 #include <set>
 #include <string>
 #include <system_error>
+#include <tuple>
 #include <utility>
 
 #include <glm/geometric.hpp>
@@ -44,13 +45,13 @@
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_NO_STB_IMAGE
 #define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
 #define TINYGLTF_USE_CPP14
 #include <tiny_gltf.h>
 #pragma GCC diagnostic pop
 
 #include "errors.h"
 #include "scene/framing.h"
+#include "scene/image_decode.h"
 #include "scene/obj.h"
 
 namespace umbra {
@@ -76,11 +77,7 @@ std::string oneLine(std::string text) {
         const std::size_t stop = text.find_first_of("\r\n", first);
         text = text.substr(first, stop == std::string::npos ? std::string::npos : stop - first);
     }
-    for (char& c : text) {
-        const auto byte = static_cast<unsigned char>(c);
-        if (byte < 0x20 || byte == 0x7f) c = '?';
-    }
-    return text;
+    return withoutControlCharacters(std::move(text));
 }
 
 std::string quoted(const std::string& text) {
@@ -160,7 +157,7 @@ bool guardFileExists(const std::string& name, void* user) {
     auto& guard = *static_cast<FileGuard*>(user);
     std::string reason;
     if (guard.allowed(name, reason)) return true;
-    guard.refusal = "buffer file " + quoted(displayName(name, guard)) + " " + reason;
+    guard.refusal = "file " + quoted(displayName(name, guard)) + " " + reason;
     return false;
 }
 
@@ -171,13 +168,13 @@ bool guardReadFile(std::vector<unsigned char>* out, std::string* err, const std:
     auto& guard = *static_cast<FileGuard*>(user);
     std::string reason;
     if (!guard.allowed(name, reason)) {
-        guard.refusal = "buffer file " + quoted(displayName(name, guard)) + " " + reason;
+        guard.refusal = "file " + quoted(displayName(name, guard)) + " " + reason;
         if (err) *err = guard.refusal;
         return false;
     }
     const std::string data = readWhole(fs::weakly_canonical(guard.resolve(name)), guard.budget, reason);
     if (!reason.empty()) {
-        guard.refusal = "buffer file " + quoted(displayName(name, guard)) + " " + reason;
+        guard.refusal = "file " + quoted(displayName(name, guard)) + " " + reason;
         if (err) *err = guard.refusal;
         return false;
     }
@@ -190,9 +187,12 @@ bool refuseWrite(std::string*, const std::string&, const std::vector<unsigned ch
     return false;
 }
 
-// Textures are skipped: accept every image without decoding it.
-bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-               const unsigned char*, int, void*) {
+// tinygltf hands over each image's encoded bytes (from a file, a data URI or a buffer
+// view); they are kept as they are, and the Loader decodes those that materials use.
+bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                      const unsigned char* bytes, int size, void*) {
+    image->image.assign(bytes, bytes + size);
+    image->as_is = true;
     return true;
 }
 
@@ -345,6 +345,10 @@ public:
 
     std::size_t count(int index, const std::string& what) const {
         return checkedAccessor(index, what).count;
+    }
+
+    int components(int index, const std::string& what) const {
+        return componentsOf(checkedAccessor(index, what).type);
     }
 
 private:
@@ -508,7 +512,6 @@ public:
         : model(model), fileName(fileName), warn(warn), reader(model, fileName) {}
 
     GltfModel load() {
-        warnTextures();
         for (const auto& m : model.materials) result.mesh.materials.push_back(material(m));
         if (model.scenes.empty()) {
             // No scene: nothing is to be rendered (glTF 2.0 §3.5.1 allows it).
@@ -536,20 +539,7 @@ public:
     }
 
 private:
-    void warnTextures() {
-        bool textured = !model.textures.empty() || !model.images.empty();
-        for (const auto& mesh : model.meshes) {
-            for (const auto& primitive : mesh.primitives) {
-                for (const auto& [name, accessor] : primitive.attributes) {
-                    if (name.rfind("TEXCOORD_", 0) == 0 || name.rfind("COLOR_", 0) == 0)
-                        textured = true;
-                }
-            }
-        }
-        if (textured) warn(fileName + ": textures are not supported yet; using base colour factors");
-    }
-
-    Material material(const tinygltf::Material& m) const {
+    Material material(const tinygltf::Material& m) {
         double strength = 1.0;
         const auto it = m.extensions.find("KHR_materials_emissive_strength");
         if (it != m.extensions.end() && it->second.Has("emissiveStrength") &&
@@ -557,8 +547,91 @@ private:
             strength = it->second.Get("emissiveStrength").GetNumberAsDouble();
         }
         const auto& pbr = m.pbrMetallicRoughness;
-        return gltfMaterial(pbr.baseColorFactor, pbr.metallicFactor, pbr.roughnessFactor,
-                            m.emissiveFactor, strength, m.name);
+        Material material = gltfMaterial(pbr.baseColorFactor, pbr.metallicFactor,
+                                         pbr.roughnessFactor, m.emissiveFactor, strength, m.name);
+        const std::string name = "material " + quoted(m.name);
+        std::tie(material.diffuseTexture, material.diffuseTexCoord) =
+            texture(pbr.baseColorTexture, name + " baseColorTexture");
+        std::tie(material.emissiveTexture, material.emissiveTexCoord) =
+            texture(m.emissiveTexture, name + " emissiveTexture");
+        if (!warnedMaps && (m.normalTexture.index >= 0 || m.occlusionTexture.index >= 0 ||
+                            pbr.metallicRoughnessTexture.index >= 0)) {
+            warn(fileName + ": umbra reads base colour and emissive textures only: ignoring " +
+                 "normal, occlusion and metallic-roughness textures");
+            warnedMaps = true;
+        }
+        return material;
+    }
+
+    // A material's texture: its index in result.mesh.textures (-1: none) and texture
+    // coordinate set. Each image is decoded once, when a material first uses it.
+    std::pair<int, int> texture(const tinygltf::TextureInfo& info, const std::string& name) {
+        if (info.index < 0) return {-1, 0};
+        if (static_cast<std::size_t>(info.index) >= model.textures.size()) {
+            reader.fail(name + " names texture " + std::to_string(info.index) +
+                        ", but the file has " + std::to_string(model.textures.size()));
+        }
+        if (info.texCoord < 0 || info.texCoord >= kTexCoordSets) {
+            warn(fileName + ": " + name + " reads TEXCOORD_" + std::to_string(info.texCoord) +
+                 "; umbra reads TEXCOORD_0 and TEXCOORD_1 only, so it is ignored");
+            return {-1, 0};
+        }
+        if (info.extensions.count("KHR_texture_transform") && !warnedTransform) {
+            warn(fileName + ": ignoring KHR_texture_transform (textures are not offset, " +
+                 "rotated or scaled)");
+            warnedTransform = true;
+        }
+        const auto key = static_cast<std::size_t>(info.index);
+        if (textureSlots.empty()) textureSlots.assign(model.textures.size(), -1);
+        if (textureSlots[key] < 0) {
+            const tinygltf::Texture& t = model.textures[key];
+            const std::string textureName = "textures[" + std::to_string(info.index) + "]";
+            Texture texture;
+            texture.image = image(t.source, textureName);
+            if (t.sampler >= 0) {
+                if (static_cast<std::size_t>(t.sampler) >= model.samplers.size()) {
+                    reader.fail(textureName + " names sampler " + std::to_string(t.sampler) +
+                                ", but the file has " + std::to_string(model.samplers.size()));
+                }
+                const tinygltf::Sampler& sampler = model.samplers[static_cast<std::size_t>(t.sampler)];
+                texture.wrapS = wrap(sampler.wrapS, textureName);
+                texture.wrapT = wrap(sampler.wrapT, textureName);
+            }
+            textureSlots[key] = static_cast<int>(result.mesh.textures.size());
+            result.mesh.textures.push_back(texture);
+        }
+        return {textureSlots[key], info.texCoord};
+    }
+
+    Wrap wrap(int mode, const std::string& name) const {
+        switch (mode) {
+            case TINYGLTF_TEXTURE_WRAP_REPEAT: return Wrap::Repeat;
+            case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return Wrap::Clamp;
+            case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return Wrap::Mirror;
+            default: reader.fail(name + " has an unknown wrap mode " + std::to_string(mode));
+        }
+    }
+
+    int image(int index, const std::string& textureName) {
+        if (index < 0 || static_cast<std::size_t>(index) >= model.images.size()) {
+            reader.fail(textureName + " names image " + std::to_string(index) +
+                        ", but the file has " + std::to_string(model.images.size()));
+        }
+        const auto key = static_cast<std::size_t>(index);
+        if (imageSlots.empty()) imageSlots.assign(model.images.size(), -1);
+        if (imageSlots[key] < 0) {
+            const tinygltf::Image& image = model.images[key];
+            const std::string name = fileName + ": images[" + std::to_string(index) + "]" +
+                                     (image.uri.empty() || image.uri.starts_with("data:")
+                                          ? std::string()
+                                          : " " + quoted(image.uri));
+            if (image.image.empty()) reader.fail(name.substr(fileName.size() + 2) + " has no data");
+            const std::string_view bytes(reinterpret_cast<const char*>(image.image.data()),
+                                         image.image.size());
+            imageSlots[key] = static_cast<int>(result.mesh.images.size());
+            result.mesh.images.push_back(decodeImage(bytes, name));
+        }
+        return imageSlots[key];
     }
 
     glm::dmat4 localMatrix(const tinygltf::Node& node, const std::string& name) const {
@@ -779,6 +852,37 @@ private:
                 reader.fail(name + ": NORMAL and POSITION have different counts");
             }
         }
+        // TEXCOORD_0 and _1 (float, or normalized unsigned byte/short) and COLOR_0 (RGB or
+        // RGBA; alpha is not used), one element per vertex like NORMAL.
+        const auto perVertex = [&](const std::string& attribute, int components) {
+            const auto found = primitive.attributes.find(attribute);
+            if (found == primitive.attributes.end()) return std::vector<double>();
+            std::vector<double> values = reader.floats(found->second, components, attribute);
+            if (values.size() != vertices * static_cast<std::size_t>(components)) {
+                reader.fail(name + ": " + attribute + " and POSITION have different counts");
+            }
+            for (double v : values) {
+                if (!std::isfinite(v) || std::fabs(v) > 1e30) {
+                    reader.fail(name + ": a " + attribute + " value is not a finite number");
+                }
+            }
+            return values;
+        };
+        std::vector<double> texcoords[kTexCoordSets];
+        for (int set = 0; set < kTexCoordSets; ++set) {
+            texcoords[set] = perVertex("TEXCOORD_" + std::to_string(set), 2);
+        }
+        int colorComponents = 0;
+        if (const auto color = primitive.attributes.find("COLOR_0"); color != primitive.attributes.end()) {
+            colorComponents = reader.components(color->second, "COLOR_0");
+            if (colorComponents != 3 && colorComponents != 4) reader.fail(name + ": COLOR_0 must be VEC3 or VEC4");
+        }
+        const std::vector<double> colors = colorComponents ? perVertex("COLOR_0", colorComponents)
+                                                           : std::vector<double>();
+        if (!warnedColorSets && primitive.attributes.count("COLOR_1")) {
+            warn(fileName + ": umbra uses COLOR_0 only; ignoring COLOR_1 and above");
+            warnedColorSets = true;
+        }
         std::vector<std::uint32_t> order;
         if (primitive.indices >= 0) {
             order = reader.indices(primitive.indices);
@@ -797,6 +901,7 @@ private:
                         static_cast<float>(positions[3 * i + 2]));
         };
         const auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+            const std::uint32_t ids[3] = {a, b, c};
             Triangle t;
             t.vertices[0] = corner(a);
             t.vertices[1] = corner(b);
@@ -804,7 +909,6 @@ private:
             t.material = material;
             if (!normals.empty()) {
                 std::array<vec3, 3> n;
-                const std::uint32_t ids[3] = {a, b, c};
                 bool usable = true;
                 for (int k = 0; k < 3; ++k) {
                     const glm::dvec3 v(normals[3 * ids[k]], normals[3 * ids[k] + 1],
@@ -814,6 +918,27 @@ private:
                     else n[static_cast<std::size_t>(k)] = vec3(v / length);
                 }
                 if (usable) t.normals = n;
+            }
+            for (int set = 0; set < kTexCoordSets; ++set) {
+                if (texcoords[set].empty()) continue;
+                std::array<glm::vec2, 3> uv;
+                for (int k = 0; k < 3; ++k) {
+                    uv[static_cast<std::size_t>(k)] =
+                        glm::vec2(static_cast<float>(texcoords[set][2 * ids[k]]),
+                                  static_cast<float>(texcoords[set][2 * ids[k] + 1]));
+                }
+                t.texcoords[set] = uv;
+            }
+            if (!colors.empty()) {
+                const auto stride = static_cast<std::size_t>(colorComponents);
+                std::array<vec3, 3> rgb;
+                for (int k = 0; k < 3; ++k) {
+                    const std::size_t at = stride * ids[k];
+                    rgb[static_cast<std::size_t>(k)] =
+                        vec3(static_cast<float>(colors[at]), static_cast<float>(colors[at + 1]),
+                             static_cast<float>(colors[at + 2]));
+                }
+                t.colors = rgb;
             }
             part.triangles.push_back(t);
         };
@@ -841,6 +966,11 @@ private:
     std::size_t instances = 0;
     bool needsDefaultMaterial = false;
     bool warnedModes = false;
+    bool warnedMaps = false;
+    bool warnedTransform = false;
+    bool warnedColorSets = false;
+    std::vector<int> textureSlots;  // model.textures -> result.mesh.textures, -1: not yet
+    std::vector<int> imageSlots;    // model.images -> result.mesh.images
 };
 
 }  // namespace
@@ -865,7 +995,7 @@ GltfModel loadGltf(const std::filesystem::path& file, const Warnings& warn) {
     try {
         precheck(jsonText(bytes, binary), fileName);
         tinygltf::TinyGLTF gltf;
-        gltf.SetImageLoader(skipImage, nullptr);
+        gltf.SetImageLoader(keepEncodedImage, nullptr);
         gltf.SetFsCallbacks(
             tinygltf::FsCallbacks{guardFileExists, guardExpandPath, guardReadFile, refuseWrite, &guard});
         std::string err;
@@ -877,7 +1007,9 @@ GltfModel loadGltf(const std::filesystem::path& file, const Warnings& warn) {
                                                static_cast<unsigned int>(bytes.size()), baseDir)
                    : gltf.LoadASCIIFromString(&model, &err, &warnings, bytes.data(),
                                               static_cast<unsigned int>(bytes.size()), baseDir);
-        if (!ok) {
+        // An image file that tinygltf cannot read is only its warning: the guard's refusal
+        // (outside the folder, missing, a folder) makes it an error all the same.
+        if (!ok || !guard.refusal.empty()) {
             throw InputError(oneLine(fileName + ": " +
                                      (!guard.refusal.empty() ? guard.refusal
                                       : err.empty()          ? std::string("not a valid glTF file")

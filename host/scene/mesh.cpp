@@ -73,22 +73,37 @@ bool transformMesh(Mesh& mesh, const glm::dmat4& matrix) {
     }
     if (mirrored) {
         // Mirroring turns counter-clockwise into clockwise: swap corners 1 and 2 back.
-        for (std::size_t i = 0; i < moved.size(); ++i) {
-            std::swap(moved[i].vertices[1], moved[i].vertices[2]);
-            if (moved[i].normals) std::swap((*moved[i].normals)[1], (*moved[i].normals)[2]);
-            if (i < mesh.texcoords.size() && mesh.texcoords[i]) {
-                std::swap((*mesh.texcoords[i])[1], (*mesh.texcoords[i])[2]);
-            }
-        }
+        for (Triangle& triangle : moved) reverseWinding(triangle);
     }
     mesh.triangles = std::move(moved);
     return true;
 }
 
+void reverseWinding(Triangle& triangle) {
+    std::swap(triangle.vertices[1], triangle.vertices[2]);
+    if (triangle.normals) std::swap((*triangle.normals)[1], (*triangle.normals)[2]);
+    for (auto& set : triangle.texcoords) {
+        if (set) std::swap((*set)[1], (*set)[2]);
+    }
+    if (triangle.colors) std::swap((*triangle.colors)[1], (*triangle.colors)[2]);
+}
+
 void addMesh(Scene& scene, const Mesh& mesh, std::optional<int> material) {
     const int offset = static_cast<int>(scene.materials.size());
-    if (!material)
-        scene.materials.insert(scene.materials.end(), mesh.materials.begin(), mesh.materials.end());
+    if (!material) {
+        const int textureOffset = static_cast<int>(scene.textures.size());
+        const int imageOffset = static_cast<int>(scene.images.size());
+        for (Material m : mesh.materials) {
+            if (m.diffuseTexture >= 0) m.diffuseTexture += textureOffset;
+            if (m.emissiveTexture >= 0) m.emissiveTexture += textureOffset;
+            scene.materials.push_back(m);
+        }
+        for (Texture texture : mesh.textures) {
+            texture.image += imageOffset;
+            scene.textures.push_back(texture);
+        }
+        scene.images.insert(scene.images.end(), mesh.images.begin(), mesh.images.end());
+    }
     scene.triangles.reserve(scene.triangles.size() + mesh.triangles.size());
     for (Triangle triangle : mesh.triangles) {
         triangle.material = material ? *material : triangle.material + offset;

@@ -1,5 +1,5 @@
 #pragma once
-// A triangle mesh read from a model file (OBJ today, glTF later), before it joins a Scene:
+// A triangle mesh read from a model file (OBJ or glTF), before it joins a Scene:
 // its own materials, its triangles, and the transform a scene gives it (scene-format.md
 // `mesh` objects).
 #include <array>
@@ -14,11 +14,10 @@
 namespace umbra {
 
 struct Mesh {
-    std::vector<Material> materials;
+    std::vector<Material> materials;  // their textures index `textures`
+    std::vector<TextureImage> images;
+    std::vector<Texture> textures;    // Texture::image indexes `images`
     std::vector<Triangle> triangles;  // Triangle::material indexes `materials`
-    // Per triangle, parallel to `triangles`: the corners' texture coordinates with v = 0 at
-    // the top (shading.md §3a), kept for texture support; absent where a face has none.
-    std::vector<std::optional<std::array<glm::vec2, 3>>> texcoords;
 };
 
 // scene-format.md: `transform` of a mesh object.
@@ -37,8 +36,12 @@ glm::dmat4 transformMatrix(const MeshTransform& transform);
 // leave float range.
 bool transformMesh(Mesh& mesh, const glm::dmat4& matrix);
 
-// Appends the mesh's triangles to the scene, with its materials after the scene's; or, with
-// `material` (an index into scene.materials), every triangle in that one.
+// Swaps corners 1 and 2 with all they carry: the other side becomes the front.
+void reverseWinding(Triangle& triangle);
+
+// Appends the mesh's triangles to the scene, with its materials, textures and images after
+// the scene's; or, with `material` (an index into scene.materials), every triangle in that
+// one, and the mesh's own materials and textures left out.
 void addMesh(Scene& scene, const Mesh& mesh, std::optional<int> material = std::nullopt);
 
 }  // namespace umbra

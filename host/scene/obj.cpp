@@ -18,6 +18,7 @@
 #include <glm/geometric.hpp>
 
 #include "errors.h"
+#include "scene/image_decode.h"
 
 namespace umbra {
 namespace {
@@ -26,14 +27,6 @@ constexpr std::string_view kSpaces = " \t\r\v\f";
 constexpr auto npos = std::string_view::npos;
 
 // ---- One-line messages --------------------------------------------------------------------
-
-std::string withoutControlCharacters(std::string text) {
-    for (char& c : text) {
-        const auto byte = static_cast<unsigned char>(c);
-        if (byte < 0x20 || byte == 0x7f) c = '?';
-    }
-    return text;
-}
 
 // Text from the file, for a message: quoted, ASCII, short.
 std::string shownText(std::string_view text) {
@@ -228,6 +221,48 @@ bool isTextureStatement(std::string_view keyword) {
            keyword == "decal" || keyword == "refl" || keyword == "norm";
 }
 
+// map_Kd / map_Ke: [options] file. Of the options only "-clamp on|off" changes umbra's
+// picture; the others (offsets, scales, blending, bump multipliers) are skipped with their
+// values. The file name is the rest of the line, spaces included.
+std::string textureMap(std::string_view arguments, std::string_view keyword,
+                       const LineReader& lines, Wrap& wrap, bool& optionsIgnored) {
+    static const std::map<std::string_view, std::size_t, std::less<>> kValues = {
+        {"-blendu", 1}, {"-blendv", 1}, {"-bm", 1}, {"-boost", 1}, {"-cc", 1}, {"-clamp", 1},
+        {"-imfchan", 1}, {"-mm", 2}, {"-o", 3}, {"-s", 3}, {"-t", 3}, {"-texres", 1}, {"-type", 1}};
+    std::string_view rest = trim(arguments);
+    while (rest.starts_with('-')) {
+        std::string_view peek = rest;
+        const std::string_view option = nextToken(peek);
+        const auto known = kValues.find(option);
+        if (known == kValues.end()) {
+            lines.fail(std::string(keyword) + ": unknown option " + shownText(option));
+        }
+        std::vector<std::string_view> values;
+        for (std::size_t i = 0; i < known->second; ++i) {
+            std::string_view next = peek;
+            const std::string_view value = nextToken(next);
+            if (value.empty()) break;
+            // -o, -s, -t take 1 to 3 numbers; the first non-number starts the file name.
+            const bool numeric = value.find_first_not_of("+-.0123456789eE") == std::string_view::npos;
+            if (i > 0 && known->second == 3 && !numeric) break;
+            values.push_back(value);
+            peek = next;
+        }
+        if (values.empty()) lines.fail(std::string(keyword) + ": " + shownText(option) + " needs a value");
+        if (option == "-clamp") {
+            if (values[0] != "on" && values[0] != "off") {
+                lines.fail(std::string(keyword) + ": -clamp must be on or off");
+            }
+            wrap = values[0] == "on" ? Wrap::Clamp : Wrap::Repeat;
+        } else {
+            optionsIgnored = true;
+        }
+        rest = trim(peek);
+    }
+    if (rest.empty()) lines.fail(std::string(keyword) + " needs a file name");
+    return std::string(rest);
+}
+
 // Ka, Kd, Ks, Ke: "r g b", or one number for all three. Never negative.
 vec3 colour(std::string_view arguments, std::string_view keyword, const LineReader& lines) {
     std::string_view peek = arguments;
@@ -393,9 +428,9 @@ private:
                 if (withTexcoords) uv[k] = texcoords[*fan[k]->texcoord];
             }
             if (withNormals) triangle.normals = n;
+            if (withTexcoords) triangle.texcoords[0] = uv;
             triangle.material = currentMaterial;
             mesh.triangles.push_back(triangle);
-            mesh.texcoords.push_back(withTexcoords ? std::optional(uv) : std::nullopt);
         }
     }
 
@@ -433,8 +468,10 @@ private:
                 libraryMissing = true;
                 continue;
             }
-            for (Material& material : parseMtl(text, file.string(), warn)) {
-                const std::string materialName = material.name;
+            for (MtlMaterial& material : parseMtl(text, file.string(), warn)) {
+                const std::string materialName = material.material.name;
+                material.diffuseMap = texturePath(file, material.diffuseMap);
+                material.emissiveMap = texturePath(file, material.emissiveMap);
                 if (!library.emplace(materialName, std::move(material)).second) {
                     warn(file.string() + ": material " + shownText(materialName) +
                          " is also defined by an earlier .mtl file, which is used");
@@ -467,7 +504,7 @@ private:
                 const auto& [material, line] = usedNames[s];
                 if (const auto found = library.find(material); found != library.end()) {
                     resolved[s] = static_cast<int>(mesh.materials.size());
-                    mesh.materials.push_back(found->second);
+                    mesh.materials.push_back(withTextures(found->second));
                 } else {
                     // After a missing .mtl file its warning says it all.
                     if (!libraryMissing) {
@@ -481,6 +518,46 @@ private:
             triangle.material = resolved[s];
         }
         return std::move(mesh);
+    }
+
+    // A map's file is named relative to the .mtl file that names it.
+    static std::string texturePath(const std::filesystem::path& mtlFile, const std::string& map) {
+        return map.empty() ? map : (mtlFile.parent_path() / map).string();
+    }
+
+    Material withTextures(const MtlMaterial& source) {
+        Material material = source.material;
+        material.diffuseTexture = texture(source.diffuseMap, source.wrap);
+        material.emissiveTexture = texture(source.emissiveMap, source.wrap);
+        return material;
+    }
+
+    // The index in mesh.textures of the texture of `file` (each file decoded once), or -1
+    // when there is none or it cannot be read.
+    int texture(const std::string& file, Wrap wrap) {
+        if (file.empty()) return -1;
+        const auto [slot, added] = textureSlots.emplace(std::pair(file, wrap), -1);
+        if (!added) return slot->second;
+        int image = -1;
+        if (const auto known = imageSlots.find(file); known != imageSlots.end()) {
+            image = known->second;
+        } else {
+            std::string bytes;
+            try {
+                bytes = readModelFile(file);
+            } catch (const InputError& error) {
+                warn(std::string(error.what()) + "; the material keeps its colour");
+                imageSlots.emplace(file, -1);
+                return -1;
+            }
+            image = static_cast<int>(mesh.images.size());
+            mesh.images.push_back(decodeImage(bytes, file));
+            imageSlots.emplace(file, image);
+        }
+        if (image < 0) return -1;
+        slot->second = static_cast<int>(mesh.textures.size());
+        mesh.textures.push_back(Texture{image, wrap, wrap});
+        return slot->second;
     }
 
     LineReader lines;
@@ -500,8 +577,10 @@ private:
     std::map<std::string, int, std::less<>> slots;
     int currentMaterial = -1;
 
-    std::map<std::string, Material, std::less<>> library;  // every .mtl file's materials
+    std::map<std::string, MtlMaterial, std::less<>> library;  // every .mtl file's materials
     std::set<std::string> loadedLibraries;
+    std::map<std::string, int> imageSlots;  // texture file -> mesh.images index, -1: unreadable
+    std::map<std::pair<std::string, Wrap>, int> textureSlots;
     bool libraryMissing = false;
 
     Mesh mesh;
@@ -509,18 +588,19 @@ private:
 
 }  // namespace
 
-std::vector<Material> parseMtl(std::string_view text, const std::string& fileName,
-                               const Warnings& warn) {
+std::vector<MtlMaterial> parseMtl(std::string_view text, const std::string& fileName,
+                                  const Warnings& warn) {
     LineReader lines(text, fileName);
     IgnoredStatements ignored(warn);
-    std::vector<Material> materials;
+    std::vector<MtlMaterial> materials;
     std::set<std::string, std::less<>> names;
     bool skipping = false;    // inside a repeated newmtl, whose first definition stays
     bool hasAmbient = false;  // scene-format.md: ambient defaults to the diffuse colour
-    bool warnedTextures = false;
+    bool warnedMaps = false;
+    bool warnedOptions = false;
     const auto finishMaterial = [&]() {
         if (!skipping && !materials.empty() && !hasAmbient) {
-            materials.back().ambient = materials.back().diffuse;
+            materials.back().material.ambient = materials.back().material.diffuse;
         }
     };
 
@@ -538,17 +618,31 @@ std::vector<Material> parseMtl(std::string_view text, const std::string& fileNam
                 continue;
             }
             materials.emplace_back();
-            materials.back().name = material;
+            materials.back().material.name = material;
             continue;
         }
         const bool mapped = keyword == "Ka" || keyword == "Kd" || keyword == "Ks" ||
                             keyword == "Ke" || keyword == "Ns";
+        if (keyword == "map_Kd" || keyword == "map_Ke") {
+            if (materials.empty()) lines.fail(std::string(keyword) + " comes before any newmtl");
+            bool optionsIgnored = false;
+            Wrap wrap = Wrap::Repeat;
+            const std::string file = textureMap(arguments, keyword, lines, wrap, optionsIgnored);
+            if (optionsIgnored && !warnedOptions) {
+                warn(lines.where() + ": ignoring texture map options other than -clamp");
+            }
+            warnedOptions = warnedOptions || optionsIgnored;
+            if (skipping) continue;
+            (keyword == "map_Kd" ? materials.back().diffuseMap : materials.back().emissiveMap) = file;
+            materials.back().wrap = wrap;
+            continue;
+        }
         if (isTextureStatement(keyword)) {
-            if (!warnedTextures) {
-                warn(lines.where() + ": textures are not supported yet: ignoring " +
+            if (!warnedMaps) {
+                warn(lines.where() + ": umbra reads map_Kd and map_Ke only: ignoring " +
                      std::string(keyword) + " and the file's other texture maps");
             }
-            warnedTextures = true;
+            warnedMaps = true;
             continue;
         }
         if (!mapped) {
@@ -561,7 +655,7 @@ std::vector<Material> parseMtl(std::string_view text, const std::string& fileNam
         }
         if (materials.empty()) lines.fail(std::string(keyword) + " comes before any newmtl");
         Material scratch;
-        Material& m = skipping ? scratch : materials.back();  // a repeat is still checked
+        Material& m = skipping ? scratch : materials.back().material;  // a repeat is still checked
         if (keyword == "Ka") {
             m.ambient = colour(arguments, keyword, lines);
             hasAmbient = true;

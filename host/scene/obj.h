@@ -21,8 +21,10 @@ inline constexpr std::size_t kMaxObjTriangles = std::size_t{1} << 26;
 // materials are those its faces use, in the order of first use; faces without a usable
 // material get scene-format.md's default material, named "default". Every error is an
 // InputError of one line, "<file>:<line>: <what>", or "<file>: cannot read: <reason>".
-// Warnings (ignored statements and textures, a missing .mtl file, an unknown material) go
-// to `warn`, at most one per kind and file.
+// map_Kd and map_Ke textures are decoded (PNG, JPEG); a texture file that cannot be read
+// is a warning and leaves the colour alone, one that cannot be decoded is an error.
+// Warnings (ignored statements and texture maps, a missing .mtl or texture file, an unknown
+// material) go to `warn`, at most one per kind and file.
 Mesh loadObj(const std::filesystem::path& file, const Warnings& warn = printWarning);
 
 // The same from text already read: `fileName` names it in messages, `baseDir` resolves
@@ -30,9 +32,19 @@ Mesh loadObj(const std::filesystem::path& file, const Warnings& warn = printWarn
 Mesh parseObj(std::string_view text, const std::string& fileName,
               const std::filesystem::path& baseDir, const Warnings& warn = printWarning);
 
+// A material of an .mtl file with the texture files it names (relative to the .mtl file's
+// folder; empty: none). Material::diffuseTexture and emissiveTexture stay -1 until the OBJ
+// reader loads these.
+struct MtlMaterial {
+    Material material;
+    std::string diffuseMap;   // map_Kd
+    std::string emissiveMap;  // map_Ke
+    Wrap wrap = Wrap::Repeat;  // -clamp on: Clamp
+};
+
 // One .mtl file's materials, in file order; names are unique (a repeated newmtl is a
 // warning and the first definition stays). Errors as for parseObj.
-std::vector<Material> parseMtl(std::string_view text, const std::string& fileName,
-                               const Warnings& warn = printWarning);
+std::vector<MtlMaterial> parseMtl(std::string_view text, const std::string& fileName,
+                                  const Warnings& warn = printWarning);
 
 }  // namespace umbra

@@ -2,22 +2,26 @@
 // The meaning of a scene, whatever file it came from (DESIGN.md "The flow"). Loaders fill
 // it in; pack() flattens it for the backends. Defaults are scene-format.md's.
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 namespace umbra {
 
+using glm::vec2;
 using glm::vec3;
 
 enum class Projection { Perspective, Orthographic };
 enum class Encoding { Linear, Srgb };
 enum class ShadingModel { Phong, Blinn };
 enum class LightType { Point, Spot, Directional };
+enum class Wrap { Repeat, Clamp, Mirror };  // shading.md §3a, per texture axis
 
 struct Camera {
     vec3 position{0.0f, 0.0f, 0.0f};
@@ -38,6 +42,27 @@ struct Material {
     vec3 emissive{0.0f, 0.0f, 0.0f};
     float shininess = 1.0f;
     ShadingModel model = ShadingModel::Phong;
+    // shading.md §3a: indexes into Scene::textures (-1: none), and which of a triangle's
+    // texture coordinate sets each one reads.
+    int diffuseTexture = -1;
+    int diffuseTexCoord = 0;
+    int emissiveTexture = -1;
+    int emissiveTexCoord = 0;
+};
+
+// An 8-bit sRGB-encoded RGBA picture, row 0 at the top (v = 0, shading.md §3a).
+struct TextureImage {
+    std::string name;  // the file or glTF image it came from, for messages
+    int width = 0;
+    int height = 0;
+    std::vector<std::uint8_t> rgba;  // width * height * 4 bytes
+};
+
+// An image and how texture coordinates outside [0, 1] reach it (glTF's texture + sampler).
+struct Texture {
+    int image = 0;  // index into Scene::images
+    Wrap wrapS = Wrap::Repeat;
+    Wrap wrapT = Wrap::Repeat;
 };
 
 struct Light {
@@ -65,10 +90,16 @@ struct Plane {
     int material = 0;
 };
 
+// Texture coordinate sets a triangle can carry (glTF TEXCOORD_0 and TEXCOORD_1).
+inline constexpr int kTexCoordSets = 2;
+
 struct Triangle {
     vec3 vertices[3];
     std::optional<std::array<vec3, 3>> normals;  // vertex normals; absent: the face normal
     int material = 0;
+    // Per corner, v = 0 at the top of the image (shading.md §3a); absent: (0, 0).
+    std::optional<std::array<vec2, 3>> texcoords[kTexCoordSets] = {};
+    std::optional<std::array<vec3, 3>> colors = {};  // linear vertex colours; absent: white
 };
 
 struct Scene {
@@ -79,6 +110,8 @@ struct Scene {
     float shadowBias = 1e-4f;
     Encoding encoding = Encoding::Linear;
     std::vector<Material> materials;
+    std::vector<TextureImage> images;
+    std::vector<Texture> textures;
     std::vector<Light> lights;
     std::vector<Sphere> spheres;
     std::vector<Plane> planes;

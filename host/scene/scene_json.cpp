@@ -43,15 +43,6 @@ constexpr std::uintmax_t kMaxSceneBytes = std::uintmax_t{256} << 20;
 
 // ---- One-line messages --------------------------------------------------------------------
 
-// scene-format.md "Errors": one line. A file name or text from the file may hold anything.
-std::string withoutControlCharacters(std::string text) {
-    for (char& c : text) {
-        const auto byte = static_cast<unsigned char>(c);
-        if (byte < 0x20 || byte == 0x7f) c = '?';
-    }
-    return text;
-}
-
 [[noreturn]] void fail(const std::string& fileName, std::string_view what) {
     throw InputError(withoutControlCharacters(fileName + ": " + std::string(what)));
 }

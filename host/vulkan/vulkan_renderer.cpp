@@ -132,7 +132,9 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
                               vk::ShaderStageFlagBits::eCompute);
         for (int binding : {gpu::kBindingSpheres, gpu::kBindingPlanes, gpu::kBindingTriangles,
                             gpu::kBindingMaterials, gpu::kBindingLights, gpu::kBindingImage,
-                            gpu::kBindingBvhNodes, gpu::kBindingBvhPrimitives}) {
+                            gpu::kBindingBvhNodes, gpu::kBindingBvhPrimitives,
+                            gpu::kBindingTriangleAttributes, gpu::kBindingTextures,
+                            gpu::kBindingTexels}) {
             bindings.emplace_back(binding, vk::DescriptorType::eStorageBuffer, 1,
                                   vk::ShaderStageFlagBits::eCompute);
         }
@@ -278,6 +280,10 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
         arrayOf(gpu::kBindingLights, scene.lights, "umbra lights"),
         arrayOf(gpu::kBindingBvhNodes, scene.bvhNodes, "umbra BVH nodes"),
         arrayOf(gpu::kBindingBvhPrimitives, scene.bvhPrimitives, "umbra BVH primitives"),
+        arrayOf(gpu::kBindingTriangleAttributes, scene.triangleAttributes,
+                "umbra triangle attributes"),
+        arrayOf(gpu::kBindingTextures, scene.textures, "umbra textures"),
+        arrayOf(gpu::kBindingTexels, scene.texels, "umbra texels"),
     };
     const vk::DeviceSize range = limits.maxStorageBufferRange;
     for (const SceneArray& array : arrays) {

@@ -5,12 +5,14 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "image/agreement.h"
 #include "image/write.h"
@@ -29,9 +31,9 @@ struct Renders {
     Image shadow;
 };
 
-Renders renderAll(const Scene& scene, Backend backend) {
-    return {test::render(scene, Aov::None, backend), test::render(scene, Aov::Primitive, backend),
-            test::render(scene, Aov::Shadow, backend)};
+Renders renderAll(const PackedScene& packed, Backend backend) {
+    return {test::render(packed, Aov::None, backend), test::render(packed, Aov::Primitive, backend),
+            test::render(packed, Aov::Shadow, backend)};
 }
 
 fs::path outputFolder(const std::string& name) {
@@ -53,8 +55,9 @@ std::string writeFailureImages(const std::string& name, const Renders& cpu, cons
 }
 
 void expectParity(const Scene& scene, const std::string& name) {
-    const Renders cpu = renderAll(scene, Backend::Cpu);
-    const Renders gpu = renderAll(scene, Backend::Gpu);
+    const PackedScene packed = pack(scene);
+    const Renders cpu = renderAll(packed, Backend::Cpu);
+    const Renders gpu = renderAll(packed, Backend::Gpu);
 
     // DESIGN.md: the primitive ids match, but for the §6 allowance of 0.1% for edges where
     // one ulp flips a hit.
@@ -116,6 +119,46 @@ TEST_P(ShippedScene, AgreesWithReference) {
 INSTANTIATE_TEST_SUITE_P(Parity, ShippedScene, ::testing::ValuesIn(shippedScenes()),
                          [](const ::testing::TestParamInfo<std::string>& info) {
                              return testName(fs::path(info.param).stem().string());
+                         });
+
+// --- Every model of scenes/models (its models.json), loaded on its own and small ---
+
+struct Model {
+    std::string file;
+    std::size_t triangles = 0;
+    std::size_t images = 0;
+    bool large = false;
+};
+
+std::vector<Model> shippedModels() {
+    std::ifstream in(UMBRA_SOURCE_DIR "/scenes/models/models.json");
+    const nlohmann::json manifest = nlohmann::json::parse(in);
+    std::vector<Model> models;
+    for (const auto& entry : manifest.at("models")) {
+        models.push_back({entry.at("file").get<std::string>(), entry.at("triangles").get<std::size_t>(),
+                          entry.at("images").get<std::size_t>(), entry.value("large", false)});
+    }
+    return models;
+}
+
+class ShippedModel : public ::testing::TestWithParam<Model> {};
+
+TEST_P(ShippedModel, LoadsWithItsTrianglesAndImagesAndAgreesWithReference) {
+#if defined(__SANITIZE_ADDRESS__)
+    if (GetParam().large) GTEST_SKIP() << "a million triangles take minutes under the sanitizers";
+#endif
+    const fs::path file = fs::path(UMBRA_SOURCE_DIR "/scenes/models") / GetParam().file;
+    Scene scene = loadScene(file, [](const std::string&) {});
+    EXPECT_EQ(scene.triangles.size(), GetParam().triangles);
+    EXPECT_EQ(scene.images.size(), GetParam().images);
+    scene.camera.width = 64;
+    scene.camera.height = 48;
+    expectParity(scene, testName(file.stem().string() + file.extension().string()));
+}
+
+INSTANTIATE_TEST_SUITE_P(Parity, ShippedModel, ::testing::ValuesIn(shippedModels()),
+                         [](const ::testing::TestParamInfo<Model>& info) {
+                             return testName(info.param.file);
                          });
 
 // --- Seeded random scenes (random_scene.h) ---

@@ -88,13 +88,18 @@ inline Light pointLight(vec3 position, vec3 diffuse = vec3(1.0f), vec3 specular 
     return light;
 }
 
-inline Image render(const Scene& scene, Aov aov = Aov::None, Backend backend = Backend::Cpu,
+inline Image render(const PackedScene& packed, Aov aov = Aov::None, Backend backend = Backend::Cpu,
                     unsigned threads = 0) {
     RenderSettings settings;
     settings.aov = aov;
     settings.threads = threads;
-    if (backend == Backend::Gpu) return sharedRenderer().render(pack(scene), settings);
-    return renderReference(pack(scene), settings);
+    if (backend == Backend::Gpu) return sharedRenderer().render(packed, settings);
+    return renderReference(packed, settings);
+}
+
+inline Image render(const Scene& scene, Aov aov = Aov::None, Backend backend = Backend::Cpu,
+                    unsigned threads = 0) {
+    return render(pack(scene), aov, backend, threads);
 }
 
 // A test body that runs once per backend (DESIGN.md "One test body runs for both backends").

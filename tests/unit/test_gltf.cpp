@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include "encode_image.h"
 #include "errors.h"
 #include "scene_builders.h"
 #include "scene/framing.h"
@@ -428,7 +429,7 @@ TEST_F(Gltf, MaterialsMapMetallicRoughnessToPhong) {
         R"("roughnessFactor":0.5},"emissiveFactor":[1,0.5,0],)"
         R"("extensions":{"KHR_materials_emissive_strength":{"emissiveStrength":4}}},)"
         R"({"pbrMetallicRoughness":{"baseColorFactor":[0.5,0.25,1,1],"metallicFactor":1,"roughnessFactor":0}}])");
-    text.replace(text.find("\"POSITION\":0}"), 13, "\"POSITION\":0,\"TEXCOORD_0\":0},\"material\":0");
+    text.replace(text.find("\"POSITION\":0}"), 13, "\"POSITION\":0},\"material\":0");
     const GltfModel model = load(text);
     ASSERT_EQ(model.mesh.materials.size(), 2u);
     const Material& m = model.mesh.materials[0];
@@ -441,9 +442,116 @@ TEST_F(Gltf, MaterialsMapMetallicRoughnessToPhong) {
     EXPECT_TRUE(near(metal.specular, {0.5f, 0.25f, 1}));
     EXPECT_FLOAT_EQ(metal.shininess, 1000.0f);
     EXPECT_EQ(model.mesh.triangles[0].material, 0);
+    EXPECT_TRUE(warnings.empty());
+}
+
+// ---- Texture coordinates, vertex colours and textures (shading.md §3a) ----------------------
+
+// The unit triangle with TEXCOORD_0 (float), TEXCOORD_1 (normalized u16) and COLOR_0
+// (normalized u8 RGBA), one material with a base colour texture (set 0, clamp x mirror) and
+// an emissive texture (set 1, no sampler: repeat) of the same image, `imageUri`.
+std::string texturedModel(const std::string& imageUri, const std::string& baseColorTexture =
+                                                           R"({"index":0,"texCoord":0})") {
+    Bytes bytes;
+    bytes.add<float>({0, 0, 0, 1, 0, 0, 0, 1, 0});
+    bytes.add<float>({0, 0, 1, 0, 0, 1});
+    bytes.add<std::uint16_t>({0, 0, 65535, 0, 0, 32768});
+    bytes.add<std::uint8_t>({255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 51, 255});
+    return R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
+           R"("meshes":[{"primitives":[{"attributes":{"POSITION":0,"TEXCOORD_0":1,"TEXCOORD_1":2,)"
+           R"("COLOR_0":3},"material":0}]}],)"
+           R"("materials":[{"pbrMetallicRoughness":{"baseColorTexture":)" + baseColorTexture +
+           R"(},"emissiveTexture":{"index":1,"texCoord":1},"emissiveFactor":[1,1,1]}],)"
+           R"("textures":[{"source":0,"sampler":0},{"source":0}],)"
+           R"("samplers":[{"wrapS":33071,"wrapT":33648}],"images":[{"uri":")" + imageUri + R"("}],)"
+           R"("buffers":[{"byteLength":)" + bytes.size() + R"(,"uri":")" + bytes.uri() + R"("}],)"
+           R"("bufferViews":[{"buffer":0,"byteLength":)" + bytes.size() + R"(}],)"
+           R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"},)"
+           R"({"bufferView":0,"byteOffset":36,"componentType":5126,"count":3,"type":"VEC2"},)"
+           R"({"bufferView":0,"byteOffset":60,"componentType":5123,"normalized":true,"count":3,"type":"VEC2"},)"
+           R"({"bufferView":0,"byteOffset":72,"componentType":5121,"normalized":true,"count":3,"type":"VEC4"}]})";
+}
+
+const std::vector<std::uint8_t> kTwoTexels = {10, 20, 30, 255, 40, 50, 60, 128};
+
+TEST_F(Gltf, TexcoordsColoursAndTexturesReachTheMesh) {
+    write("tex.png", test::encodePng(2, 1, 4, kTwoTexels));
+    const GltfModel model = load(texturedModel("tex.png"));
+    ASSERT_EQ(model.mesh.triangles.size(), 1u);
+    const Triangle& t = model.mesh.triangles[0];
+    ASSERT_TRUE(t.texcoords[0]);
+    EXPECT_EQ((*t.texcoords[0])[1], glm::vec2(1, 0));
+    EXPECT_EQ((*t.texcoords[0])[2], glm::vec2(0, 1));
+    ASSERT_TRUE(t.texcoords[1]);
+    EXPECT_EQ((*t.texcoords[1])[1], glm::vec2(1, 0));
+    EXPECT_NEAR((*t.texcoords[1])[2].y, 32768.0f / 65535.0f, 1e-7f);
+    ASSERT_TRUE(t.colors);
+    EXPECT_TRUE(near((*t.colors)[0], {1, 0, 0}, 1e-7f));
+    EXPECT_TRUE(near((*t.colors)[2], {0, 0, 0.2f}, 1e-7f));
+
+    ASSERT_EQ(model.mesh.images.size(), 1u);  // two textures, one image decoded once
+    EXPECT_EQ(model.mesh.images[0].width, 2);
+    EXPECT_EQ(model.mesh.images[0].rgba, kTwoTexels);
+    ASSERT_EQ(model.mesh.textures.size(), 2u);
+    EXPECT_EQ(model.mesh.textures[0].wrapS, Wrap::Clamp);
+    EXPECT_EQ(model.mesh.textures[0].wrapT, Wrap::Mirror);
+    EXPECT_EQ(model.mesh.textures[1].wrapS, Wrap::Repeat);
+    EXPECT_EQ(model.mesh.textures[1].wrapT, Wrap::Repeat);
+    const Material& m = model.mesh.materials[0];
+    EXPECT_EQ(m.diffuseTexture, 0);
+    EXPECT_EQ(m.diffuseTexCoord, 0);
+    EXPECT_EQ(m.emissiveTexture, 1);
+    EXPECT_EQ(m.emissiveTexCoord, 1);
+    EXPECT_TRUE(near(m.diffuse, vec3(1.0f)));  // the default baseColorFactor
+    EXPECT_TRUE(warnings.empty()) << warnings[0];
+}
+
+TEST_F(Gltf, NegativeScaleSwapsTexcoordsAndColoursWithTheCorners) {
+    write("tex.png", test::encodePng(2, 1, 4, kTwoTexels));
+    std::string text = texturedModel("tex.png");
+    text.replace(text.find(R"({"mesh":0})"), 10, R"({"mesh":0,"scale":[-1,1,1]})");
+    const Triangle t = load(text).mesh.triangles[0];
+    EXPECT_TRUE(near(t.vertices[1], {0, 1, 0}));  // corners 1 and 2 swapped
+    EXPECT_EQ((*t.texcoords[0])[1], glm::vec2(0, 1));
+    EXPECT_TRUE(near((*t.colors)[1], {0, 0, 0.2f}, 1e-7f));
+}
+
+TEST_F(Gltf, DataUriImagesDecodeToo) {
+    const std::string png = test::encodePng(2, 1, 4, kTwoTexels);
+    const GltfModel model = load(texturedModel("data:image/png;base64," + base64(png)));
+    ASSERT_EQ(model.mesh.images.size(), 1u);
+    EXPECT_EQ(model.mesh.images[0].rgba, kTwoTexels);
+}
+
+TEST_F(Gltf, BadImagesAreOneLineErrorsNamingThem) {
+    write("junk.png", "not a picture");
+    std::string message = error(texturedModel("junk.png"));
+    EXPECT_NE(message.find("images[0] \"junk.png\": cannot decode the texture"), std::string::npos)
+        << message;
+
+    message = error(texturedModel("missing.png"));
+    EXPECT_NE(message.find("\"missing.png\" does not exist"), std::string::npos) << message;
+
+    write("../outside.png", test::encodePng(2, 1, 4, kTwoTexels));
+    message = error(texturedModel("../outside.png"));
+    EXPECT_NE(message.find("is outside the model's folder"), std::string::npos) << message;
+    fs::remove(folder / "../outside.png");
+
+    fs::create_directories(folder / "folder.png");
+    message = error(texturedModel("folder.png"));
+    EXPECT_NE(message.find("is not a regular file"), std::string::npos) << message;
+
+    write("tex.png", test::encodePng(2, 1, 4, kTwoTexels));
+    message = error(texturedModel("tex.png", R"({"index":7})"));
+    EXPECT_NE(message.find("names texture 7, but the file has 2"), std::string::npos) << message;
+}
+
+TEST_F(Gltf, TexcoordSetsBeyondOneAreIgnoredWithAWarning) {
+    write("tex.png", test::encodePng(2, 1, 4, kTwoTexels));
+    const GltfModel model = load(texturedModel("tex.png", R"({"index":0,"texCoord":2})"));
+    EXPECT_EQ(model.mesh.materials[0].diffuseTexture, -1);
     ASSERT_EQ(warnings.size(), 1u);
-    EXPECT_EQ(warnings[0], (folder / "model.gltf").string() +
-                               ": textures are not supported yet; using base colour factors");
+    EXPECT_NE(warnings[0].find("TEXCOORD_2"), std::string::npos) << warnings[0];
 }
 
 TEST_F(Gltf, JsonMeshObjectUsesTransformAndIgnoresLights) {

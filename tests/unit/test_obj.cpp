@@ -15,6 +15,7 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
+#include "encode_image.h"
 #include "errors.h"
 #include "scene_builders.h"
 #include "scene/framing.h"
@@ -107,8 +108,9 @@ TEST_F(Obj, OneTriangleWithTheDefaultMaterial) {
     EXPECT_TRUE(same(t.vertices[1], {1.0f, 0.0f, 0.0f}));
     EXPECT_TRUE(same(t.vertices[2], {0.0f, 1.0f, 0.0f}));
     EXPECT_FALSE(t.normals.has_value());
-    ASSERT_EQ(mesh.texcoords.size(), 1u);
-    EXPECT_FALSE(mesh.texcoords[0].has_value());
+    EXPECT_FALSE(t.texcoords[0].has_value());
+    EXPECT_FALSE(t.texcoords[1].has_value());
+    EXPECT_FALSE(t.colors.has_value());
     // scene-format.md's material defaults.
     ASSERT_EQ(mesh.materials.size(), 1u);
     EXPECT_EQ(t.material, 0);
@@ -131,32 +133,31 @@ TEST_F(Obj, EachFaceFormKeepsWhatItNames) {
                            "f 1//1 2//1 3//1\n"
                            "f 1/1/1 2/2/1 3/3/1\n");
     ASSERT_EQ(mesh.triangles.size(), 4u);
-    ASSERT_EQ(mesh.texcoords.size(), 4u);
     for (const Triangle& t : mesh.triangles) EXPECT_TRUE(same(t.vertices[1], {1.0f, 0.0f, 0.0f}));
 
     EXPECT_FALSE(mesh.triangles[0].normals);
-    EXPECT_FALSE(mesh.texcoords[0]);
+    EXPECT_FALSE(mesh.triangles[0].texcoords[0]);
 
     EXPECT_FALSE(mesh.triangles[1].normals);
-    ASSERT_TRUE(mesh.texcoords[1]);
+    ASSERT_TRUE(mesh.triangles[1].texcoords[0]);
     // shading.md §3a: v becomes 1 - v.
-    EXPECT_EQ((*mesh.texcoords[1])[0], glm::vec2(0.25f, 0.25f));
-    EXPECT_EQ((*mesh.texcoords[1])[1], glm::vec2(0.5f, 1.0f));
-    EXPECT_EQ((*mesh.texcoords[1])[2], glm::vec2(1.0f, 0.0f));
+    EXPECT_EQ((*mesh.triangles[1].texcoords[0])[0], glm::vec2(0.25f, 0.25f));
+    EXPECT_EQ((*mesh.triangles[1].texcoords[0])[1], glm::vec2(0.5f, 1.0f));
+    EXPECT_EQ((*mesh.triangles[1].texcoords[0])[2], glm::vec2(1.0f, 0.0f));
 
     ASSERT_TRUE(mesh.triangles[2].normals);
     for (const vec3& n : *mesh.triangles[2].normals) EXPECT_TRUE(same(n, {0.0f, 0.0f, 1.0f}));
-    EXPECT_FALSE(mesh.texcoords[2]);
+    EXPECT_FALSE(mesh.triangles[2].texcoords[0]);
 
     ASSERT_TRUE(mesh.triangles[3].normals);
-    ASSERT_TRUE(mesh.texcoords[3]);
-    EXPECT_EQ((*mesh.texcoords[3])[2], glm::vec2(1.0f, 0.0f));
+    ASSERT_TRUE(mesh.triangles[3].texcoords[0]);
+    EXPECT_EQ((*mesh.triangles[3].texcoords[0])[2], glm::vec2(1.0f, 0.0f));
 }
 
 TEST_F(Obj, TexcoordWithOnlyUHasVZero) {
     const Mesh mesh = load(std::string(kTriangle) + "vt 0.5\nf 1/1 2/1 3/1\n");
-    ASSERT_TRUE(mesh.texcoords[0]);
-    EXPECT_EQ((*mesh.texcoords[0])[0], glm::vec2(0.5f, 1.0f));
+    ASSERT_TRUE(mesh.triangles[0].texcoords[0]);
+    EXPECT_EQ((*mesh.triangles[0].texcoords[0])[0], glm::vec2(0.5f, 1.0f));
 }
 
 TEST_F(Obj, NegativeIndicesCountBackFromTheLastVertexSoFar) {
@@ -354,21 +355,83 @@ TEST_F(Obj, UnknownMaterialNameGivesTheDefaultMaterialAndOneWarning) {
         << warnings[0];
 }
 
-TEST_F(Obj, TexturesAreIgnoredWithOneWarningPerFile) {
-    write("model.mtl", "newmtl a\nmap_Kd a.png\nmap_Ke e.png\nnewmtl b\nmap_Kd b.png\n");
+TEST_F(Obj, MissingTextureFilesAreOneWarningEachAndKeepTheColour) {
+    write("model.mtl", "newmtl a\nKd 1 0 0\nmap_Kd a.png\nmap_Ke e.png\nnewmtl b\nmap_Kd b.png\n");
+    const Mesh mesh =
+        load(std::string("mtllib model.mtl\n") + std::string(kTriangle) + "usemtl a\nf 1 2 3\n");
+    ASSERT_EQ(warnings.size(), 2u);  // a.png and e.png; b is not used
+    EXPECT_TRUE(warnings[0].starts_with((folder / "a.png").string() + ": cannot read: ")) << warnings[0];
+    EXPECT_NE(warnings[1].find("e.png"), std::string::npos) << warnings[1];
+    EXPECT_TRUE(same(mesh.materials[0].diffuse, vec3(1.0f, 0.0f, 0.0f)));
+    EXPECT_EQ(mesh.materials[0].diffuseTexture, -1);
+    EXPECT_EQ(mesh.materials[0].emissiveTexture, -1);
+    EXPECT_TRUE(mesh.textures.empty());
+}
+
+TEST_F(Obj, MapKdAndMapKeAreDecodedOnceEachRelativeToTheMtlFile) {
+    const std::vector<std::uint8_t> rgba = {10, 20, 30, 255, 40, 50, 60, 255};
+    write("maps/wood grain.png", test::encodePng(2, 1, 4, rgba));
+    write("maps/lib.mtl",
+          "newmtl a\nKd 0.5 0.5 0.5\nmap_Kd -s 1 1 1 -clamp on wood grain.png\n"
+          "newmtl b\nmap_Kd wood grain.png\nmap_Ke wood grain.png\n");
+    const Mesh mesh = load(std::string("mtllib maps/lib.mtl\n") + std::string(kTriangle) +
+                           "vt 0 0\nvt 1 0\nvt 0 1\nusemtl a\nf 1/1 2/2 3/3\nusemtl b\nf 1 2 3\n");
+    ASSERT_EQ(mesh.images.size(), 1u);
+    EXPECT_EQ(mesh.images[0].rgba, rgba);
+    EXPECT_EQ(mesh.images[0].name, (folder / "maps" / "wood grain.png").string());
+    ASSERT_EQ(mesh.textures.size(), 2u);  // clamped for a, repeating for b
+    const Material& a = mesh.materials[0];
+    const Material& b = mesh.materials[1];
+    EXPECT_EQ(mesh.textures[a.diffuseTexture].wrapS, Wrap::Clamp);
+    EXPECT_EQ(mesh.textures[a.diffuseTexture].wrapT, Wrap::Clamp);
+    EXPECT_EQ(a.emissiveTexture, -1);
+    EXPECT_EQ(mesh.textures[b.diffuseTexture].wrapS, Wrap::Repeat);
+    EXPECT_EQ(b.emissiveTexture, b.diffuseTexture);
+    EXPECT_TRUE(same(a.diffuse, vec3(0.5f)));  // Kd multiplies the texture
+    ASSERT_EQ(warnings.size(), 1u);  // -s is ignored
+    EXPECT_NE(warnings[0].find("ignoring texture map options other than -clamp"), std::string::npos)
+        << warnings[0];
+}
+
+TEST_F(Obj, TextureThatDoesNotDecodeIsAnErrorNamingIt) {
+    write("bad.png", "\x89PNG\r\n\x1a\n and then nothing");
+    write("model.mtl", "newmtl a\nmap_Kd bad.png\n");
+    try {
+        load(std::string("mtllib model.mtl\n") + std::string(kTriangle) + "usemtl a\nf 1 2 3\n");
+        ADD_FAILURE() << "loaded";
+    } catch (const InputError& error) {
+        const std::string message = error.what();
+        EXPECT_TRUE(message.starts_with((folder / "bad.png").string() + ": cannot decode the texture"))
+            << message;
+    }
+}
+
+TEST_F(Obj, MapOptionsAreChecked) {
+    write("a.mtl", "newmtl a\nmap_Kd -clamp maybe x.png\n");
+    expectError(std::string("mtllib a.mtl\n") + std::string(kTriangle) + "usemtl a\nf 1 2 3\n",
+                "a.mtl", 2, "-clamp must be on or off");
+    write("b.mtl", "newmtl a\nmap_Kd -zoom 2 x.png\n");
+    expectError(std::string("mtllib b.mtl\n") + std::string(kTriangle) + "usemtl a\nf 1 2 3\n",
+                "b.mtl", 2, "unknown option \"-zoom\"");
+    write("c.mtl", "newmtl a\nmap_Kd -clamp on\n");
+    expectError(std::string("mtllib c.mtl\n") + std::string(kTriangle) + "usemtl a\nf 1 2 3\n",
+                "c.mtl", 2, "needs a file name");
+}
+
+TEST_F(Obj, OtherTextureMapsAreIgnoredWithOneWarningPerFile) {
+    write("model.mtl", "newmtl a\nmap_Ks s.png\nbump n.png\nmap_d d.png\n");
     const Mesh mesh =
         load(std::string("mtllib model.mtl\n") + std::string(kTriangle) + "usemtl a\nf 1 2 3\n");
     ASSERT_EQ(warnings.size(), 1u);
     EXPECT_TRUE(warnings[0].starts_with((folder / "model.mtl").string() + ":2: ")) << warnings[0];
-    EXPECT_NE(warnings[0].find("textures are not supported yet"), std::string::npos);
-    EXPECT_TRUE(same(mesh.materials[0].diffuse, vec3(0.8f)));
+    EXPECT_NE(warnings[0].find("map_Kd and map_Ke only"), std::string::npos) << warnings[0];
 }
 
 TEST_F(Obj, RepeatedNewmtlKeepsTheFirstWithAWarning) {
-    const std::vector<Material> materials =
+    const std::vector<MtlMaterial> materials =
         parseMtl("newmtl a\nKd 1 0 0\nnewmtl a\nKd 0 1 0\n", "x.mtl", collect());
     ASSERT_EQ(materials.size(), 1u);
-    EXPECT_TRUE(same(materials[0].diffuse, {1.0f, 0.0f, 0.0f}));
+    EXPECT_TRUE(same(materials[0].material.diffuse, {1.0f, 0.0f, 0.0f}));
     ASSERT_EQ(warnings.size(), 1u);
     EXPECT_TRUE(warnings[0].starts_with("x.mtl:3: ")) << warnings[0];
 }
@@ -569,7 +632,7 @@ TEST_F(Obj, SpotQuadsGiveAsManyTrianglesAsItsTriangulation) {
     EXPECT_EQ(quads.triangles.size(), 5856u);
     EXPECT_EQ(triangles.triangles.size(), 5856u);
     EXPECT_FALSE(triangles.triangles[0].normals);
-    EXPECT_TRUE(triangles.texcoords[0]);
+    EXPECT_TRUE(triangles.triangles[0].texcoords[0]);
     const Mesh low = loadObj(modelsDir() + "odedstein-spot/spot_low_resolution.obj", collect());
     EXPECT_EQ(low.triangles.size(), 1654u);
     EXPECT_TRUE(low.triangles[0].normals);

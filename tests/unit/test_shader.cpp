@@ -168,6 +168,15 @@ TEST(Layout, ShaderAndHostAgreeOnEveryOffsetAndSize) {
     UMBRA_EXPECT_MEMBER("materials", Material, specular);
     UMBRA_EXPECT_MEMBER("materials", Material, emissive);
     UMBRA_EXPECT_MEMBER("materials", Material, info);
+    UMBRA_EXPECT_MEMBER("materials", Material, textures);
+    UMBRA_EXPECT_MEMBER("triangleAttributes", TriangleAttributes, texcoords0);
+    UMBRA_EXPECT_MEMBER("triangleAttributes", TriangleAttributes, texcoords1);
+    UMBRA_EXPECT_MEMBER("triangleAttributes", TriangleAttributes, texcoords2);
+    UMBRA_EXPECT_MEMBER("triangleAttributes", TriangleAttributes, color0);
+    UMBRA_EXPECT_MEMBER("triangleAttributes", TriangleAttributes, color1);
+    UMBRA_EXPECT_MEMBER("triangleAttributes", TriangleAttributes, color2);
+    UMBRA_EXPECT_MEMBER("textures", Texture, image);
+    UMBRA_EXPECT_MEMBER("textures", Texture, wrap);
     UMBRA_EXPECT_MEMBER("lights", Light, position);
     UMBRA_EXPECT_MEMBER("lights", Light, direction);
     UMBRA_EXPECT_MEMBER("lights", Light, diffuse);
@@ -190,10 +199,12 @@ TEST(Layout, ShaderAndHostAgreeOnEveryOffsetAndSize) {
     UMBRA_EXPECT_MEMBER("scene", SceneUniforms, counts);
     UMBRA_EXPECT_MEMBER("scene", SceneUniforms, options);
     UMBRA_EXPECT_MEMBER("scene", SceneUniforms, bvh);
+    expect("scene.srgbToLinear", offsetof(gpu::SceneUniforms, srgbToLinear), sizeof(glm::vec4));
     UMBRA_EXPECT_MEMBER("tile", TileConstants, origin);
 #undef UMBRA_EXPECT_MEMBER
     expect("pixels", 0, sizeof(glm::vec4));
     expect("bvhPrimitives", 0, sizeof(std::int32_t));
+    expect("texels", 0, sizeof(std::uint32_t));
 }
 
 }  // namespace

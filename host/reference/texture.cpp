@@ -1,0 +1,70 @@
+// Mirrors shaders/texture.glsl
+#include "reference/texture.h"
+
+#include "pack/pack.h"
+
+namespace umbra::reference {
+
+// --- shading.md §3a: a coordinate on the texture's axis, by its wrap mode: in [0, 1]
+// (clamp), in one mirrored period [0, 2] (mirror), in [0, 1] (repeat) ---
+float wrapCoordinate(float u, int mode) {
+    if (!(abs(u) <= 1e30f)) u = 0.0f;  // NaN or infinite: floor() would give no index
+    if (mode == gpu::kWrapClamp) return clamp(u, 0.0f, 1.0f);
+    if (mode == gpu::kWrapMirror) return u - 2.0f * floor(u * 0.5f);
+    return u - floor(u);
+}
+
+// A texel index next to a wrapped coordinate (one step outside at most), folded into
+// [0, size) by the wrap mode.
+int wrapIndex(int i, int size, int mode) {
+    if (mode == gpu::kWrapClamp) return clamp(i, 0, size - 1);
+    if (mode == gpu::kWrapMirror) {
+        if (i < 0) i += 2 * size;
+        if (i >= 2 * size) i -= 2 * size;
+        return i < size ? i : 2 * size - 1 - i;
+    }
+    if (i < 0) i += size;
+    if (i >= size) i -= size;
+    return i;
+}
+
+// --- shading.md §3a: one texel, decoded from 8-bit sRGB to linear by the shared table ---
+float decodeSrgb(const PackedScene& scene, std::uint32_t code) {
+    return scene.uniforms.srgbToLinear[code >> 2u][static_cast<int>(code & 3u)];
+}
+
+vec3 fetchTexel(const PackedScene& scene, const Texture& map, int i, int j) {
+    const std::uint32_t texel =
+        scene.texels[static_cast<std::size_t>(map.image.z + j * map.image.x + i)];
+    return vec3(decodeSrgb(scene, texel & 0xffu), decodeSrgb(scene, (texel >> 8u) & 0xffu),
+                decodeSrgb(scene, (texel >> 16u) & 0xffu));
+}
+
+// --- shading.md §3a: bilinear filtering of linear texels, texel centres at (i + 0.5) / w,
+// no mipmaps ---
+vec3 sampleTexture(const PackedScene& scene, int index, vec2 uv) {
+    const Texture map = scene.textures[static_cast<std::size_t>(index)];
+    const int width = map.image.x;
+    const int height = map.image.y;
+    const float x = wrapCoordinate(uv.x, map.wrap.x) * float(width) - 0.5f;
+    const float y = wrapCoordinate(uv.y, map.wrap.y) * float(height) - 0.5f;
+    const float x0 = floor(x);
+    const float y0 = floor(y);
+    const float fx = x - x0;
+    const float fy = y - y0;
+    const int i0 = wrapIndex(int(x0), width, map.wrap.x);
+    const int i1 = wrapIndex(int(x0) + 1, width, map.wrap.x);
+    const int j0 = wrapIndex(int(y0), height, map.wrap.y);
+    const int j1 = wrapIndex(int(y0) + 1, height, map.wrap.y);
+    const vec3 top = fetchTexel(scene, map, i0, j0) * (1.0f - fx) + fetchTexel(scene, map, i1, j0) * fx;
+    const vec3 bottom =
+        fetchTexel(scene, map, i0, j1) * (1.0f - fx) + fetchTexel(scene, map, i1, j1) * fx;
+    return top * (1.0f - fy) + bottom * fy;
+}
+
+// The texture coordinates of set 0 or 1 at a surface.
+vec2 texcoordSet(vec4 texcoords, int set) {
+    return set == 0 ? vec2(texcoords.x, texcoords.y) : vec2(texcoords.z, texcoords.w);
+}
+
+}  // namespace umbra::reference

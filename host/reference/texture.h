@@ -1,0 +1,31 @@
+#pragma once
+// Mirrors shaders/texture.glsl: shading.md §3a (texture filtering).
+#include <cstdint>
+
+#include "reference/glsl.h"
+
+namespace umbra {
+struct PackedScene;
+}
+
+namespace umbra::reference {
+
+// u by the wrap mode: in [0, 1] (clamp, repeat) or one mirrored period [0, 2] (mirror).
+float wrapCoordinate(float u, int mode);
+
+// A texel index at most one step outside [0, size), folded into it by the wrap mode.
+int wrapIndex(int i, int size, int mode);
+
+// The linear value of an 8-bit sRGB code, from the scene's table.
+float decodeSrgb(const PackedScene& scene, std::uint32_t code);
+
+// Texel (i, j) of a texture, decoded to linear RGB.
+vec3 fetchTexel(const PackedScene& scene, const Texture& map, int i, int j);
+
+// The bilinearly filtered linear colour of texture `index` at uv.
+vec3 sampleTexture(const PackedScene& scene, int index, vec2 uv);
+
+// The texture coordinates of set 0 or 1 (Surface::texcoords).
+vec2 texcoordSet(vec4 texcoords, int set);
+
+}  // namespace umbra::reference
