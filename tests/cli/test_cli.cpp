@@ -208,6 +208,35 @@ TEST_F(Cli, InvalidSceneNamesTheJsonPathAndWritesNothing) {
     EXPECT_FALSE(fs::exists(folder_ / "bad.png"));
 }
 
+TEST_F(Cli, TextureThatDoesNotDecodeIsBadInputAndWritesNothing) {
+    write("model.obj", "mtllib model.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
+    write("model.mtl", "newmtl a\nmap_Kd broken.jpg\n");
+    write("broken.jpg", std::string("\xff\xd8\xff\xe0", 4) + std::string(32, '\x07'));
+    expectOneLineError(run({"render", "model.obj", "-o", "out.png"}), 2,
+                       "broken.jpg: cannot decode the texture");
+    EXPECT_FALSE(fs::exists(folder_ / "out.png"));
+}
+
+TEST_F(Cli, RequiredGltfExtensionIsBadInputNamingIt) {
+    const std::string glb = std::string(UMBRA_SOURCE_DIR) +
+                            "/scenes/models/gltf/IridescenceSuzanne/glTF-Binary/IridescenceSuzanne.glb";
+    expectOneLineError(run({"render", glb, "-o", "out.png"}), 2, "KHR_materials_iridescence");
+    EXPECT_FALSE(fs::exists(folder_ / "out.png"));
+}
+
+TEST_F(Cli, JsonSceneWithATexturedGltfMeshRendersOnBothBackends) {
+    const std::string model = std::string(UMBRA_SOURCE_DIR) +
+                              "/scenes/models/gltf/BoxTextured/glTF/BoxTextured.gltf";
+    write("textured.json", R"({
+  "camera": { "position": [2, 1.5, 3], "target": [0, 0, 0], "width": 32, "height": 24 },
+  "ambient": [1, 1, 1],
+  "objects": [ { "type": "mesh", "file": ")" + model + R"(" } ]
+})");
+    const Result gpu = run({"compare", "textured.json"});
+    EXPECT_EQ(gpu.status, 0) << gpu.out << gpu.err;
+    EXPECT_NE(gpu.out.find("agree"), std::string::npos) << gpu.out;
+}
+
 TEST_F(Cli, FailureLeavesAnExistingOutputUntouched) {
     write("bad.json", kBadRadiusScene);
     write("out.png", "old");

@@ -611,5 +611,18 @@ TEST(GltfSamples, LoadWithTheirTriangleCounts) {
     }
 }
 
+TEST(GltfModels, IridescenceSuzanneGlbIsRefusedForItsRequiredExtension) {
+    const std::string file = std::string(UMBRA_SOURCE_DIR) +
+                             "/scenes/models/gltf/IridescenceSuzanne/glTF-Binary/IridescenceSuzanne.glb";
+    try {
+        loadGltf(file, [](const std::string&) {});
+        ADD_FAILURE() << "loaded";
+    } catch (const InputError& error) {
+        EXPECT_EQ(std::string(error.what()),
+                  file + ": requires the glTF extension \"KHR_materials_iridescence\", which umbra "
+                         "does not implement");
+    }
+}
+
 }  // namespace
 }  // namespace umbra
