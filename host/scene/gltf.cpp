@@ -586,6 +586,12 @@ private:
         if (textureSlots[key] < 0) {
             const tinygltf::Texture& t = model.textures[key];
             const std::string textureName = "textures[" + std::to_string(info.index) + "]";
+            if (t.source < 0) {
+                // Only an extension's image (KTX2, WebP) and no PNG or JPEG to fall back on.
+                warn(fileName + ": " + textureName + " has no PNG or JPEG source; " + name +
+                     " is ignored");
+                return {-1, 0};
+            }
             Texture texture;
             texture.image = image(t.source, textureName);
             if (t.sampler >= 0) {
