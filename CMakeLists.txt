@@ -76,7 +76,7 @@ add_executable(umbra
   host/cli/compare_command.cpp
   host/cli/devices_command.cpp
   host/cli/bench_command.cpp)
-target_link_libraries(umbra PRIVATE umbra_core CLI11::CLI11)
+target_link_libraries(umbra PRIVATE umbra_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 umbra_project_warnings(umbra)
 
 include(CTest)

@@ -8,6 +8,10 @@
 // Reads the buffers `scene`, `planes`, `bvhNodes` and `bvhPrimitives` that raytrace.comp
 // declares. With UMBRA_BRUTE_FORCE defined, both queries test every primitive in turn.
 
+// The rays this invocation has traced, for umbra bench (layout.h RayCounter): each
+// closestHit and each occluded query is one, so the count is of rays actually cast.
+uint raysCast = 0u;
+
 // 1 + 2 gamma(3) (PBRT): the slab test's rounding can only make the exit this much too
 // early, so a box that a ray touches is never missed.
 const float kBoxSlack = 1.00000036;
@@ -42,6 +46,7 @@ precise vec3 inverseOf(vec3 direction) {
 
 // --- shading.md §2: closest hit — planes one by one, then the BVH, nearer child first ---
 bool closestHit(Ray ray, float tMin, out Hit hit) {
+    raysCast = raysCast + 1u;
 #ifdef UMBRA_BRUTE_FORCE
     return closestHitBruteForce(ray, tMin, hit);
 #else
@@ -118,6 +123,7 @@ bool closestHit(Ray ray, float tMin, out Hit hit) {
 
 // --- shading.md §4: any hit in (0, tMax) blocks the light; stop at the first ---
 bool occluded(Ray ray, float tMax) {
+    raysCast = raysCast + 1u;
 #ifdef UMBRA_BRUTE_FORCE
     return occludedBruteForce(ray, tMax);
 #else

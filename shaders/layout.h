@@ -1,6 +1,6 @@
 // The GPU data layout, defined once (DESIGN.md): included by the shaders (GLSL) and by
-// host/pack (C++). Only vec4 / ivec4 members, so std140 and std430 agree and C++ needs no
-// padding rules; host/pack/pack.cpp pins every size and offset with static_assert.
+// host/pack (C++). Only vec4 / ivec4 / uvec4 members, so std140 and std430 agree and C++
+// needs no padding rules; host/pack/pack.cpp pins every size and offset with static_assert.
 #ifndef UMBRA_LAYOUT_H
 #define UMBRA_LAYOUT_H
 
@@ -9,6 +9,7 @@
 namespace umbra::gpu {
 using vec4 = glm::vec4;
 using ivec4 = glm::ivec4;
+using uvec4 = glm::uvec4;
 #define UMBRA_CONST inline constexpr
 #else
 #define UMBRA_CONST const
@@ -24,6 +25,7 @@ UMBRA_CONST int kBindingLights = 5;
 UMBRA_CONST int kBindingImage = 6;  // storage buffer: vec4 per pixel, row 0 at the top
 UMBRA_CONST int kBindingBvhNodes = 7;
 UMBRA_CONST int kBindingBvhPrimitives = 8;
+UMBRA_CONST int kBindingRayCounter = 9;  // storage buffer: RayCounter
 
 // The traversal stack of bvh.glsl / bvh.cpp; the builder keeps every tree shallower.
 UMBRA_CONST int kBvhStackSize = 64;
@@ -117,6 +119,13 @@ struct Light {
 struct BvhNode {
     vec4 lower;  // xyz = the box's minimum corner
     vec4 upper;  // xyz = the box's maximum corner
+};
+
+// The rays a render traced (cli.md `umbra bench`): every closestHit and occluded query is
+// one. A 64-bit count in two words, x = low, y = high, because 64-bit atomics are optional
+// in Vulkan; the backend zeroes it before the first tile.
+struct RayCounter {
+    uvec4 rays;
 };
 
 // The BVH primitive list (binding kBindingBvhPrimitives) holds primitive ids (above): the

@@ -16,6 +16,7 @@ layout(std430, set = 0, binding = kBindingLights) readonly buffer LightBuffer { 
 layout(std430, set = 0, binding = kBindingImage) writeonly buffer ImageBuffer { vec4 pixels[]; };
 layout(std430, set = 0, binding = kBindingBvhNodes) readonly buffer BvhNodeBuffer { BvhNode bvhNodes[]; };
 layout(std430, set = 0, binding = kBindingBvhPrimitives) readonly buffer BvhPrimitiveBuffer { int bvhPrimitives[]; };
+layout(std430, set = 0, binding = kBindingRayCounter) buffer RayCounterBuffer { RayCounter counter; };
 layout(push_constant) uniform TilePush { TileConstants tile; };
 
 #include "camera.glsl"
@@ -64,11 +65,27 @@ precise vec3 renderPixel(int x, int y, int aov) {
     return sum / float(n * n);
 }
 
+// The workgroup's rays (bvh.glsl raysCast), summed in shared memory so that the counter in
+// device memory takes one atomic per workgroup rather than one per pixel.
+shared uint workgroupRays;
+
+// Adds n to the 64-bit count in two words: one add of n < 2^32 carries at most once.
+void countRays(uint n) {
+    uint before = atomicAdd(counter.rays.x, n);
+    if (before + n < before) atomicAdd(counter.rays.y, 1u);
+}
+
 // One invocation per pixel of the tile; the image buffer holds the rows [z, w) of the band
-// (layout.h TileConstants).
+// (layout.h TileConstants). No early return: every invocation must reach both barriers.
 void main() {
+    if (gl_LocalInvocationIndex == 0u) workgroupRays = 0u;
+    barrier();
     ivec2 pixel = tile.origin.xy + ivec2(gl_GlobalInvocationID.xy);
-    if (pixel.x >= scene.image.x || pixel.y >= tile.origin.w) return;
-    int index = (pixel.y - tile.origin.z) * scene.image.x + pixel.x;
-    pixels[index] = vec4(renderPixel(pixel.x, pixel.y, scene.options.x), 1.0);
+    if (pixel.x < scene.image.x && pixel.y < tile.origin.w) {
+        int index = (pixel.y - tile.origin.z) * scene.image.x + pixel.x;
+        pixels[index] = vec4(renderPixel(pixel.x, pixel.y, scene.options.x), 1.0);
+        atomicAdd(workgroupRays, raysCast);
+    }
+    barrier();
+    if (gl_LocalInvocationIndex == 0u) countRays(workgroupRays);
 }

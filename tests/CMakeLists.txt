@@ -25,7 +25,8 @@ add_executable(umbra_unit_tests
   unit/test_raytrace.cpp
   unit/test_shader.cpp
   unit/test_validation.cpp
-  unit/test_bvh.cpp)
+  unit/test_bvh.cpp
+  unit/test_ray_count.cpp)
 target_link_libraries(umbra_unit_tests PRIVATE
   umbra_core umbra_test_environment GTest::gtest_main Vulkan::Headers ${CMAKE_DL_LIBS})
 target_compile_definitions(umbra_unit_tests PRIVATE
@@ -36,7 +37,7 @@ gtest_discover_tests(umbra_unit_tests DISCOVERY_TIMEOUT 60)
 # The CLI as a process: exit codes, the one-line errors, output files.
 add_executable(umbra_cli_tests cli/test_cli.cpp)
 target_link_libraries(umbra_cli_tests PRIVATE
-  umbra_test_environment GTest::gtest_main ${CMAKE_DL_LIBS})
+  umbra_test_environment GTest::gtest_main nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(umbra_cli_tests PRIVATE
   UMBRA_EXECUTABLE="$<TARGET_FILE:umbra>"
   UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -67,6 +67,8 @@ static_assert(offsetof(gpu::Light, attenuation) == 64);
 static_assert(offsetof(gpu::Light, cone) == 80);
 static_assert(offsetof(gpu::Light, info) == 96);
 
+static_assert(sizeof(gpu::RayCounter) == 16);
+
 namespace {
 
 gpu::SceneUniforms packUniforms(const Scene& scene) {

@@ -27,6 +27,8 @@ bool intersectPrimitive(const PackedScene& scene, int primitive, const Ray& ray,
 
 }  // namespace
 
+thread_local std::uint32_t raysCast = 0;
+
 // --- The slab test with precomputed inverse direction ---
 float boxEntry(const gpu::BvhNode& node, vec3 origin, vec3 inverseDirection, float tMin,
                float tMax) {
@@ -49,6 +51,7 @@ vec3 inverseOf(vec3 direction) {
 
 // --- shading.md §2: closest hit — planes one by one, then the BVH, nearer child first ---
 bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) {
+    raysCast = raysCast + 1;
     const ivec4 counts = scene.uniforms.counts;
     hit.t = kInfinity;
     hit.primitive = gpu::kNoPrimitive;
@@ -121,6 +124,7 @@ bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) 
 
 // --- shading.md §4: any hit in (0, tMax) blocks the light; stop at the first ---
 bool occluded(const PackedScene& scene, const Ray& ray, float tMax) {
+    raysCast = raysCast + 1;
     const ivec4 counts = scene.uniforms.counts;
     float t = 0.0f;
     vec2 barycentrics(0.0f);

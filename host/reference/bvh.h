@@ -1,9 +1,16 @@
 #pragma once
 // Mirrors shaders/bvh.glsl: closest-hit and any-hit queries through the PackedScene's BVH
 // (planes, which are unbounded, are tested one by one beside it).
+#include <cstdint>
+
 #include "reference/intersect.h"
 
 namespace umbra::reference {
+
+// The rays this thread has traced since it last set it to 0, for umbra bench (the private
+// global of bvh.glsl, one per invocation there): each closestHit and each occluded query
+// is one, so the count is of rays actually cast.
+extern thread_local std::uint32_t raysCast;
 
 // Where the ray enters the node's box, if it does within (tMin, tMax); else infinity.
 float boxEntry(const gpu::BvhNode& node, vec3 origin, vec3 inverseDirection, float tMin,

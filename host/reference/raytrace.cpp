@@ -59,7 +59,8 @@ vec3 renderPixel(const PackedScene& scene, int x, int y, int aov) {
 
 }  // namespace reference
 
-Image renderReference(const PackedScene& scene, const RenderSettings& settings) {
+Image renderReference(const PackedScene& scene, const RenderSettings& settings,
+                      std::uint64_t* raysCast) {
     Image image(scene.width(), scene.height(), imageKindOf(settings.aov));
     const int aov = aovConstant(settings.aov);
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
@@ -70,21 +71,28 @@ Image renderReference(const PackedScene& scene, const RenderSettings& settings) 
     // Rows are handed out one at a time; every pixel depends only on the scene, so the
     // order (and the thread count) cannot change the result.
     std::atomic<int> nextRow{0};
+    std::atomic<std::uint64_t> rays{0};
     auto work = [&](bool reportProgress) {
+        std::uint64_t threadRays = 0;  // summed once per thread, as the shader per workgroup
         for (int y = nextRow++; y < image.height; y = nextRow++) {
             for (int x = 0; x < image.width; ++x) {
+                // raytrace.comp main(): raysCast starts at 0 in every invocation.
+                reference::raysCast = 0;
                 image.at(x, y) = reference::renderPixel(scene, x, y, aov);
+                threadRays += reference::raysCast;
             }
             if (reportProgress && settings.progress) {
                 settings.progress(std::min(1.0, double(nextRow.load()) / image.height));
             }
         }
+        rays += threadRays;
     };
     {
         std::vector<std::jthread> pool;  // joined at the end of this block
         for (unsigned i = 1; i < threads; ++i) pool.emplace_back(work, false);
         work(true);
     }
+    if (raysCast) *raysCast = rays.load();
     return image;
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // Mirrors shaders/raytrace.comp: one pixel's samples, clamping and debug outputs; and the
 // CPU reference backend's entry point.
+#include <cstdint>
+
 #include "image/image.h"
 #include "pack/pack.h"
 #include "reference/glsl.h"
@@ -8,8 +10,11 @@
 
 namespace umbra {
 
-// The image of shading.md. Deterministic: the same pixels for any thread count.
-Image renderReference(const PackedScene& scene, const RenderSettings& settings);
+// The image of shading.md. Deterministic: the same pixels for any thread count. With
+// `raysCast`, also the number of rays traced (primary plus shadow rays, as the shader
+// counts them: umbra bench).
+Image renderReference(const PackedScene& scene, const RenderSettings& settings,
+                      std::uint64_t* raysCast = nullptr);
 
 namespace reference {
 

@@ -116,6 +116,7 @@ struct VulkanRenderer::Impl {
     vk::raii::CommandPool commandPool = nullptr;
     vk::raii::QueryPool queryPool = nullptr;
     GpuTimings timings;
+    std::uint64_t raysCast = 0;
 };
 
 VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
@@ -132,7 +133,8 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
                               vk::ShaderStageFlagBits::eCompute);
         for (int binding : {gpu::kBindingSpheres, gpu::kBindingPlanes, gpu::kBindingTriangles,
                             gpu::kBindingMaterials, gpu::kBindingLights, gpu::kBindingImage,
-                            gpu::kBindingBvhNodes, gpu::kBindingBvhPrimitives}) {
+                            gpu::kBindingBvhNodes, gpu::kBindingBvhPrimitives,
+                            gpu::kBindingRayCounter}) {
             bindings.emplace_back(binding, vk::DescriptorType::eStorageBuffer, 1,
                                   vk::ShaderStageFlagBits::eCompute);
         }
@@ -209,7 +211,8 @@ void VulkanRenderer::Impl::checkOptions() const {
 // rather than letting an allocation fail half-way.
 void VulkanRenderer::Impl::checkMemory(std::span<const SceneArray> arrays,
                                        vk::DeviceSize bandBytes) const {
-    vk::DeviceSize needed = 2 * bandBytes + sizeof(gpu::SceneUniforms);  // band + read-back
+    vk::DeviceSize needed = 2 * bandBytes + sizeof(gpu::SceneUniforms) +  // band + read-back
+                            2 * sizeof(gpu::RayCounter);
     for (const SceneArray& array : arrays) needed += 2 * array.bufferBytes;  // + staging
     const auto memory = context.physicalDevice.getMemoryProperties();
     vk::DeviceSize largestHeap = 0;
@@ -267,6 +270,7 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
     const int height = scene.height();
     Image image(width, height, imageKindOf(settings.aov));
     timings = GpuTimings{};
+    raysCast = 0;
 
     // The storage buffers of the scene (shaders/layout.h bindings). Each must fit one
     // binding; the image is split into bands of rows that do.
@@ -310,6 +314,14 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
                                    false, "umbra image band");
         Buffer readback = createBuffer(context, bandBytes, Usage::eTransferDst, true,
                                        "umbra image read-back");
+        // Device-local, so that the shader's atomics stay on the device; copied out at the end.
+        Buffer rayCounter = createBuffer(context, sizeof(gpu::RayCounter),
+                                         Usage::eStorageBuffer | Usage::eTransferDst |
+                                             Usage::eTransferSrc,
+                                         false, "umbra ray counter");
+        Buffer rayCounterReadback = createBuffer(context, sizeof(gpu::RayCounter),
+                                                 Usage::eTransferDst, true,
+                                                 "umbra ray counter read-back");
 
         // --- Upload: one staging buffer, one copy per array ---
         vk::DeviceSize stagingBytes = sizeof(uniforms);
@@ -335,6 +347,7 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
                     commands.copyBuffer(*staging.buffer, *sceneBuffers[i].buffer,
                                         vk::BufferCopy(offsets[i], 0, arrays[i].bufferBytes));
                 }
+                commands.fillBuffer(*rayCounter.buffer, 0, VK_WHOLE_SIZE, 0);
             },
             "the upload");
         timings.upload = std::chrono::duration<double>(std::chrono::steady_clock::now() -
@@ -342,7 +355,7 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
                              .count();
 
         // --- Descriptors ---
-        const std::uint32_t storageCount = static_cast<std::uint32_t>(sceneBuffers.size() + 1);
+        const std::uint32_t storageCount = static_cast<std::uint32_t>(sceneBuffers.size() + 2);
         const vk::DescriptorPoolSize poolSizes[] = {{vk::DescriptorType::eUniformBuffer, 1},
                                                     {vk::DescriptorType::eStorageBuffer, storageCount}};
         const vk::raii::DescriptorPool descriptorPool(
@@ -358,11 +371,14 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
         std::vector<vk::DescriptorBufferInfo> storageInfos;
         for (const Buffer& buffer : sceneBuffers) storageInfos.emplace_back(*buffer.buffer, 0, VK_WHOLE_SIZE);
         storageInfos.emplace_back(*band.buffer, 0, VK_WHOLE_SIZE);
+        storageInfos.emplace_back(*rayCounter.buffer, 0, VK_WHOLE_SIZE);
         std::vector<vk::WriteDescriptorSet> writes;
         writes.emplace_back(*set, gpu::kBindingScene, 0, vk::DescriptorType::eUniformBuffer,
                             nullptr, uniformInfo);
         for (std::size_t i = 0; i < storageInfos.size(); ++i) {
-            const int binding = i < sceneBuffers.size() ? arrays[i].binding : gpu::kBindingImage;
+            const int binding = i < sceneBuffers.size()        ? arrays[i].binding
+                                : i == sceneBuffers.size()     ? gpu::kBindingImage
+                                                               : gpu::kBindingRayCounter;
             writes.emplace_back(*set, binding, 0, vk::DescriptorType::eStorageBuffer, nullptr,
                                 storageInfos[i]);
         }
@@ -405,6 +421,10 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
                 [&](const vk::raii::CommandBuffer& commands) {
                     commands.copyBuffer(*band.buffer, *readback.buffer,
                                         vk::BufferCopy(0, 0, bytesInBand));
+                    if (bandEnd == height) {
+                        commands.copyBuffer(*rayCounter.buffer, *rayCounterReadback.buffer,
+                                            vk::BufferCopy(0, 0, sizeof(gpu::RayCounter)));
+                    }
                 },
                 "the read-back");
             const auto* pixels = static_cast<const glm::vec4*>(readback.mapped);
@@ -418,6 +438,9 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
                                     std::chrono::steady_clock::now() - readStart)
                                     .count();
         }
+        gpu::RayCounter counter;
+        std::memcpy(&counter, rayCounterReadback.mapped, sizeof(counter));
+        raysCast = (std::uint64_t(counter.rays.y) << 32) | counter.rays.x;
     } catch (const vk::SystemError&) {
         vulkan::rethrowAsDeviceError("rendering on " + context.info.name + " failed");
     }
@@ -437,5 +460,7 @@ Image VulkanRenderer::render(const PackedScene& scene, const RenderSettings& set
 const DeviceInfo& VulkanRenderer::device() const { return impl_->context.info; }
 
 const GpuTimings& VulkanRenderer::lastTimings() const { return impl_->timings; }
+
+std::uint64_t VulkanRenderer::lastRaysCast() const { return impl_->raysCast; }
 
 }  // namespace umbra

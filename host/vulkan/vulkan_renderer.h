@@ -2,6 +2,7 @@
 // The Vulkan compute backend (DESIGN.md "Vulkan"): uploads a PackedScene, runs
 // shaders/raytrace.comp in tiles, reads the image back. Vulkan-Hpp stays inside
 // host/vulkan/ (it is slow to compile), so this header shows none of it.
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -59,6 +60,8 @@ public:
 
     const DeviceInfo& device() const;
     const GpuTimings& lastTimings() const;
+    // The rays the last render traced, counted by the shader (layout.h RayCounter).
+    std::uint64_t lastRaysCast() const;
 
 private:
     struct Impl;

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -399,8 +401,139 @@ TEST_F(Cli, VerboseReportsTheBvh) {
     EXPECT_NE(result.out.find("SAH cost"), std::string::npos) << result.out;
 }
 
-TEST_F(Cli, BenchIsNotAvailableYet) {
-    expectOneLineError(run({"bench", scenePath("default.json")}), 2, "not available");
+// An orthographic camera looking at the plane z = 0, which fills the view: every primary
+// ray hits it; two lights are in front of it and one behind (which casts no shadow ray,
+// shading.md §4). At 32x32 with 4 samples: 4096 primary rays and 2 x 4096 shadow rays.
+constexpr const char* kBenchScene = R"({
+  "camera": { "position": [0, 0, 5], "target": [0, 0, 0], "projection": "orthographic",
+              "orthoHeight": 2, "width": 8, "height": 8 },
+  "materials": { "m": { "diffuse": [0.5, 0.5, 0.5] } },
+  "lights": [ { "type": "point", "position": [0, 0, 3] },
+              { "type": "point", "position": [0, 0, -3] },
+              { "type": "directional", "direction": [0, 0, -1] } ],
+  "objects": [ { "type": "plane", "point": [0, 0, 0], "normal": [0, 0, 1], "material": "m" } ]
+})";
+constexpr std::uint64_t kBenchSceneRays = 32 * 32 * 4 * (1 + 2);
+
+const std::vector<std::string> kTinyBench = {"--frames", "2", "--warmup", "1", "--width",
+                                             "32", "--height", "32", "--samples", "4"};
+
+std::vector<std::string> benchArgs(const fs::path& scene, std::vector<std::string> more) {
+    std::vector<std::string> args = {"bench", scene.string()};
+    args.insert(args.end(), kTinyBench.begin(), kTinyBench.end());
+    args.insert(args.end(), more.begin(), more.end());
+    return args;
+}
+
+nlohmann::json parseJson(const Result& result) {
+    EXPECT_EQ(result.status, 0) << result.err;
+    try {
+        return nlohmann::json::parse(result.out);
+    } catch (const nlohmann::json::exception& error) {
+        ADD_FAILURE() << error.what() << " in: " << result.out;
+        return {};
+    }
+}
+
+TEST_F(Cli, BenchPrintsATableOnBothBackends) {
+    const fs::path scene = write("bench.json", kBenchScene);
+    for (const std::string backend : {"gpu", "cpu"}) {
+        const Result result = run(benchArgs(scene, {"--backend", backend}));
+        EXPECT_EQ(result.status, 0) << backend << ": " << result.err;
+        for (const char* field : {"scene: ", "32x32, 4 samples", "bvh: ", "device: ",
+                                  "frames: 2 per variant after 1 warm-up", "rays/frame",
+                                  "Mrays/s"}) {
+            EXPECT_NE(result.out.find(field), std::string::npos) << backend << ": " << field
+                                                                 << " in\n" << result.out;
+        }
+        EXPECT_NE(result.out.find(" " + std::to_string(kBenchSceneRays) + " "),
+                  std::string::npos)
+            << result.out;
+    }
+    const Result gpu = run(benchArgs(scene, {}));
+    for (const char* field : {"upload", "shader", "read-back", "baseline", "ratio"}) {
+        EXPECT_NE(gpu.out.find(field), std::string::npos) << field << " in\n" << gpu.out;
+    }
+}
+
+// cli.md: rays actually cast, counted by the shader and by the reference alike.
+TEST_F(Cli, BenchJsonCountsTheSameRaysOnBothBackends) {
+    const fs::path scene = write("bench.json", kBenchScene);
+    const nlohmann::json gpu = parseJson(run(benchArgs(scene, {"--json"})));
+    const nlohmann::json cpu = parseJson(run(benchArgs(scene, {"--json", "--backend", "cpu"})));
+    for (const nlohmann::json& out : {gpu, cpu}) {
+        ASSERT_TRUE(out.is_object());
+        EXPECT_EQ(out["width"], 32);
+        EXPECT_EQ(out["height"], 32);
+        EXPECT_EQ(out["samples"], 4);
+        EXPECT_EQ(out["frames"], 2);
+        EXPECT_EQ(out["warmup"], 1);
+        EXPECT_TRUE(out["device"].is_string());
+        EXPECT_TRUE(out["bvh"]["buildMs"].is_number());
+        ASSERT_EQ(out["variants"].size(), 1u);
+        const nlohmann::json& variant = out["variants"][0];
+        EXPECT_EQ(variant["rays"], kBenchSceneRays);
+        EXPECT_GT(variant["frameMs"]["median"].get<double>(), 0.0);
+        EXPECT_LE(variant["frameMs"]["min"].get<double>(), variant["frameMs"]["max"].get<double>());
+        EXPECT_GT(variant["mraysPerSecond"].get<double>(), 0.0);
+        EXPECT_EQ(variant["ratio"], 1.0);
+    }
+    EXPECT_EQ(gpu["backend"], "gpu");
+    EXPECT_TRUE(gpu["driver"].is_string());
+    for (const char* part : {"uploadMs", "shaderMs", "readbackMs"}) {
+        EXPECT_TRUE(gpu["variants"][0][part]["median"].is_number()) << part;
+    }
+    EXPECT_EQ(cpu["backend"], "cpu");
+    EXPECT_FALSE(cpu["variants"][0].contains("shaderMs"));
+}
+
+TEST_F(Cli, BenchRunsVariantsSideBySide) {
+    const fs::path scene = write("bench.json", kBenchScene);
+    const nlohmann::json out = parseJson(
+        run(benchArgs(scene, {"--json", "--variant", "wide: --workgroup 16x4", "--variant",
+                              "brute:--define UMBRA_BRUTE_FORCE --define UNUSED=2"})));
+    ASSERT_EQ(out["variants"].size(), 3u);
+    EXPECT_EQ(out["variants"][0]["name"], "baseline");
+    EXPECT_EQ(out["variants"][0]["workgroup"], "8x8");
+    EXPECT_EQ(out["variants"][1]["name"], "wide");
+    EXPECT_EQ(out["variants"][1]["workgroup"], "16x4");
+    EXPECT_EQ(out["variants"][2]["name"], "brute");
+    EXPECT_EQ(out["variants"][2]["defines"],
+              nlohmann::json::array({"UMBRA_BRUTE_FORCE", "UNUSED=2"}));
+    EXPECT_EQ(out["variants"][2]["workgroup"], "8x8");  // from the default, not the baseline
+    for (const nlohmann::json& variant : out["variants"]) {
+        EXPECT_EQ(variant["rays"], kBenchSceneRays) << variant["name"];
+        EXPECT_GT(variant["ratio"].get<double>(), 0.0) << variant["name"];
+    }
+    const Result table =
+        run(benchArgs(scene, {"--variant", "wide: --workgroup 16x4"}));
+    EXPECT_EQ(table.status, 0) << table.err;
+    EXPECT_NE(table.out.find("interleaved"), std::string::npos) << table.out;
+    EXPECT_NE(table.out.find("wide "), std::string::npos) << table.out;
+    EXPECT_NE(table.out.find("--workgroup 16x4"), std::string::npos) << table.out;
+}
+
+TEST_F(Cli, BenchBadFlagsAreOneLineErrors) {
+    const fs::path scene = write("bench.json", kBenchScene);
+    const auto bad = [&](std::vector<std::string> more, const std::string& fragment) {
+        SCOPED_TRACE(fragment);
+        expectOneLineError(run(benchArgs(scene, more)), 2, fragment);
+    };
+    bad({"--frames", "0"}, "--frames");
+    bad({"--warmup", "-1"}, "--warmup");
+    bad({"--backend", "fpga"}, "--backend");
+    bad({"--bogus"}, "--bogus");
+    bad({"--workgroup", "8"}, "--workgroup 8");
+    bad({"--variant", "no colon here"}, "NAME: FLAGS");
+    bad({"--variant", ": --workgroup 4x4"}, "NAME: FLAGS");
+    bad({"--variant", "x: --bogus"}, "--variant x");
+    bad({"--variant", "x: --workgroup 0x4"}, "--variant x: --workgroup 0x4");
+    bad({"--variant", "x: --device 0"}, "--device is not a variant flag");
+    bad({"--variant", "x: --workgroup 4x4", "--variant", "x: --workgroup 2x2"}, "used twice");
+    bad({"--variant", "baseline: --workgroup 4x4"}, "used twice");
+    bad({"--variant", "x: --workgroup 4x4", "--backend", "cpu"}, "--backend gpu only");
+    expectOneLineError(run({"bench"}), 2, "SCENE");
+    expectOneLineError(run({"bench", "missing.json"}), 2, "missing.json");
 }
 
 TEST_F(Cli, EveryShippedSceneRenders) {

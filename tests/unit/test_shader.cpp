@@ -191,6 +191,7 @@ TEST(Layout, ShaderAndHostAgreeOnEveryOffsetAndSize) {
     UMBRA_EXPECT_MEMBER("scene", SceneUniforms, options);
     UMBRA_EXPECT_MEMBER("scene", SceneUniforms, bvh);
     UMBRA_EXPECT_MEMBER("tile", TileConstants, origin);
+    UMBRA_EXPECT_MEMBER("counter", RayCounter, rays);
 #undef UMBRA_EXPECT_MEMBER
     expect("pixels", 0, sizeof(glm::vec4));
     expect("bvhPrimitives", 0, sizeof(std::int32_t));
