@@ -79,6 +79,16 @@ add_executable(umbra
 target_link_libraries(umbra PRIVATE umbra_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 umbra_project_warnings(umbra)
 
+# The meshes of scenes/bench/ (README "Benchmarks"), generated rather than committed:
+# `cmake --build build/default --target bench-meshes` writes them into the source tree.
+add_executable(umbra_bench_meshes tools/bench_meshes.cpp)
+target_link_libraries(umbra_bench_meshes PRIVATE umbra_core)
+umbra_project_warnings(umbra_bench_meshes)
+add_custom_target(bench-meshes
+  COMMAND umbra_bench_meshes ${CMAKE_CURRENT_SOURCE_DIR}/scenes/bench/meshes
+  COMMENT "Writing the generated meshes of scenes/bench/"
+  VERBATIM)
+
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)

@@ -56,8 +56,3 @@ target_compile_definitions(umbra_parity_tests PRIVATE
   UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 umbra_project_warnings(umbra_parity_tests)
 gtest_discover_tests(umbra_parity_tests DISCOVERY_TIMEOUT 60)
-
-# Measurements, not tests (README "Performance"): built with the rest, never run by ctest.
-add_executable(umbra_mesh_bench bench/mesh_bench.cpp)
-target_link_libraries(umbra_mesh_bench PRIVATE umbra_core)
-umbra_project_warnings(umbra_mesh_bench)

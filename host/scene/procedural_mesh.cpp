@@ -22,17 +22,16 @@ vec3 surfacePoint(float theta, float phi, vec3 center, float radius) {
 
 }  // namespace
 
-void addBumpySphere(Scene& scene, int triangles, vec3 center, float radius, int material) {
+IndexedMesh bumpySphere(int triangles, vec3 center, float radius) {
     // A rings x segments grid makes 2 * rings * segments triangles, with segments = 2 rings.
     const int rings = std::max(2, int(std::lround(std::sqrt(triangles / 4.0))));
     const int segments = 2 * rings;
-    std::vector<vec3> points;
-    std::vector<vec3> normals;
+    IndexedMesh mesh;
     for (int i = 0; i <= rings; ++i) {
         for (int j = 0; j <= segments; ++j) {
             const float theta = kPi * float(i) / float(rings);
             const float phi = 2.0f * kPi * float(j) / float(segments);
-            points.push_back(surfacePoint(theta, phi, center, radius));
+            mesh.points.push_back(surfacePoint(theta, phi, center, radius));
             // The normal from the surface's own partial derivatives, by finite differences.
             const float h = 1e-3f;
             const vec3 dTheta = surfacePoint(theta + h, phi, center, radius) -
@@ -40,22 +39,27 @@ void addBumpySphere(Scene& scene, int triangles, vec3 center, float radius, int 
             const vec3 dPhi = surfacePoint(theta, phi + h, center, radius) -
                               surfacePoint(theta, phi - h, center, radius);
             vec3 normal = glm::cross(dPhi, dTheta);
-            if (glm::dot(normal, normal) < 1e-20f) normal = points.back() - center;  // the poles
-            normals.push_back(glm::normalize(normal));
+            if (glm::dot(normal, normal) < 1e-20f) normal = mesh.points.back() - center;  // the poles
+            mesh.normals.push_back(glm::normalize(normal));
         }
     }
     const auto at = [segments](int i, int j) { return i * (segments + 1) + j; };
-    const auto add = [&](int a, int b, int c) {
-        scene.triangles.push_back(
-            {{points[a], points[b], points[c]}, std::array{normals[a], normals[b], normals[c]},
-             material});
-    };
     for (int i = 0; i < rings; ++i) {
         for (int j = 0; j < segments; ++j) {
             // Counter-clockwise seen from outside.
-            add(at(i, j), at(i, j + 1), at(i + 1, j));
-            add(at(i, j + 1), at(i + 1, j + 1), at(i + 1, j));
+            mesh.triangles.emplace_back(at(i, j), at(i, j + 1), at(i + 1, j));
+            mesh.triangles.emplace_back(at(i, j + 1), at(i + 1, j + 1), at(i + 1, j));
         }
+    }
+    return mesh;
+}
+
+void addBumpySphere(Scene& scene, int triangles, vec3 center, float radius, int material) {
+    const IndexedMesh mesh = bumpySphere(triangles, center, radius);
+    for (const glm::ivec3& t : mesh.triangles) {
+        scene.triangles.push_back(
+            {{mesh.points[t.x], mesh.points[t.y], mesh.points[t.z]},
+             std::array{mesh.normals[t.x], mesh.normals[t.y], mesh.normals[t.z]}, material});
     }
 }
 

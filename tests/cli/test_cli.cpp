@@ -536,6 +536,18 @@ TEST_F(Cli, BenchBadFlagsAreOneLineErrors) {
     expectOneLineError(run({"bench", "missing.json"}), 2, "missing.json");
 }
 
+// The scenes of scenes/bench/ that need no generated mesh (README "Benchmarks"), small.
+TEST_F(Cli, BenchScenesRun) {
+    for (const char* scene : {"bench/spheres.json", "bench/toycar.json"}) {
+        const Result result =
+            run({"bench", scenePath(scene), "--backend", "cpu", "--frames", "1", "--warmup", "0",
+                 "--width", "16", "--height", "9", "-q", "--json"});
+        const nlohmann::json out = parseJson(result);
+        EXPECT_EQ(out["width"], 16) << scene;
+        EXPECT_EQ(out["primitives"]["lights"], 2) << scene;
+    }
+}
+
 TEST_F(Cli, EveryShippedSceneRenders) {
     for (const auto& entry : fs::directory_iterator(UMBRA_SOURCE_DIR "/scenes")) {
         if (entry.path().extension() != ".json") continue;
