@@ -93,3 +93,10 @@ include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+
+# Google Benchmark micro-benchmarks (README "Benchmarks"): the `bench` preset turns them on.
+option(UMBRA_BENCHMARKS "Build the Google Benchmark micro-benchmarks (tests/bench)" OFF)
+if(UMBRA_BENCHMARKS)
+  enable_testing()
+  add_subdirectory(tests/bench)
+endif()

@@ -75,8 +75,7 @@ int main(int argc, char** argv) {
         }
         std::filesystem::rename(partial, path, error);
         if (error) {
-            std::cerr << "umbra_bench_meshes: " << path.string() << ": " << error.message()
-                      << '\n';
+            std::cerr << "umbra_bench_meshes: " << path.string() << ": " << error.message() << '\n';
             return 2;
         }
         std::cout << "wrote " << path.string() << '\n';

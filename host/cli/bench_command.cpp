@@ -123,7 +123,8 @@ std::vector<Variant> variantsOf(const BenchOptions& options) {
     for (const std::string& text : options.variants) {
         Variant variant = parseVariant(text, options.gpu.device);
         if (!names.insert(variant.name).second) {
-            throw InputError("--variant " + variant.name + ": the name is used twice (the "
+            throw InputError("--variant " + variant.name +
+                             ": the name is used twice (the "
                              "plain flags are \"baseline\")");
         }
         variants.push_back(std::move(variant));
@@ -139,7 +140,9 @@ std::string describe(const GpuFlags& flags) {
     return text + "--workgroup " + flags.workgroup;
 }
 
-double ms(double seconds) { return seconds * 1e3; }
+double ms(double seconds) {
+    return seconds * 1e3;
+}
 
 nlohmann::json msJson(const Spread& spread) {
     return {{"median", ms(spread.median)}, {"min", ms(spread.min)}, {"max", ms(spread.max)}};
@@ -241,14 +244,14 @@ void printTable(const Report& report) {
     const bool gpu = report.backend == "gpu";
     const Scene& scene = *report.sceneData;
     const BvhStats& bvh = report.packed->bvhStats;
-    std::printf("scene: %s, %dx%d, %s, %s, %s, %s, %s\n", report.scene.c_str(),
-                scene.camera.width, scene.camera.height, count(scene.samples, "sample").c_str(),
+    std::printf("scene: %s, %dx%d, %s, %s, %s, %s, %s\n", report.scene.c_str(), scene.camera.width,
+                scene.camera.height, count(scene.samples, "sample").c_str(),
                 count(scene.spheres.size(), "sphere").c_str(),
                 count(scene.planes.size(), "plane").c_str(),
                 count(scene.triangles.size(), "triangle").c_str(),
                 count(scene.lights.size(), "light").c_str());
-    std::printf("bvh: %d nodes, depth %d, SAH cost %.4g, built in %.1f ms\n", bvh.nodes,
-                bvh.depth, bvh.sahCost, ms(bvh.buildSeconds));
+    std::printf("bvh: %d nodes, depth %d, SAH cost %.4g, built in %.1f ms\n", bvh.nodes, bvh.depth,
+                bvh.sahCost, ms(bvh.buildSeconds));
     if (gpu) {
         std::printf("device: %s, driver %s\n", report.device.c_str(), report.driver.c_str());
     } else {
@@ -267,11 +270,10 @@ void printTable(const Report& report) {
         const double ratio = baseline > 0.0 ? keyTime(result, gpu) / baseline : 0.0;
         if (gpu) {
             std::printf("%-12s %10.2f %9.2f %10.2f %10.2f %12llu %9.2f %7.3f  %s\n",
-                        result.name.c_str(), ms(result.whole().median),
-                        ms(result.upload().median), ms(result.shader().median),
-                        ms(result.readback().median),
-                        static_cast<unsigned long long>(result.rays()),
-                        mraysPerSecond(result, gpu), ratio, result.flags.c_str());
+                        result.name.c_str(), ms(result.whole().median), ms(result.upload().median),
+                        ms(result.shader().median), ms(result.readback().median),
+                        static_cast<unsigned long long>(result.rays()), mraysPerSecond(result, gpu),
+                        ratio, result.flags.c_str());
         } else {
             std::printf("%-12s %10.2f %12llu %9.2f\n", result.name.c_str(),
                         ms(result.whole().median), static_cast<unsigned long long>(result.rays()),
@@ -279,8 +281,9 @@ void printTable(const Report& report) {
         }
     }
     if (gpu) {
-        std::printf("Mrays/s: rays over the shader time; ratio: shader time over the "
-                    "baseline's\n");
+        std::printf(
+            "Mrays/s: rays over the shader time; ratio: shader time over the "
+            "baseline's\n");
     }
 }
 
@@ -339,7 +342,8 @@ int runBench(const BenchOptions& options) {
                 frame.readback = renderer.lastTimings().readback;
                 frame.rays = renderer.lastRaysCast();
                 if (round >= options.warmup) report.results[v].frames.push_back(frame);
-                if (show) show(double(round * renderers.size() + v + 1) / (rounds * renderers.size()));
+                if (show)
+                    show(double(round * renderers.size() + v + 1) / (rounds * renderers.size()));
             }
         }
     } else {
@@ -378,8 +382,9 @@ Command addBenchCommand(CLI::App& app) {
         "bench", "time a scene's frames: medians of upload, shader, read-back, rays per second");
     bench->add_option("SCENE", options->scene, "a .json scene, or a .gltf / .glb / .obj model")
         ->required();
-    bench->add_option("--backend", options->backend,
-                      "gpu (the Vulkan compute shader) or cpu (the CPU reference)")
+    bench
+        ->add_option("--backend", options->backend,
+                     "gpu (the Vulkan compute shader) or cpu (the CPU reference)")
         ->check(CLI::IsMember({"gpu", "cpu"}))
         ->capture_default_str();
     bench->add_option("--frames", options->frames, "frames counted per variant (the median)")

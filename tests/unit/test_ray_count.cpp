@@ -58,10 +58,10 @@ TEST_P(RayCount, NothingHitIsOnePrimaryRayPerSample) {
 // shading.md §4: a light behind the surface (L · N <= 0) casts no shadow ray.
 TEST_P(RayCount, EachHitCastsOneShadowRayPerLightInFront) {
     Scene scene = planeFillingTheView();
-    EXPECT_EQ(raysOf(scene), kPixels);  // no lights: primary rays only
-    scene.lights.push_back(test::pointLight({0, 0, 3}));          // in front
-    scene.lights.push_back(test::pointLight({0, 0, -3}));         // behind the plane
-    scene.lights.push_back(test::directionalLight({0, 0, -1}));   // in front
+    EXPECT_EQ(raysOf(scene), kPixels);                           // no lights: primary rays only
+    scene.lights.push_back(test::pointLight({0, 0, 3}));         // in front
+    scene.lights.push_back(test::pointLight({0, 0, -3}));        // behind the plane
+    scene.lights.push_back(test::directionalLight({0, 0, -1}));  // in front
     EXPECT_EQ(raysOf(scene), kPixels * (1 + 2));
     scene.samples = 9;
     EXPECT_EQ(raysOf(scene), 9 * kPixels * (1 + 2));
