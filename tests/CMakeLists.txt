@@ -26,7 +26,8 @@ add_executable(umbra_unit_tests
   unit/test_shader.cpp
   unit/test_validation.cpp
   unit/test_bvh.cpp
-  unit/test_ray_count.cpp)
+  unit/test_ray_count.cpp
+  unit/test_procedural_mesh.cpp)
 target_link_libraries(umbra_unit_tests PRIVATE
   umbra_core umbra_test_environment GTest::gtest_main Vulkan::Headers ${CMAKE_DL_LIBS})
 target_compile_definitions(umbra_unit_tests PRIVATE
