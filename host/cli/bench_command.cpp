@@ -124,8 +124,7 @@ std::vector<Variant> variantsOf(const BenchOptions& options) {
         Variant variant = parseVariant(text, options.gpu.device);
         if (!names.insert(variant.name).second) {
             throw InputError("--variant " + variant.name +
-                             ": the name is used twice (the "
-                             "plain flags are \"baseline\")");
+                             ": the name is used twice (the plain flags are \"baseline\")");
         }
         variants.push_back(std::move(variant));
     }

@@ -376,9 +376,9 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
         writes.emplace_back(*set, gpu::kBindingScene, 0, vk::DescriptorType::eUniformBuffer,
                             nullptr, uniformInfo);
         for (std::size_t i = 0; i < storageInfos.size(); ++i) {
-            const int binding = i < sceneBuffers.size()        ? arrays[i].binding
-                                : i == sceneBuffers.size()     ? gpu::kBindingImage
-                                                               : gpu::kBindingRayCounter;
+            int binding = gpu::kBindingRayCounter;  // the last
+            if (i < sceneBuffers.size()) binding = arrays[i].binding;
+            if (i == sceneBuffers.size()) binding = gpu::kBindingImage;
             writes.emplace_back(*set, binding, 0, vk::DescriptorType::eStorageBuffer, nullptr,
                                 storageInfos[i]);
         }

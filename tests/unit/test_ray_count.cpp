@@ -92,6 +92,25 @@ TEST_P(RayCount, DebugOutputsTraceTheFirstSampleOnly) {
 
 UMBRA_ON_BOTH_BACKENDS(RayCount);
 
+// Workgroups that overhang the image (37 = 5 * 7 + 2, 23 = 7 * 3 + 2) count only the
+// invocations inside it: every one reaches the workgroup's sum, none is counted twice.
+TEST(RayCountWorkgroups, OverhangingWorkgroupsCountThePixelsInside) {
+    Scene scene = planeFillingTheView();
+    scene.camera.width = 37;
+    scene.camera.height = 23;
+    scene.lights.push_back(test::pointLight({0, 0, 3}));
+    const PackedScene packed = pack(scene);
+    for (const auto& [width, height] : {std::pair{7, 3}, {16, 16}, {1, 1}}) {
+        GpuOptions options;
+        options.validation = true;
+        options.workgroupWidth = width;
+        options.workgroupHeight = height;
+        VulkanRenderer renderer(options);
+        renderer.render(packed, {});
+        EXPECT_EQ(renderer.lastRaysCast(), 37u * 23u * 2u) << width << "x" << height;
+    }
+}
+
 // The two backends count the same rays, function for function, on scenes that no hand
 // count covers: the default scene (every light type, a BVH) and a bumpy mesh.
 TEST(RayCountParity, BothBackendsCountTheSameRays) {
