@@ -27,7 +27,9 @@ add_executable(umbra_unit_tests
   unit/test_validation.cpp
   unit/test_bvh.cpp
   unit/test_texture.cpp
-  unit/encode_image.cpp)
+  unit/encode_image.cpp
+  unit/test_ray_count.cpp
+  unit/test_procedural_mesh.cpp)
 target_include_directories(umbra_unit_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(umbra_unit_tests PRIVATE
   umbra_core umbra_test_environment GTest::gtest_main Vulkan::Headers ${CMAKE_DL_LIBS})
@@ -39,7 +41,7 @@ gtest_discover_tests(umbra_unit_tests DISCOVERY_TIMEOUT 60)
 # The CLI as a process: exit codes, the one-line errors, output files.
 add_executable(umbra_cli_tests cli/test_cli.cpp)
 target_link_libraries(umbra_cli_tests PRIVATE
-  umbra_test_environment GTest::gtest_main ${CMAKE_DL_LIBS})
+  umbra_test_environment GTest::gtest_main nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(umbra_cli_tests PRIVATE
   UMBRA_EXECUTABLE="$<TARGET_FILE:umbra>"
   UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -58,8 +60,3 @@ target_compile_definitions(umbra_parity_tests PRIVATE
   UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 umbra_project_warnings(umbra_parity_tests)
 gtest_discover_tests(umbra_parity_tests DISCOVERY_TIMEOUT 60)
-
-# Measurements, not tests (README "Performance"): built with the rest, never run by ctest.
-add_executable(umbra_mesh_bench bench/mesh_bench.cpp)
-target_link_libraries(umbra_mesh_bench PRIVATE umbra_core)
-umbra_project_warnings(umbra_mesh_bench)
