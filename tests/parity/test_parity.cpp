@@ -130,6 +130,9 @@ struct Model {
     bool large = false;
 };
 
+// gtest prints a parameter in the test's name: the file, not its bytes.
+void PrintTo(const Model& model, std::ostream* out) { *out << model.file; }
+
 std::vector<Model> shippedModels() {
     std::ifstream in(UMBRA_SOURCE_DIR "/scenes/models/models.json");
     const nlohmann::json manifest = nlohmann::json::parse(in);
