@@ -191,6 +191,7 @@ bool refuseWrite(std::string*, const std::string&, const std::vector<unsigned ch
 // view); they are kept as they are, and the Loader decodes those that materials use.
 bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
                       const unsigned char* bytes, int size, void*) {
+    if (size < 0) return false;
     image->image.assign(bytes, bytes + size);
     image->as_is = true;
     return true;
@@ -588,8 +589,11 @@ private:
             const std::string textureName = "textures[" + std::to_string(info.index) + "]";
             if (t.source < 0) {
                 // Only an extension's image (KTX2, WebP) and no PNG or JPEG to fall back on.
-                warn(fileName + ": " + textureName + " has no PNG or JPEG source; " + name +
-                     " is ignored");
+                if (!warnedSourceless) {
+                    warn(fileName + ": " + textureName + " has no PNG or JPEG source; " + name +
+                         " and any other such texture are ignored");
+                }
+                warnedSourceless = true;
                 return {-1, 0};
             }
             Texture texture;
@@ -636,6 +640,10 @@ private:
                                          image.image.size());
             imageSlots[key] = static_cast<int>(result.mesh.images.size());
             result.mesh.images.push_back(decodeImage(bytes, name));
+            decodedTexels += result.mesh.images.back().rgba.size() / 4;
+            if (decodedTexels > kMaxModelTexels) {
+                reader.fail("the model's textures have more than 2^28 texels, umbra's limit");
+            }
         }
         return imageSlots[key];
     }
@@ -882,6 +890,14 @@ private:
         if (const auto color = primitive.attributes.find("COLOR_0"); color != primitive.attributes.end()) {
             colorComponents = reader.components(color->second, "COLOR_0");
             if (colorComponents != 3 && colorComponents != 4) reader.fail(name + ": COLOR_0 must be VEC3 or VEC4");
+            // glTF 2.0 §3.7.2.1: float, or normalized unsigned byte or short.
+            const tinygltf::Accessor& accessor = model.accessors[static_cast<std::size_t>(color->second)];
+            const bool normalizedInteger =
+                accessor.normalized && (accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                                        accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
+            if (accessor.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT && !normalizedInteger) {
+                reader.fail(name + ": COLOR_0 must be float or normalized unsigned byte or short");
+            }
         }
         const std::vector<double> colors = colorComponents ? perVertex("COLOR_0", colorComponents)
                                                            : std::vector<double>();
@@ -940,9 +956,9 @@ private:
                 std::array<vec3, 3> rgb;
                 for (int k = 0; k < 3; ++k) {
                     const std::size_t at = stride * ids[k];
+                    // Colours are in [0, 1]; a float outside it is clamped.
                     rgb[static_cast<std::size_t>(k)] =
-                        vec3(static_cast<float>(colors[at]), static_cast<float>(colors[at + 1]),
-                             static_cast<float>(colors[at + 2]));
+                        vec3(clamp01(colors[at]), clamp01(colors[at + 1]), clamp01(colors[at + 2]));
                 }
                 t.colors = rgb;
             }
@@ -975,6 +991,8 @@ private:
     bool warnedMaps = false;
     bool warnedTransform = false;
     bool warnedColorSets = false;
+    bool warnedSourceless = false;
+    std::uint64_t decodedTexels = 0;
     std::vector<int> textureSlots;  // model.textures -> result.mesh.textures, -1: not yet
     std::vector<int> imageSlots;    // model.images -> result.mesh.images
 };

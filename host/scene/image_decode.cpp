@@ -5,6 +5,7 @@
 #include <cstring>
 #include <memory>
 
+#include <jerror.h>
 #include <jpeglib.h>
 #include <png.h>
 
@@ -50,6 +51,7 @@ struct JpegErrors {
     jpeg_error_mgr manager;
     std::jmp_buf jump;
     char message[JMSG_LENGTH_MAX];
+    bool truncated;  // libjpeg's warning that the data ended early (it pads with grey)
 };
 
 void jpegErrorExit(j_common_ptr info) {
@@ -58,7 +60,12 @@ void jpegErrorExit(j_common_ptr info) {
     std::longjmp(errors->jump, 1);
 }
 
-void jpegSilence(j_common_ptr, int) {}
+// libjpeg goes on after a warning; the one that means missing pixels makes umbra refuse.
+void jpegWarning(j_common_ptr info, int level) {
+    if (level < 0 && info->err->msg_code == JWRN_JPEG_EOF) {
+        reinterpret_cast<JpegErrors*>(info->err)->truncated = true;
+    }
+}
 
 // False with `errors.message` set when the data is malformed; `image` is sized by `allocate`.
 bool decodeJpegInto(std::string_view bytes, TextureImage& image, JpegErrors& errors,
@@ -66,7 +73,7 @@ bool decodeJpegInto(std::string_view bytes, TextureImage& image, JpegErrors& err
     jpeg_decompress_struct info;
     info.err = jpeg_std_error(&errors.manager);
     errors.manager.error_exit = jpegErrorExit;
-    errors.manager.emit_message = jpegSilence;
+    errors.manager.emit_message = jpegWarning;
     if (setjmp(errors.jump)) {
         jpeg_destroy_decompress(&info);
         return false;
@@ -75,18 +82,23 @@ bool decodeJpegInto(std::string_view bytes, TextureImage& image, JpegErrors& err
     jpeg_mem_src(&info, reinterpret_cast<const unsigned char*>(bytes.data()),
                  static_cast<unsigned long>(bytes.size()));
     jpeg_read_header(&info, TRUE);
-    info.out_color_space = JCS_EXT_RGBA;
-    jpeg_start_decompress(&info);
-    if (!allocate(image, info.output_width, info.output_height, errors)) {
+    // Sized from the header, before libjpeg allocates its own buffers for that size.
+    if (!allocate(image, info.image_width, info.image_height, errors)) {
         jpeg_destroy_decompress(&info);
         return false;
     }
+    info.out_color_space = JCS_EXT_RGBA;
+    jpeg_start_decompress(&info);
     while (info.output_scanline < info.output_height) {
         JSAMPROW row = image.rgba.data() + std::size_t{info.output_scanline} * info.output_width * 4;
         jpeg_read_scanlines(&info, &row, 1);
     }
     jpeg_finish_decompress(&info);
     jpeg_destroy_decompress(&info);
+    if (errors.truncated) {
+        std::snprintf(errors.message, sizeof errors.message, "the data ends before the last pixel");
+        return false;
+    }
     return true;
 }
 

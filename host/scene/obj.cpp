@@ -322,6 +322,10 @@ private:
         } else if (keyword == "vt") {
             const std::vector<float> t = numbers(arguments, 3, keyword, lines);
             if (t.empty()) lines.fail("vt needs 1 to 3 numbers (u v w), not 0");
+            // As for glTF: far beyond any texture, and interpolation stays finite.
+            for (float value : t) {
+                if (std::fabs(value) > 1e30f) lines.fail("a vt value is beyond 1e30");
+            }
             // shading.md §3a: OBJ's v = 0 is the bottom row; umbra's is the top.
             texcoords.emplace_back(t[0], 1.0f - (t.size() > 1 ? t[1] : 0.0f));
         } else if (keyword == "vn") {
@@ -527,8 +531,8 @@ private:
 
     Material withTextures(const MtlMaterial& source) {
         Material material = source.material;
-        material.diffuseTexture = texture(source.diffuseMap, source.wrap);
-        material.emissiveTexture = texture(source.emissiveMap, source.wrap);
+        material.diffuseTexture = texture(source.diffuseMap, source.diffuseWrap);
+        material.emissiveTexture = texture(source.emissiveMap, source.emissiveWrap);
         return material;
     }
 
@@ -552,6 +556,11 @@ private:
             }
             image = static_cast<int>(mesh.images.size());
             mesh.images.push_back(decodeImage(bytes, file));
+            decodedTexels += mesh.images.back().rgba.size() / 4;
+            if (decodedTexels > kMaxModelTexels) {
+                throw InputError(withoutControlCharacters(
+                    fileName + ": the model's textures have more than 2^28 texels, umbra's limit"));
+            }
             imageSlots.emplace(file, image);
         }
         if (image < 0) return -1;
@@ -581,6 +590,7 @@ private:
     std::set<std::string> loadedLibraries;
     std::map<std::string, int> imageSlots;  // texture file -> mesh.images index, -1: unreadable
     std::map<std::pair<std::string, Wrap>, int> textureSlots;
+    std::uint64_t decodedTexels = 0;
     bool libraryMissing = false;
 
     Mesh mesh;
@@ -633,8 +643,9 @@ std::vector<MtlMaterial> parseMtl(std::string_view text, const std::string& file
             }
             warnedOptions = warnedOptions || optionsIgnored;
             if (skipping) continue;
-            (keyword == "map_Kd" ? materials.back().diffuseMap : materials.back().emissiveMap) = file;
-            materials.back().wrap = wrap;
+            MtlMaterial& m = materials.back();
+            (keyword == "map_Kd" ? m.diffuseMap : m.emissiveMap) = file;
+            (keyword == "map_Kd" ? m.diffuseWrap : m.emissiveWrap) = wrap;
             continue;
         }
         if (isTextureStatement(keyword)) {

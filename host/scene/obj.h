@@ -39,7 +39,8 @@ struct MtlMaterial {
     Material material;
     std::string diffuseMap;   // map_Kd
     std::string emissiveMap;  // map_Ke
-    Wrap wrap = Wrap::Repeat;  // -clamp on: Clamp
+    Wrap diffuseWrap = Wrap::Repeat;  // -clamp on: Clamp
+    Wrap emissiveWrap = Wrap::Repeat;
 };
 
 // One .mtl file's materials, in file order; names are unique (a repeated newmtl is a

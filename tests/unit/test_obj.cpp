@@ -393,6 +393,18 @@ TEST_F(Obj, MapKdAndMapKeAreDecodedOnceEachRelativeToTheMtlFile) {
         << warnings[0];
 }
 
+TEST_F(Obj, EachMapKeepsItsOwnClampOption) {
+    write("a.png", test::encodePng(1, 1, 4, {1, 2, 3, 4}));
+    write("model.mtl", "newmtl a\nmap_Kd -clamp on a.png\nmap_Ke a.png\n");
+    const Mesh mesh =
+        load(std::string("mtllib model.mtl\n") + std::string(kTriangle) + "usemtl a\nf 1 2 3\n");
+    const Material& m = mesh.materials[0];
+    EXPECT_EQ(mesh.images.size(), 1u);
+    ASSERT_EQ(mesh.textures.size(), 2u);
+    EXPECT_EQ(mesh.textures[m.diffuseTexture].wrapS, Wrap::Clamp);
+    EXPECT_EQ(mesh.textures[m.emissiveTexture].wrapS, Wrap::Repeat);
+}
+
 TEST_F(Obj, TextureThatDoesNotDecodeIsAnErrorNamingIt) {
     write("bad.png", "\x89PNG\r\n\x1a\n and then nothing");
     write("model.mtl", "newmtl a\nmap_Kd bad.png\n");

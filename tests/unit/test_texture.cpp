@@ -73,9 +73,19 @@ TEST(DecodeImage, AnythingElseIsOneLineNamingIt) {
 }
 
 TEST(DecodeImage, TexturesAboveTheLimitAreRefused) {
-    const std::string wide = test::encodePng(kMaxTextureSide + 1, 1, 1,
-                                             std::vector<std::uint8_t>(kMaxTextureSide + 1, 0));
-    expectRefused(wide, "wide.png", "larger than umbra's limit");
+    const std::vector<std::uint8_t> row(3 * (kMaxTextureSide + 1), 0);
+    expectRefused(test::encodePng(kMaxTextureSide + 1, 1, 1, row), "wide.png",
+                  "larger than umbra's limit");
+    // Refused from the header, before libjpeg sizes its own buffers by it.
+    expectRefused(test::encodeJpeg(kMaxTextureSide + 1, 1, 3, row), "wide.jpg",
+                  "larger than umbra's limit");
+}
+
+TEST(DecodeImage, TruncatedJpegIsRefusedNotPaddedWithGrey) {
+    std::vector<std::uint8_t> rgb;
+    for (int i = 0; i < 64 * 64; ++i) rgb.insert(rgb.end(), {std::uint8_t(i), std::uint8_t(i / 64), 7});
+    const std::string jpeg = test::encodeJpeg(64, 64, 3, rgb);
+    expectRefused(jpeg.substr(0, jpeg.size() / 2), "cut.jpg", "the data ends before the last pixel");
 }
 
 // ---- Sampling ------------------------------------------------------------------------------
@@ -97,10 +107,11 @@ const vec3 kRed(1, 0, 0), kGreen(0, 1, 0), kBlue(0, 0, 1), kWhite(1, 1, 1);
 // the texel itself (ambient 1 x ambient colour 1 x Cv x texel, no other light).
 class Sampling : public test::BothBackends {
 protected:
-    vec3 sample(vec2 uv, Wrap wrapS, Wrap wrapT = Wrap::Repeat, vec3 color = vec3(1.0f)) const {
+    vec3 sample(vec2 uv, Wrap wrapS, Wrap wrapT = Wrap::Repeat, vec3 color = vec3(1.0f),
+                const TextureImage& image = fourColours()) const {
         Scene scene = test::onePixelScene();
         scene.ambient = vec3(1.0f);
-        scene.images.push_back(fourColours());
+        scene.images.push_back(image);
         scene.textures.push_back(Texture{0, wrapS, wrapT});
         Material m = test::material(vec3(0.0f));
         m.ambient = vec3(1.0f);
@@ -166,9 +177,18 @@ TEST_P(Sampling, VertexColourMultipliesTheTexel) {
               {0.5f, 0.25f, 1.0f}, kEps);
 }
 
-TEST_P(Sampling, HugeCoordinatesStillGiveATexel) {
-    const vec3 far = sample({3e30f, -1e38f}, Wrap::Repeat);
-    for (int c = 0; c < 3; ++c) EXPECT_TRUE(far[c] >= 0.0f && far[c] <= 1.0f) << far[c];
+TEST_P(Sampling, CoordinatesBeyond1e30ReadAsZero) {
+    // uv (0, 0) with repeat: the four texels' mean.
+    expectVec(sample({3e30f, -1e38f}, Wrap::Repeat), vec3(0.5f), kEps);
+}
+
+TEST_P(Sampling, MidRangeCodesAreDecodedFromSrgb) {
+    TextureImage grey;
+    grey.width = 1;
+    grey.height = 1;
+    grey.rgba = {128, 188, 10, 255};
+    expectVec(sample({0.5f, 0.5f}, Wrap::Repeat, Wrap::Repeat, vec3(1.0f), grey),
+              {0.2158605f, 0.5028865f, 10.0f / 255.0f / 12.92f}, 1e-6f);
 }
 
 // The table both backends decode with: the sRGB transfer function at each 8-bit code.
