@@ -419,15 +419,16 @@ TEST_F(Obj, TextureThatDoesNotDecodeIsAnErrorNamingIt) {
 }
 
 TEST_F(Obj, MapOptionsAreChecked) {
-    write("a.mtl", "newmtl a\nmap_Kd -clamp maybe x.png\n");
-    expectError(std::string("mtllib a.mtl\n") + std::string(kTriangle) + "usemtl a\nf 1 2 3\n",
-                "a.mtl", 2, "-clamp must be on or off");
-    write("b.mtl", "newmtl a\nmap_Kd -zoom 2 x.png\n");
-    expectError(std::string("mtllib b.mtl\n") + std::string(kTriangle) + "usemtl a\nf 1 2 3\n",
-                "b.mtl", 2, "unknown option \"-zoom\"");
-    write("c.mtl", "newmtl a\nmap_Kd -clamp on\n");
-    expectError(std::string("mtllib c.mtl\n") + std::string(kTriangle) + "usemtl a\nf 1 2 3\n",
-                "c.mtl", 2, "needs a file name");
+    const std::pair<std::string, std::string> cases[] = {
+        {"map_Kd -clamp maybe x.png", "-clamp must be on or off"},
+        {"map_Kd -zoom 2 x.png", "unknown option \"-zoom\""},
+        {"map_Kd -clamp on", "needs a file name"},
+    };
+    for (const auto& [statement, fragment] : cases) {
+        write("a.mtl", "newmtl a\n" + statement + "\n");
+        expectError(std::string("mtllib a.mtl\n") + std::string(kTriangle) + "usemtl a\nf 1 2 3\n",
+                    "a.mtl", 2, fragment);
+    }
 }
 
 TEST_F(Obj, OtherTextureMapsAreIgnoredWithOneWarningPerFile) {
