@@ -45,6 +45,7 @@
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_NO_STB_IMAGE
 #define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
 #define TINYGLTF_USE_CPP14
 #include <tiny_gltf.h>
 #pragma GCC diagnostic pop
@@ -187,8 +188,9 @@ bool refuseWrite(std::string*, const std::string&, const std::vector<unsigned ch
     return false;
 }
 
-// tinygltf hands over each image's encoded bytes (from a file, a data URI or a buffer
-// view); they are kept as they are, and the Loader decodes those that materials use.
+// tinygltf hands over the encoded bytes of each data-URI or buffer-view image; they are
+// kept as they are, and the Loader decodes those that materials use. Image files are read
+// by the Loader itself (tinygltf's URI decoding turns '+' into a space).
 bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
                       const unsigned char* bytes, int size, void*) {
     if (size < 0) return false;
@@ -509,8 +511,9 @@ Material gltfMaterial(const std::vector<double>& baseColor, double metallic, dou
 
 class Loader {
 public:
-    Loader(const tinygltf::Model& model, const std::string& fileName, const Warnings& warn)
-        : model(model), fileName(fileName), warn(warn), reader(model, fileName) {}
+    Loader(const tinygltf::Model& model, const std::string& fileName, const Warnings& warn,
+           FileGuard& guard)
+        : model(model), fileName(fileName), warn(warn), guard(guard), reader(model, fileName) {}
 
     GltfModel load() {
         for (const auto& m : model.materials) result.mesh.materials.push_back(material(m));
@@ -613,6 +616,39 @@ private:
         return {textureSlots[key], info.texCoord};
     }
 
+    // The bytes of an image's file: its URI percent-decoded (RFC 3986), then read like a
+    // buffer, only inside the model's folder and within the size budget.
+    std::string imageFile(const std::string& uri) {
+        std::string path;
+        for (std::size_t i = 0; i < uri.size(); ++i) {
+            if (uri[i] != '%') {
+                path += uri[i];
+                continue;
+            }
+            const auto hex = [](char c) {
+                if (c >= '0' && c <= '9') return c - '0';
+                if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+                if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+                return -1;
+            };
+            const int high = i + 2 < uri.size() ? hex(uri[i + 1]) : -1;
+            const int low = i + 2 < uri.size() ? hex(uri[i + 2]) : -1;
+            if (high < 0 || low < 0 || (high == 0 && low == 0)) {
+                reader.fail("image URI " + quoted(uri) + " has a bad percent escape");
+            }
+            path += static_cast<char>(high * 16 + low);
+            i += 2;
+        }
+        std::string reason;
+        if (!guard.allowed(path, reason)) {
+            reader.fail("file " + quoted(displayName(path, guard)) + " " + reason);
+        }
+        std::string bytes = readWhole(fs::weakly_canonical(guard.resolve(path)), guard.budget, reason);
+        if (!reason.empty()) reader.fail("file " + quoted(displayName(path, guard)) + " " + reason);
+        guard.budget -= bytes.size();
+        return bytes;
+    }
+
     Wrap wrap(int mode, const std::string& name) const {
         switch (mode) {
             case TINYGLTF_TEXTURE_WRAP_REPEAT: return Wrap::Repeat;
@@ -635,9 +671,16 @@ private:
                                      (image.uri.empty() || image.uri.starts_with("data:")
                                           ? std::string()
                                           : " " + quoted(image.uri));
-            if (image.image.empty()) reader.fail(name.substr(fileName.size() + 2) + " has no data");
-            const std::string_view bytes(reinterpret_cast<const char*>(image.image.data()),
-                                         image.image.size());
+            std::string file;
+            if (image.image.empty() && !image.uri.empty() && !image.uri.starts_with("data:")) {
+                file = imageFile(image.uri);
+            } else if (image.image.empty()) {
+                reader.fail(name.substr(fileName.size() + 2) + " has no data");
+            }
+            const std::string_view bytes =
+                !file.empty() ? std::string_view(file)
+                              : std::string_view(reinterpret_cast<const char*>(image.image.data()),
+                                                 image.image.size());
             imageSlots[key] = static_cast<int>(result.mesh.images.size());
             result.mesh.images.push_back(decodeImage(bytes, name));
             decodedTexels += result.mesh.images.back().rgba.size() / 4;
@@ -982,6 +1025,7 @@ private:
     const tinygltf::Model& model;
     const std::string& fileName;
     const Warnings& warn;
+    FileGuard& guard;
     Reader reader;
     GltfModel result;
     std::vector<bool> onPath;
@@ -1031,9 +1075,7 @@ GltfModel loadGltf(const std::filesystem::path& file, const Warnings& warn) {
                                                static_cast<unsigned int>(bytes.size()), baseDir)
                    : gltf.LoadASCIIFromString(&model, &err, &warnings, bytes.data(),
                                               static_cast<unsigned int>(bytes.size()), baseDir);
-        // An image file that tinygltf cannot read is only its warning: the guard's refusal
-        // (outside the folder, missing, a folder) makes it an error all the same.
-        if (!ok || !guard.refusal.empty()) {
+        if (!ok) {
             throw InputError(oneLine(fileName + ": " +
                                      (!guard.refusal.empty() ? guard.refusal
                                       : err.empty()          ? std::string("not a valid glTF file")
@@ -1052,7 +1094,7 @@ GltfModel loadGltf(const std::filesystem::path& file, const Warnings& warn) {
                                      ", which umbra does not implement"));
         }
     }
-    return Loader(model, fileName, warn).load();
+    return Loader(model, fileName, warn, guard).load();
 }
 
 Scene gltfScene(const GltfModel& model, const std::string& fileName) {

@@ -523,6 +523,16 @@ TEST_F(Gltf, DataUriImagesDecodeToo) {
     EXPECT_EQ(model.mesh.images[0].rgba, kTwoTexels);
 }
 
+TEST_F(Gltf, ImageUrisArePercentDecodedAndPlusStaysPlus) {
+    write("a+b c.png", test::encodePng(2, 1, 4, kTwoTexels));
+    const GltfModel model = load(texturedModel("a+b%20c.png"));
+    ASSERT_EQ(model.mesh.images.size(), 1u);
+    EXPECT_EQ(model.mesh.images[0].rgba, kTwoTexels);
+    const std::string message = error(texturedModel("a%zz.png"));
+    EXPECT_NE(message.find("image URI \"a%zz.png\" has a bad percent escape"), std::string::npos)
+        << message;
+}
+
 TEST_F(Gltf, BadImagesAreOneLineErrorsNamingThem) {
     write("junk.png", "not a picture");
     std::string message = error(texturedModel("junk.png"));
