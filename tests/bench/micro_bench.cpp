@@ -68,6 +68,11 @@ std::vector<reference::Ray> cameraRays(const PackedScene& packed) {
     return rays;
 }
 
+// The traversal benchmarks run on the bumpy spheres of the bench scenes.
+void onBumpyMeshes(benchmark::internal::Benchmark* b) {
+    b->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->ArgName("triangles")->Unit(benchmark::kMillisecond);
+}
+
 void BM_ClosestHit(benchmark::State& state) {
     const PackedScene packed = pack(bumpyScene(int(state.range(0))));
     const std::vector<reference::Ray> rays = cameraRays(packed);
@@ -79,12 +84,7 @@ void BM_ClosestHit(benchmark::State& state) {
     }
     state.SetItemsProcessed(state.iterations() * std::int64_t(rays.size()));
 }
-BENCHMARK(BM_ClosestHit)
-    ->Arg(10'000)
-    ->Arg(100'000)
-    ->Arg(1'000'000)
-    ->ArgName("triangles")
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosestHit)->Apply(onBumpyMeshes);
 
 // Shadow rays from every camera ray's hit towards each light in front of it, as shade()
 // casts them (shading.md §4); some are blocked by the bumps, most reach the light.
@@ -116,12 +116,7 @@ void BM_Occluded(benchmark::State& state) {
     }
     state.SetItemsProcessed(state.iterations() * std::int64_t(shadowRays.size()));
 }
-BENCHMARK(BM_Occluded)
-    ->Arg(10'000)
-    ->Arg(100'000)
-    ->Arg(1'000'000)
-    ->ArgName("triangles")
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Occluded)->Apply(onBumpyMeshes);
 
 }  // namespace
 
