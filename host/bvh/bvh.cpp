@@ -35,17 +35,18 @@ Box emptyBox() {
     return {vec3(inf), vec3(-inf)};
 }
 
-void grow(Box& box, const Box& other) {
-    box.lower = glm::min(box.lower, other.lower);
-    box.upper = glm::max(box.upper, other.upper);
+// The binning loops call these millions of times, and GCC at -O2 left them as calls (a
+// quarter of the build time of 1M triangles): hence per component and always inlined.
+[[gnu::always_inline]] inline void grow(Box& box, const Box& other) {
+    for (int axis = 0; axis < 3; ++axis) {
+        box.lower[axis] = std::min(box.lower[axis], other.lower[axis]);
+        box.upper[axis] = std::max(box.upper[axis], other.upper[axis]);
+    }
 }
 
-void grow(Box& box, vec3 point) {
-    box.lower = glm::min(box.lower, point);
-    box.upper = glm::max(box.upper, point);
-}
+[[gnu::always_inline]] inline void grow(Box& box, vec3 point) { grow(box, Box{point, point}); }
 
-float halfArea(const Box& box) {
+[[gnu::always_inline]] inline float halfArea(const Box& box) {
     const vec3 d = glm::max(box.upper - box.lower, vec3(0.0f));
     return d.x * d.y + d.y * d.z + d.z * d.x;
 }
@@ -68,16 +69,33 @@ struct Split {
     int axis = -1;
     int bin = 0;  // primitives in bins 0..bin go first
     float cost = std::numeric_limits<float>::infinity();
-    Extent first;
-    Extent second;
+};
+
+// A primitive as the builder sees it: its box, its centroid and its index in the boxes
+// given to buildBvh. The builder partitions these records themselves rather than indices
+// into the boxes, so that every pass over a node reads memory in order.
+struct Reference {
+    Box box;
+    vec3 centroid;
+    std::uint32_t index;
 };
 
 class Builder {
 public:
-    Builder(std::span<const Box> boxes, std::vector<std::uint32_t>& order, unsigned threads)
-        : boxes_(boxes), order_(order), spareThreads_(threads > 0 ? threads - 1 : 0) {
-        centroids_.reserve(boxes.size());
-        for (const Box& box : boxes) centroids_.push_back(centroid(box));
+    Builder(std::span<const Box> boxes, unsigned threads)
+        : spareThreads_(threads > 0 ? threads - 1 : 0) {
+        references_.reserve(boxes.size());
+        for (std::size_t i = 0; i < boxes.size(); ++i) {
+            references_.push_back({boxes[i], centroid(boxes[i]), static_cast<std::uint32_t>(i)});
+        }
+    }
+
+    // The leaf order: indices into the boxes, leaf after leaf.
+    std::vector<std::uint32_t> order() const {
+        std::vector<std::uint32_t> order;
+        order.reserve(references_.size());
+        for (const Reference& reference : references_) order.push_back(reference.index);
+        return order;
     }
 
     // Appends the subtree over order_[begin, end) to `nodes` depth-first; its inner nodes'
@@ -94,15 +112,16 @@ public:
         if (count < kSmallestSplit) return leaf();
 
         std::size_t middle = begin;
-        Split split = depth < kSahDepthLimit ? bestSplit(begin, end, extent) : Split{};
+        const Split split = depth < kSahDepthLimit ? bestSplit(begin, end, extent) : Split{};
         if (split.axis >= 0 && (split.cost < static_cast<float>(count) || count > kMaxLeafSize)) {
             const BinMapping mapping(centroidBounds, count);
             middle = static_cast<std::size_t>(
-                std::partition(order_.begin() + begin, order_.begin() + end,
-                               [&](std::uint32_t i) {
-                                   return mapping.bin(centroids_[i], split.axis) <= split.bin;
+                std::partition(references_.begin() + begin, references_.begin() + end,
+                               [&](const Reference& reference) {
+                                   return mapping.bin(reference.centroid, split.axis) <=
+                                          split.bin;
                                }) -
-                order_.begin());
+                references_.begin());
         } else if (count <= kMaxLeafSize) {
             return leaf();
         }
@@ -114,28 +133,29 @@ public:
                              : extent.y >= extent.z                       ? 1
                                                                           : 2;
             middle = begin + count / 2;
-            std::nth_element(order_.begin() + begin, order_.begin() + middle,
-                             order_.begin() + end, [&](std::uint32_t a, std::uint32_t b) {
-                                 return centroids_[a][axis] < centroids_[b][axis];
+            std::nth_element(references_.begin() + begin, references_.begin() + middle,
+                             references_.begin() + end,
+                             [&](const Reference& a, const Reference& b) {
+                                 return a.centroid[axis] < b.centroid[axis];
                              });
-            split.first = extentOf(begin, middle);
-            split.second = extentOf(middle, end);
         }
+        const Extent first = extentOf(begin, middle);
+        const Extent second = extentOf(middle, end);
 
         const std::size_t self = nodes.size();
         nodes.push_back({});
         if (count >= kParallelThreshold && takeThread()) {
             // The second subtree goes to a thread of its own, into a list of its own that
             // is appended once both are done.
-            std::vector<gpu::BvhNode> second;
+            std::vector<gpu::BvhNode> secondNodes;
             auto future = std::async(std::launch::async, [&] {
-                build(middle, end, depth + 1, split.second, second, 0);
+                build(middle, end, depth + 1, second, secondNodes, 0);
             });
-            build(begin, middle, depth + 1, split.first, nodes, base);
+            build(begin, middle, depth + 1, first, nodes, base);
             future.get();
             const int secondIndex = base + static_cast<int>(nodes.size());
             nodes[self] = makeNode(bounds, 0, secondIndex);
-            for (gpu::BvhNode node : second) {
+            for (gpu::BvhNode node : secondNodes) {
                 if (std::bit_cast<int>(node.lower.w) == 0) {
                     node.upper.w = std::bit_cast<float>(std::bit_cast<int>(node.upper.w) +
                                                         secondIndex);
@@ -143,18 +163,18 @@ public:
                 nodes.push_back(node);
             }
         } else {
-            build(begin, middle, depth + 1, split.first, nodes, base);
+            build(begin, middle, depth + 1, first, nodes, base);
             const int secondIndex = base + static_cast<int>(nodes.size());
             nodes[self] = makeNode(bounds, 0, secondIndex);
-            build(middle, end, depth + 1, split.second, nodes, base);
+            build(middle, end, depth + 1, second, nodes, base);
         }
     }
 
     Extent extentOf(std::size_t begin, std::size_t end) const {
         Extent extent = {emptyBox(), emptyBox()};
         for (std::size_t i = begin; i < end; ++i) {
-            grow(extent.bounds, boxes_[order_[i]]);
-            grow(extent.centroids, centroids_[order_[i]]);
+            grow(extent.bounds, references_[i].box);
+            grow(extent.centroids, references_[i].centroid);
         }
         return extent;
     }
@@ -197,20 +217,19 @@ private:
         const float parentArea = halfArea(extent.bounds);
         const BinMapping mapping(extent.centroids, end - begin);
         const int binCount = mapping.bins;
-        std::array<std::array<Extent, kBins>, 3> bins;
+        std::array<std::array<Box, kBins>, 3> bins;
         std::array<std::array<int, kBins>, 3> counts;
         for (int axis = 0; axis < 3; ++axis) {
             for (int bin = 0; bin < binCount; ++bin) {
-                bins[axis][bin] = {emptyBox(), emptyBox()};
+                bins[axis][bin] = emptyBox();
                 counts[axis][bin] = 0;
             }
         }
         for (std::size_t i = begin; i < end; ++i) {
-            const std::uint32_t primitive = order_[i];
+            const Reference& reference = references_[i];
             for (int axis = 0; axis < 3; ++axis) {
-                const int bin = mapping.bin(centroids_[primitive], axis);
-                grow(bins[axis][bin].bounds, boxes_[primitive]);
-                grow(bins[axis][bin].centroids, centroids_[primitive]);
+                const int bin = mapping.bin(reference.centroid, axis);
+                grow(bins[axis][bin], reference.box);
                 ++counts[axis][bin];
             }
         }
@@ -218,37 +237,32 @@ private:
         for (int axis = 0; axis < 3; ++axis) {
             if (!(mapping.scale[axis] > 0.0f)) continue;
             // Sweep from the right, then from the left, costing each of the kBins - 1 planes.
-            std::array<Extent, kBins> right;
+            std::array<float, kBins> rightArea;
             std::array<int, kBins> rightCount;
-            Extent sweep = {emptyBox(), emptyBox()};
+            Box sweep = emptyBox();
             int sum = 0;
             for (int bin = binCount - 1; bin > 0; --bin) {
-                grow(sweep.bounds, bins[axis][bin].bounds);
-                grow(sweep.centroids, bins[axis][bin].centroids);
+                grow(sweep, bins[axis][bin]);
                 sum += counts[axis][bin];
-                right[bin] = sweep;
+                rightArea[bin] = halfArea(sweep);
                 rightCount[bin] = sum;
             }
-            sweep = {emptyBox(), emptyBox()};
+            sweep = emptyBox();
             sum = 0;
             for (int bin = 0; bin < binCount - 1; ++bin) {
-                grow(sweep.bounds, bins[axis][bin].bounds);
-                grow(sweep.centroids, bins[axis][bin].centroids);
+                grow(sweep, bins[axis][bin]);
                 sum += counts[axis][bin];
                 if (sum == 0 || rightCount[bin + 1] == 0) continue;
-                const float cost =
-                    kTraversalCost + (halfArea(sweep.bounds) * float(sum) +
-                                      halfArea(right[bin + 1].bounds) * float(rightCount[bin + 1])) /
-                                         parentArea;
-                if (cost < best.cost) best = {axis, bin, cost, sweep, right[bin + 1]};
+                const float cost = kTraversalCost + (halfArea(sweep) * float(sum) +
+                                                     rightArea[bin + 1] * float(rightCount[bin + 1])) /
+                                                        parentArea;
+                if (cost < best.cost) best = {axis, bin, cost};
             }
         }
         return best;
     }
 
-    std::span<const Box> boxes_;
-    std::vector<vec3> centroids_;
-    std::vector<std::uint32_t>& order_;
+    std::vector<Reference> references_;
     std::atomic<unsigned> spareThreads_;
 };
 
@@ -289,12 +303,11 @@ Bvh buildBvh(std::span<const Box> boxes, unsigned threads) {
     if (boxes.size() > (std::size_t{1} << 31) - 1) {
         throw InputError("too many primitives for one BVH (at most 2^31 - 1)");
     }
-    bvh.order.resize(boxes.size());
-    std::iota(bvh.order.begin(), bvh.order.end(), 0u);
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    Builder builder(boxes, bvh.order, threads == 0 ? cores : threads);
+    Builder builder(boxes, threads == 0 ? cores : threads);
     bvh.nodes.reserve(2 * boxes.size());
     builder.build(0, boxes.size(), 0, builder.extentOf(0, boxes.size()), bvh.nodes, 0);
+    bvh.order = builder.order();
     measure(bvh.nodes, bvh.stats);
     if (bvh.stats.depth >= gpu::kBvhStackSize) {
         throw InputError("the BVH is " + std::to_string(bvh.stats.depth) +
