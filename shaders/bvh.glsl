@@ -5,8 +5,8 @@
 #include "layout.h"
 #include "intersect.glsl"
 
-// Reads the buffers `scene`, `planes`, `bvhNodes` and `bvhPrimitives` that raytrace.comp
-// declares. With UMBRA_BRUTE_FORCE defined, both queries test every primitive in turn.
+// Reads the scene through what raytrace.comp declares: `scene`, planeAt, bvhNodeAt and
+// bvhPrimitiveAt. With UMBRA_BRUTE_FORCE defined, both queries test every primitive in turn.
 
 // The rays this invocation has traced, for umbra bench (layout.h RayCounter): each
 // closestHit and each occluded query is one, so the count is of rays actually cast.
@@ -19,8 +19,8 @@ const float kBoxSlack = 1.00000036;
 // A BVH primitive: a sphere id, or a triangle's (layout.h primitive ids).
 bool intersectPrimitive(int primitive, Ray ray, float tMin, out float t, out vec2 barycentrics) {
     ivec4 counts = scene.counts;
-    if (primitive < counts.x) return intersectSphere(spheres[primitive], ray, tMin, t);
-    return intersectTriangle(triangles[primitive - counts.x - counts.y], ray, tMin, t,
+    if (primitive < counts.x) return intersectSphere(sphereAt(primitive), ray, tMin, t);
+    return intersectTriangle(triangleAt(primitive - counts.x - counts.y), ray, tMin, t,
                              barycentrics);
 }
 
@@ -56,7 +56,7 @@ bool closestHit(Ray ray, float tMin, out Hit hit) {
     precise float t = 0.0;
     precise vec2 barycentrics = vec2(0.0);
     for (int i = 0; i < counts.y; ++i) {
-        if (intersectPlane(planes[i], ray, tMin, t) && t < hit.t) {
+        if (intersectPlane(planeAt(i), ray, tMin, t) && t < hit.t) {
             hit.t = t;
             hit.primitive = counts.x + i;
         }
@@ -67,7 +67,7 @@ bool closestHit(Ray ray, float tMin, out Hit hit) {
     int stack[kBvhStackSize];
     float entries[kBvhStackSize];
     int size = 0;
-    precise float rootEntry = boxEntry(bvhNodes[0], ray.origin, inverseDirection, tMin, hit.t);
+    precise float rootEntry = boxEntry(bvhNodeAt(0), ray.origin, inverseDirection, tMin, hit.t);
     if (rootEntry < kInfinity) {
         stack[size] = 0;
         entries[size] = rootEntry;
@@ -76,12 +76,12 @@ bool closestHit(Ray ray, float tMin, out Hit hit) {
     while (size > 0) {
         size = size - 1;
         if (entries[size] > hit.t) continue;  // a nearer hit was found since it was pushed
-        BvhNode node = bvhNodes[stack[size]];
+        BvhNode node = bvhNodeAt(stack[size]);
         int count = floatBitsToInt(node.lower.w);
         int link = floatBitsToInt(node.upper.w);
         if (count > 0) {
             for (int i = link; i < link + count; ++i) {
-                int primitive = bvhPrimitives[i];
+                int primitive = bvhPrimitiveAt(i);
                 if (intersectPrimitive(primitive, ray, tMin, t, barycentrics) &&
                     t < hit.t) {
                     hit.t = t;
@@ -93,9 +93,9 @@ bool closestHit(Ray ray, float tMin, out Hit hit) {
             int nearer = stack[size] + 1;
             int farther = link;
             precise float nearerEntry =
-                boxEntry(bvhNodes[nearer], ray.origin, inverseDirection, tMin, hit.t);
+                boxEntry(bvhNodeAt(nearer), ray.origin, inverseDirection, tMin, hit.t);
             precise float fartherEntry =
-                boxEntry(bvhNodes[farther], ray.origin, inverseDirection, tMin, hit.t);
+                boxEntry(bvhNodeAt(farther), ray.origin, inverseDirection, tMin, hit.t);
             if (fartherEntry < nearerEntry) {
                 int swappedNode = nearer;
                 nearer = farther;
@@ -131,7 +131,7 @@ bool occluded(Ray ray, float tMax) {
     precise float t = 0.0;
     precise vec2 barycentrics = vec2(0.0);
     for (int i = 0; i < counts.y; ++i) {
-        if (intersectPlane(planes[i], ray, 0.0, t) && t < tMax) return true;
+        if (intersectPlane(planeAt(i), ray, 0.0, t) && t < tMax) return true;
     }
     if (scene.bvh.x == 0) return false;
 
@@ -143,13 +143,13 @@ bool occluded(Ray ray, float tMax) {
     while (size > 0) {
         size = size - 1;
         int index = stack[size];
-        BvhNode node = bvhNodes[index];
+        BvhNode node = bvhNodeAt(index);
         if (boxEntry(node, ray.origin, inverseDirection, 0.0, tMax) == kInfinity) continue;
         int count = floatBitsToInt(node.lower.w);
         int link = floatBitsToInt(node.upper.w);
         if (count > 0) {
             for (int i = link; i < link + count; ++i) {
-                if (intersectPrimitive(bvhPrimitives[i], ray, 0.0, t,
+                if (intersectPrimitive(bvhPrimitiveAt(i), ray, 0.0, t,
                                        barycentrics) &&
                     t < tMax) {
                     return true;

@@ -8,8 +8,8 @@
 // uintBitsToFloat into a const initializer, so a macro.
 #define kInfinity uintBitsToFloat(0x7f800000u)
 
-// Reads the buffers `scene`, `spheres`, `planes` and `triangles` that raytrace.comp
-// declares.
+// Reads the scene through what raytrace.comp declares: `scene`, sphereAt, planeAt,
+// triangleAt and triangleAttributesAt.
 
 struct Ray {
     vec3 origin;
@@ -100,14 +100,14 @@ bool closestHitBruteForce(Ray ray, float tMin, out Hit hit) {
     hit.primitive = kNoPrimitive;
     precise float t = 0.0;
     for (int i = 0; i < counts.x; ++i) {
-        if (intersectSphere(spheres[i], ray, tMin, t) &&
+        if (intersectSphere(sphereAt(i), ray, tMin, t) &&
             (hit.primitive == kNoPrimitive || t < hit.t)) {
             hit.t = t;
             hit.primitive = i;
         }
     }
     for (int i = 0; i < counts.y; ++i) {
-        if (intersectPlane(planes[i], ray, tMin, t) &&
+        if (intersectPlane(planeAt(i), ray, tMin, t) &&
             (hit.primitive == kNoPrimitive || t < hit.t)) {
             hit.t = t;
             hit.primitive = counts.x + i;
@@ -115,7 +115,7 @@ bool closestHitBruteForce(Ray ray, float tMin, out Hit hit) {
     }
     precise vec2 barycentrics = vec2(0.0);
     for (int i = 0; i < counts.z; ++i) {
-        if (intersectTriangle(triangles[i], ray, tMin, t, barycentrics) &&
+        if (intersectTriangle(triangleAt(i), ray, tMin, t, barycentrics) &&
             (hit.primitive == kNoPrimitive || t < hit.t)) {
             hit.t = t;
             hit.primitive = counts.x + counts.y + i;
@@ -130,14 +130,14 @@ bool occludedBruteForce(Ray ray, float tMax) {
     ivec4 counts = scene.counts;
     precise float t = 0.0;
     for (int i = 0; i < counts.x; ++i) {
-        if (intersectSphere(spheres[i], ray, 0.0, t) && t < tMax) return true;
+        if (intersectSphere(sphereAt(i), ray, 0.0, t) && t < tMax) return true;
     }
     for (int i = 0; i < counts.y; ++i) {
-        if (intersectPlane(planes[i], ray, 0.0, t) && t < tMax) return true;
+        if (intersectPlane(planeAt(i), ray, 0.0, t) && t < tMax) return true;
     }
     precise vec2 barycentrics = vec2(0.0);
     for (int i = 0; i < counts.z; ++i) {
-        if (intersectTriangle(triangles[i], ray, 0.0, t, barycentrics) && t < tMax) {
+        if (intersectTriangle(triangleAt(i), ray, 0.0, t, barycentrics) && t < tMax) {
             return true;
         }
     }
@@ -152,18 +152,18 @@ Surface hitSurface(Ray ray, Hit hit) {
     surface.texcoords = vec4(0.0);
     surface.color = vec3(1.0);
     if (hit.primitive < counts.x) {
-        Sphere sphere = spheres[hit.primitive];
+        Sphere sphere = sphereAt(hit.primitive);
         surface.geometricNormal =
             (surface.position - vec3(sphere.centerRadius)) / sphere.centerRadius.w;
         surface.normal = surface.geometricNormal;
         surface.material = sphere.info.x;
     } else if (hit.primitive < counts.x + counts.y) {
-        Plane plane = planes[hit.primitive - counts.x];
+        Plane plane = planeAt(hit.primitive - counts.x);
         surface.geometricNormal = normalize(vec3(plane.normal));
         surface.normal = surface.geometricNormal;
         surface.material = plane.info.x;
     } else {
-        Triangle triangle = triangles[hit.primitive - counts.x - counts.y];
+        Triangle triangle = triangleAt(hit.primitive - counts.x - counts.y);
         precise vec3 v0 = vec3(triangle.vertex0);
         surface.geometricNormal =
             normalize(cross(vec3(triangle.vertex1) - v0, vec3(triangle.vertex2) - v0));
@@ -179,7 +179,7 @@ Surface hitSurface(Ray ray, Hit hit) {
         surface.material = triangle.info.x;
         if (triangle.info.z != kNoAttributes) {
             // shading.md §3a: interpolated with the barycentrics, like the normals.
-            TriangleAttributes attributes = triangleAttributes[triangle.info.z];
+            TriangleAttributes attributes = triangleAttributesAt(triangle.info.z);
             precise float b1 = hit.barycentrics.x;
             precise float b2 = hit.barycentrics.y;
             precise float b0 = 1.0 - b1 - b2;

@@ -15,7 +15,10 @@ using uvec4 = glm::uvec4;
 #define UMBRA_CONST const
 #endif
 
-// Descriptor bindings of set 0.
+// Descriptor bindings of set 0. The scene's arrays (1-5, 7-11) are read-only uniform texel
+// buffers of 32-bit words: an array of structs in RGBA32UI, one texel per vec4 slot (each
+// struct below is k...Words slots), an array of 32-bit values in R32UI. raytrace.comp
+// reads them back into the structs, floats by uintBitsToFloat, so every bit is kept.
 UMBRA_CONST int kBindingScene = 0;  // uniform buffer: SceneUniforms
 UMBRA_CONST int kBindingSpheres = 1;
 UMBRA_CONST int kBindingPlanes = 2;
@@ -91,12 +94,14 @@ struct Sphere {
     vec4 centerRadius;  // xyz = centre S, w = radius r
     ivec4 info;         // x = material
 };
+UMBRA_CONST int kSphereWords = 2;
 
 struct Plane {
     vec4 point;   // xyz = Q
     vec4 normal;  // xyz = n, as given (any non-zero length)
     ivec4 info;   // x = material
 };
+UMBRA_CONST int kPlaneWords = 3;
 
 struct Triangle {
     vec4 vertex0;  // xyz, counter-clockwise seen from the front
@@ -108,6 +113,7 @@ struct Triangle {
     ivec4 info;    // x = material, y = 1 if it has vertex normals, z = its attributes
                    // (index into the TriangleAttributes, or kNoAttributes)
 };
+UMBRA_CONST int kTriangleWords = 7;
 
 // What only some triangles carry (shading.md §3a), kept apart so that plain meshes do not
 // pay for it: per corner the texture coordinates of sets 0 and 1 and the vertex colour.
@@ -119,6 +125,7 @@ struct TriangleAttributes {
     vec4 color1;
     vec4 color2;
 };
+UMBRA_CONST int kTriangleAttributesWords = 6;
 
 struct Material {
     vec4 ambient;   // xyz = A_M
@@ -129,12 +136,14 @@ struct Material {
     ivec4 textures; // x = diffuse texture (index, or kNoTexture), y = its coordinate set,
                     // z = emissive texture, w = its coordinate set
 };
+UMBRA_CONST int kMaterialWords = 6;
 
 // A texture: an image in the texel buffer and its wrap modes.
 struct Texture {
     ivec4 image;  // x = width, y = height, z = its first texel in the texel buffer
     ivec4 wrap;   // x = along u (kWrapRepeat, kWrapClamp, kWrapMirror), y = along v
 };
+UMBRA_CONST int kTextureWords = 2;
 
 struct Light {
     vec4 position;     // xyz = L_P (point, spot)
@@ -145,6 +154,7 @@ struct Light {
     vec4 cone;         // x = cos(innerAngle), y = cos(outerAngle) (spot)
     ivec4 info;        // x = type (kLightPoint, kLightSpot, kLightDirectional)
 };
+UMBRA_CONST int kLightWords = 7;
 
 // A node of the BVH over the spheres and triangles (planes are unbounded and stay outside),
 // flattened depth-first: an inner node's first child is the next node. The w components
@@ -154,6 +164,7 @@ struct BvhNode {
     vec4 lower;  // xyz = the box's minimum corner
     vec4 upper;  // xyz = the box's maximum corner
 };
+UMBRA_CONST int kBvhNodeWords = 2;
 
 // The rays a render traced (cli.md `umbra bench`): every closestHit and occluded query is
 // one. A 64-bit count in two words, x = low, y = high, because 64-bit atomics are optional

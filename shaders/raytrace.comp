@@ -6,21 +6,80 @@ layout(local_size_x_id = 0, local_size_y_id = 1) in;  // workgroup size: special
 
 #include "layout.h"
 
-// The buffers, before the includes that read them (camera, intersect, bvh, shade).
+// The buffers, before the includes that read them (camera, intersect, bvh, shade). The
+// scene's arrays are texel buffers of words (layout.h), read back into their structs here.
 layout(std140, set = 0, binding = kBindingScene) uniform SceneBlock { SceneUniforms scene; };
-layout(std430, set = 0, binding = kBindingSpheres) readonly buffer SphereBuffer { Sphere spheres[]; };
-layout(std430, set = 0, binding = kBindingPlanes) readonly buffer PlaneBuffer { Plane planes[]; };
-layout(std430, set = 0, binding = kBindingTriangles) readonly buffer TriangleBuffer { Triangle triangles[]; };
-layout(std430, set = 0, binding = kBindingMaterials) readonly buffer MaterialBuffer { Material materials[]; };
-layout(std430, set = 0, binding = kBindingLights) readonly buffer LightBuffer { Light lights[]; };
+layout(set = 0, binding = kBindingSpheres) uniform usamplerBuffer sphereWords;
+layout(set = 0, binding = kBindingPlanes) uniform usamplerBuffer planeWords;
+layout(set = 0, binding = kBindingTriangles) uniform usamplerBuffer triangleWords;
+layout(set = 0, binding = kBindingMaterials) uniform usamplerBuffer materialWords;
+layout(set = 0, binding = kBindingLights) uniform usamplerBuffer lightWords;
+layout(set = 0, binding = kBindingBvhNodes) uniform usamplerBuffer bvhNodeWords;
+layout(set = 0, binding = kBindingBvhPrimitives) uniform usamplerBuffer bvhPrimitiveWords;
+layout(set = 0, binding = kBindingTriangleAttributes) uniform usamplerBuffer triangleAttributeWords;
+layout(set = 0, binding = kBindingTextures) uniform usamplerBuffer textureWords;
+layout(set = 0, binding = kBindingTexels) uniform usamplerBuffer texelWords;
 layout(std430, set = 0, binding = kBindingImage) writeonly buffer ImageBuffer { vec4 pixels[]; };
-layout(std430, set = 0, binding = kBindingBvhNodes) readonly buffer BvhNodeBuffer { BvhNode bvhNodes[]; };
-layout(std430, set = 0, binding = kBindingBvhPrimitives) readonly buffer BvhPrimitiveBuffer { int bvhPrimitives[]; };
-layout(std430, set = 0, binding = kBindingTriangleAttributes) readonly buffer TriangleAttributeBuffer { TriangleAttributes triangleAttributes[]; };
-layout(std430, set = 0, binding = kBindingTextures) readonly buffer TextureBuffer { Texture textures[]; };
-layout(std430, set = 0, binding = kBindingTexels) readonly buffer TexelBuffer { uint texels[]; };
 layout(std430, set = 0, binding = kBindingRayCounter) buffer RayCounterBuffer { RayCounter counter; };
 layout(push_constant) uniform TilePush { TileConstants tile; };
+
+// Slot `slot` of the struct at `index` in an array of kWords-slot structs.
+vec4 floatSlot(usamplerBuffer words, int index, int kWords, int slot) {
+    return uintBitsToFloat(texelFetch(words, index * kWords + slot));
+}
+ivec4 intSlot(usamplerBuffer words, int index, int kWords, int slot) {
+    return ivec4(texelFetch(words, index * kWords + slot));
+}
+
+Sphere sphereAt(int i) {
+    return Sphere(floatSlot(sphereWords, i, kSphereWords, 0),
+                  intSlot(sphereWords, i, kSphereWords, 1));
+}
+Plane planeAt(int i) {
+    return Plane(floatSlot(planeWords, i, kPlaneWords, 0), floatSlot(planeWords, i, kPlaneWords, 1),
+                 intSlot(planeWords, i, kPlaneWords, 2));
+}
+Triangle triangleAt(int i) {
+    return Triangle(floatSlot(triangleWords, i, kTriangleWords, 0),
+                    floatSlot(triangleWords, i, kTriangleWords, 1),
+                    floatSlot(triangleWords, i, kTriangleWords, 2),
+                    floatSlot(triangleWords, i, kTriangleWords, 3),
+                    floatSlot(triangleWords, i, kTriangleWords, 4),
+                    floatSlot(triangleWords, i, kTriangleWords, 5),
+                    intSlot(triangleWords, i, kTriangleWords, 6));
+}
+TriangleAttributes triangleAttributesAt(int i) {
+    return TriangleAttributes(floatSlot(triangleAttributeWords, i, kTriangleAttributesWords, 0),
+                              floatSlot(triangleAttributeWords, i, kTriangleAttributesWords, 1),
+                              floatSlot(triangleAttributeWords, i, kTriangleAttributesWords, 2),
+                              floatSlot(triangleAttributeWords, i, kTriangleAttributesWords, 3),
+                              floatSlot(triangleAttributeWords, i, kTriangleAttributesWords, 4),
+                              floatSlot(triangleAttributeWords, i, kTriangleAttributesWords, 5));
+}
+Material materialAt(int i) {
+    return Material(floatSlot(materialWords, i, kMaterialWords, 0),
+                    floatSlot(materialWords, i, kMaterialWords, 1),
+                    floatSlot(materialWords, i, kMaterialWords, 2),
+                    floatSlot(materialWords, i, kMaterialWords, 3),
+                    intSlot(materialWords, i, kMaterialWords, 4),
+                    intSlot(materialWords, i, kMaterialWords, 5));
+}
+Texture textureAt(int i) {
+    return Texture(intSlot(textureWords, i, kTextureWords, 0),
+                   intSlot(textureWords, i, kTextureWords, 1));
+}
+Light lightAt(int i) {
+    return Light(floatSlot(lightWords, i, kLightWords, 0), floatSlot(lightWords, i, kLightWords, 1),
+                 floatSlot(lightWords, i, kLightWords, 2), floatSlot(lightWords, i, kLightWords, 3),
+                 floatSlot(lightWords, i, kLightWords, 4), floatSlot(lightWords, i, kLightWords, 5),
+                 intSlot(lightWords, i, kLightWords, 6));
+}
+BvhNode bvhNodeAt(int i) {
+    return BvhNode(floatSlot(bvhNodeWords, i, kBvhNodeWords, 0),
+                   floatSlot(bvhNodeWords, i, kBvhNodeWords, 1));
+}
+int bvhPrimitiveAt(int i) { return int(texelFetch(bvhPrimitiveWords, i).x); }
+uint texelAt(int i) { return texelFetch(texelWords, i).x; }
 
 #include "camera.glsl"
 #include "intersect.glsl"

@@ -7,7 +7,7 @@
 #include "intersect.glsl"
 #include "texture.glsl"
 
-// Reads the buffers `scene`, `materials` and `lights` that raytrace.comp declares.
+// Reads the scene through what raytrace.comp declares: `scene`, materialAt and lightAt.
 
 
 // --- shading.md §3: attenuation with the range window ---
@@ -35,7 +35,7 @@ precise float spotFactor(Light light, vec3 L) {
 
 // --- shading.md §3: lit = E_M + A_L ⊗ A_M + Σ vis_i * att_i * spot_i * (diff_i + spec_i) ---
 precise vec3 shade(Ray ray, Surface surface, out int visibleLights) {
-    Material material = materials[surface.material];
+    Material material = materialAt(surface.material);
     precise vec3 P = surface.position;
     precise vec3 N = surface.normal;
     precise vec3 V = -ray.direction;
@@ -58,7 +58,7 @@ precise vec3 shade(Ray ray, Surface surface, out int visibleLights) {
     precise vec3 lit = emissiveColor + vec3(scene.ambient) * ambientColor;
     visibleLights = 0;
     for (int i = 0; i < scene.counts.w; ++i) {
-        Light light = lights[i];
+        Light light = lightAt(i);
         int type = light.info.x;
 
         precise vec3 L;

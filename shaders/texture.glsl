@@ -4,7 +4,7 @@
 
 #include "layout.h"
 
-// Reads the buffers `scene`, `textures` and `texels` that raytrace.comp declares.
+// Reads the scene through what raytrace.comp declares: `scene`, textureAt and texelAt.
 
 // --- shading.md §3a: a coordinate on the texture's axis, by its wrap mode: in [0, 1]
 // (clamp), in one mirrored period [0, 2] (mirror), in [0, 1] (repeat) ---
@@ -33,7 +33,7 @@ int wrapIndex(int i, int size, int mode) {
 float decodeSrgb(uint code) { return scene.srgbToLinear[code >> 2u][code & 3u]; }
 
 vec3 fetchTexel(Texture map, int i, int j) {
-    uint texel = texels[map.image.z + j * map.image.x + i];
+    uint texel = texelAt(map.image.z + j * map.image.x + i);
     return vec3(decodeSrgb(texel & 0xffu), decodeSrgb((texel >> 8u) & 0xffu),
                 decodeSrgb((texel >> 16u) & 0xffu));
 }
@@ -41,7 +41,7 @@ vec3 fetchTexel(Texture map, int i, int j) {
 // --- shading.md §3a: bilinear filtering of linear texels, texel centres at (i + 0.5) / w,
 // no mipmaps ---
 precise vec3 sampleTexture(int index, vec2 uv) {
-    Texture map = textures[index];
+    Texture map = textureAt(index);
     int width = map.image.x;
     int height = map.image.y;
     precise float x = wrapCoordinate(uv.x, map.wrap.x) * float(width) - 0.5;

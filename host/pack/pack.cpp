@@ -29,21 +29,25 @@ static_assert(offsetof(gpu::SceneUniforms, bvh) == 144);
 static_assert(offsetof(gpu::SceneUniforms, srgbToLinear) == 160);
 
 static_assert(sizeof(gpu::BvhNode) == 32);
+static_assert(sizeof(gpu::BvhNode) == 16 * gpu::kBvhNodeWords);  // raytrace.comp reads it slot by slot
 static_assert(offsetof(gpu::BvhNode, lower) == 0);
 static_assert(offsetof(gpu::BvhNode, upper) == 16);
 
 static_assert(sizeof(gpu::TileConstants) == 16);
 
 static_assert(sizeof(gpu::Sphere) == 32);
+static_assert(sizeof(gpu::Sphere) == 16 * gpu::kSphereWords);  // raytrace.comp reads it slot by slot
 static_assert(offsetof(gpu::Sphere, centerRadius) == 0);
 static_assert(offsetof(gpu::Sphere, info) == 16);
 
 static_assert(sizeof(gpu::Plane) == 48);
+static_assert(sizeof(gpu::Plane) == 16 * gpu::kPlaneWords);  // raytrace.comp reads it slot by slot
 static_assert(offsetof(gpu::Plane, point) == 0);
 static_assert(offsetof(gpu::Plane, normal) == 16);
 static_assert(offsetof(gpu::Plane, info) == 32);
 
 static_assert(sizeof(gpu::Triangle) == 112);
+static_assert(sizeof(gpu::Triangle) == 16 * gpu::kTriangleWords);  // raytrace.comp reads it slot by slot
 static_assert(offsetof(gpu::Triangle, vertex0) == 0);
 static_assert(offsetof(gpu::Triangle, vertex1) == 16);
 static_assert(offsetof(gpu::Triangle, vertex2) == 32);
@@ -53,6 +57,7 @@ static_assert(offsetof(gpu::Triangle, normal2) == 80);
 static_assert(offsetof(gpu::Triangle, info) == 96);
 
 static_assert(sizeof(gpu::TriangleAttributes) == 96);
+static_assert(sizeof(gpu::TriangleAttributes) == 16 * gpu::kTriangleAttributesWords);  // raytrace.comp reads it slot by slot
 static_assert(offsetof(gpu::TriangleAttributes, texcoords0) == 0);
 static_assert(offsetof(gpu::TriangleAttributes, texcoords1) == 16);
 static_assert(offsetof(gpu::TriangleAttributes, texcoords2) == 32);
@@ -61,10 +66,12 @@ static_assert(offsetof(gpu::TriangleAttributes, color1) == 64);
 static_assert(offsetof(gpu::TriangleAttributes, color2) == 80);
 
 static_assert(sizeof(gpu::Texture) == 32);
+static_assert(sizeof(gpu::Texture) == 16 * gpu::kTextureWords);  // raytrace.comp reads it slot by slot
 static_assert(offsetof(gpu::Texture, image) == 0);
 static_assert(offsetof(gpu::Texture, wrap) == 16);
 
 static_assert(sizeof(gpu::Material) == 96);
+static_assert(sizeof(gpu::Material) == 16 * gpu::kMaterialWords);  // raytrace.comp reads it slot by slot
 static_assert(offsetof(gpu::Material, ambient) == 0);
 static_assert(offsetof(gpu::Material, diffuse) == 16);
 static_assert(offsetof(gpu::Material, specular) == 32);
@@ -73,6 +80,7 @@ static_assert(offsetof(gpu::Material, info) == 64);
 static_assert(offsetof(gpu::Material, textures) == 80);
 
 static_assert(sizeof(gpu::Light) == 112);
+static_assert(sizeof(gpu::Light) == 16 * gpu::kLightWords);  // raytrace.comp reads it slot by slot
 static_assert(offsetof(gpu::Light, position) == 0);
 static_assert(offsetof(gpu::Light, direction) == 16);
 static_assert(offsetof(gpu::Light, diffuse) == 32);

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <functional>
 #include <span>
+#include <type_traits>
 
 #include "errors.h"
 #include "vulkan/context.h"
@@ -79,19 +80,41 @@ void fullBarrier(const vk::raii::CommandBuffer& commands) {
                              barrier, {}, {});
 }
 
-// One storage buffer of the scene: what it holds and how big its buffer is.
+// The read-only arrays of the scene (shaders/layout.h bindings), each a uniform texel
+// buffer of 32-bit words rather than a storage buffer: lavapipe (Mesa 22) loads from a
+// storage buffer one lane and one component at a time, with a branch for each, where a
+// texel fetch is a gather for all lanes at once (README "Benchmarks").
+constexpr int kSceneArrayBindings[] = {
+    gpu::kBindingSpheres,   gpu::kBindingPlanes,        gpu::kBindingTriangles,
+    gpu::kBindingMaterials, gpu::kBindingLights,        gpu::kBindingBvhNodes,
+    gpu::kBindingBvhPrimitives, gpu::kBindingTriangleAttributes, gpu::kBindingTextures,
+    gpu::kBindingTexels};
+
+// One array of the scene: what it holds, how big its buffer is, and the texel format the
+// shader reads it in: four words per texel for arrays of the vec4-slot structs, one for
+// arrays of 32-bit values.
 struct SceneArray {
     int binding;
     const void* data;
     vk::DeviceSize dataBytes;
     vk::DeviceSize bufferBytes;  // a buffer may not be empty: an empty array gets 16 bytes
+    vk::Format format;
+    vk::DeviceSize texelBytes;
     const char* name;
 };
 
 template <typename T>
 SceneArray arrayOf(int binding, const std::vector<T>& items, const char* name) {
+    static_assert(sizeof(T) % 16 == 0 || sizeof(T) == 4);
+    const bool words = sizeof(T) == 4;
     const vk::DeviceSize bytes = items.size() * sizeof(T);
-    return {binding, items.data(), bytes, std::max<vk::DeviceSize>(16, bytes), name};
+    return {binding,
+            items.data(),
+            bytes,
+            std::max<vk::DeviceSize>(16, bytes),
+            words ? vk::Format::eR32Uint : vk::Format::eR32G32B32A32Uint,
+            words ? vk::DeviceSize{4} : vk::DeviceSize{16},
+            name};
 }
 
 }  // namespace
@@ -131,11 +154,11 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
         std::vector<vk::DescriptorSetLayoutBinding> bindings;
         bindings.emplace_back(gpu::kBindingScene, vk::DescriptorType::eUniformBuffer, 1,
                               vk::ShaderStageFlagBits::eCompute);
-        for (int binding : {gpu::kBindingSpheres, gpu::kBindingPlanes, gpu::kBindingTriangles,
-                            gpu::kBindingMaterials, gpu::kBindingLights, gpu::kBindingImage,
-                            gpu::kBindingBvhNodes, gpu::kBindingBvhPrimitives,
-                            gpu::kBindingTriangleAttributes, gpu::kBindingTextures,
-                            gpu::kBindingTexels, gpu::kBindingRayCounter}) {
+        for (int binding : kSceneArrayBindings) {
+            bindings.emplace_back(binding, vk::DescriptorType::eUniformTexelBuffer, 1,
+                                  vk::ShaderStageFlagBits::eCompute);
+        }
+        for (int binding : {gpu::kBindingImage, gpu::kBindingRayCounter}) {
             bindings.emplace_back(binding, vk::DescriptorType::eStorageBuffer, 1,
                                   vk::ShaderStageFlagBits::eCompute);
         }
@@ -273,8 +296,8 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
     timings = GpuTimings{};
     raysCast = 0;
 
-    // The storage buffers of the scene (shaders/layout.h bindings). Each must fit one
-    // binding; the image is split into bands of rows that do.
+    // The arrays of the scene, one for each of kSceneArrayBindings. Each must fit one texel
+    // buffer; the image is a storage buffer, split into bands of rows that fit one.
     const SceneArray arrays[] = {
         arrayOf(gpu::kBindingSpheres, scene.spheres, "umbra spheres"),
         arrayOf(gpu::kBindingPlanes, scene.planes, "umbra planes"),
@@ -288,14 +311,18 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
         arrayOf(gpu::kBindingTextures, scene.textures, "umbra textures"),
         arrayOf(gpu::kBindingTexels, scene.texels, "umbra texels"),
     };
-    const vk::DeviceSize range = limits.maxStorageBufferRange;
+    static_assert(std::extent_v<decltype(arrays)> == std::size(kSceneArrayBindings));
     for (const SceneArray& array : arrays) {
-        if (array.bufferBytes > range) {
-            throw DeviceError(std::string(array.name) + " need a storage buffer of " +
-                              std::to_string(array.bufferBytes) + " bytes; " +
-                              context.info.name + " allows " + std::to_string(range));
+        const vk::DeviceSize texels = array.bufferBytes / array.texelBytes;
+        if (texels > limits.maxTexelBufferElements) {
+            throw DeviceError(std::string(array.name) + " need a texel buffer of " +
+                              std::to_string(texels) + " texels of " +
+                              std::to_string(array.texelBytes) + " bytes; " +
+                              context.info.name + " allows " +
+                              std::to_string(limits.maxTexelBufferElements));
         }
     }
+    const vk::DeviceSize range = limits.maxStorageBufferRange;
     const vk::DeviceSize rowBytes = static_cast<vk::DeviceSize>(width) * sizeof(glm::vec4);
     const int bandRows = static_cast<int>(std::min<vk::DeviceSize>(height, range / rowBytes));
     const vk::DeviceSize bandBytes = rowBytes * bandRows;
@@ -310,10 +337,15 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
                                             Usage::eUniformBuffer | Usage::eTransferDst, false,
                                             "umbra scene uniforms");
         std::vector<Buffer> sceneBuffers;
+        std::vector<vk::raii::BufferView> sceneViews;
         for (const SceneArray& array : arrays) {
             sceneBuffers.push_back(createBuffer(context, array.bufferBytes,
-                                                Usage::eStorageBuffer | Usage::eTransferDst,
+                                                Usage::eUniformTexelBuffer | Usage::eTransferDst,
                                                 false, array.name));
+            sceneViews.emplace_back(context.device,
+                                    vk::BufferViewCreateInfo({}, *sceneBuffers.back().buffer,
+                                                             array.format, 0, VK_WHOLE_SIZE));
+            context.name(sceneViews.back(), std::string(array.name) + " view");
         }
         Buffer band = createBuffer(context, bandBytes, Usage::eStorageBuffer | Usage::eTransferSrc,
                                    false, "umbra image band");
@@ -360,9 +392,10 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
                              .count();
 
         // --- Descriptors ---
-        const std::uint32_t storageCount = static_cast<std::uint32_t>(sceneBuffers.size() + 2);
-        const vk::DescriptorPoolSize poolSizes[] = {{vk::DescriptorType::eUniformBuffer, 1},
-                                                    {vk::DescriptorType::eStorageBuffer, storageCount}};
+        const vk::DescriptorPoolSize poolSizes[] = {
+            {vk::DescriptorType::eUniformBuffer, 1},
+            {vk::DescriptorType::eUniformTexelBuffer, static_cast<std::uint32_t>(std::size(arrays))},
+            {vk::DescriptorType::eStorageBuffer, 2}};
         const vk::raii::DescriptorPool descriptorPool(
             context.device,
             vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
@@ -373,19 +406,21 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
         const vk::raii::DescriptorSet& set = sets.front();
         context.name(set, "umbra scene descriptor set");
         const vk::DescriptorBufferInfo uniformInfo(*uniformBuffer.buffer, 0, VK_WHOLE_SIZE);
-        std::vector<vk::DescriptorBufferInfo> storageInfos;
-        for (const Buffer& buffer : sceneBuffers) storageInfos.emplace_back(*buffer.buffer, 0, VK_WHOLE_SIZE);
-        storageInfos.emplace_back(*band.buffer, 0, VK_WHOLE_SIZE);
-        storageInfos.emplace_back(*rayCounter.buffer, 0, VK_WHOLE_SIZE);
+        const vk::DescriptorBufferInfo bandInfo(*band.buffer, 0, VK_WHOLE_SIZE);
+        const vk::DescriptorBufferInfo counterInfo(*rayCounter.buffer, 0, VK_WHOLE_SIZE);
+        std::vector<vk::BufferView> viewHandles;
+        for (const vk::raii::BufferView& view : sceneViews) viewHandles.push_back(*view);
         std::vector<vk::WriteDescriptorSet> writes;
         writes.emplace_back(*set, gpu::kBindingScene, 0, vk::DescriptorType::eUniformBuffer,
                             nullptr, uniformInfo);
-        for (std::size_t i = 0; i < storageInfos.size(); ++i) {
-            int binding = gpu::kBindingRayCounter;  // the last
-            if (i < sceneBuffers.size()) binding = arrays[i].binding;
-            if (i == sceneBuffers.size()) binding = gpu::kBindingImage;
-            writes.emplace_back(*set, binding, 0, vk::DescriptorType::eStorageBuffer, nullptr,
-                                storageInfos[i]);
+        writes.emplace_back(*set, gpu::kBindingImage, 0, vk::DescriptorType::eStorageBuffer,
+                            nullptr, bandInfo);
+        writes.emplace_back(*set, gpu::kBindingRayCounter, 0,
+                            vk::DescriptorType::eStorageBuffer, nullptr, counterInfo);
+        for (std::size_t i = 0; i < viewHandles.size(); ++i) {
+            writes.emplace_back(*set, arrays[i].binding, 0,
+                                vk::DescriptorType::eUniformTexelBuffer, nullptr, nullptr,
+                                viewHandles[i]);
         }
         context.device.updateDescriptorSets(writes, {});
 

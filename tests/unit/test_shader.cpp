@@ -139,8 +139,10 @@ TEST(Workgroup, LargerThanTheDeviceAllowsIsAnInputError) {
     EXPECT_THROW(VulkanRenderer{options}, InputError);
 }
 
-// DESIGN.md: layout.h is the one definition; glslang must lay out every member where the
-// C++ static_asserts put it, or the shader would read the wrong numbers.
+// DESIGN.md: layout.h is the one definition; glslang must lay out every member of the
+// shader's blocks where the C++ static_asserts put it, or the shader would read the wrong
+// numbers. (The scene's arrays are texel buffers that raytrace.comp reads slot by slot in
+// layout.h's member order; pack.cpp pins each struct's size to its k...Words slots.)
 TEST(Layout, ShaderAndHostAgreeOnEveryOffsetAndSize) {
     const auto members = reflectShaderMembers(ShaderSources(), "raytrace.comp", {});
     const auto expect = [&](const std::string& name, std::size_t offset, std::size_t stride) {
@@ -149,44 +151,6 @@ TEST(Layout, ShaderAndHostAgreeOnEveryOffsetAndSize) {
         EXPECT_EQ(static_cast<std::size_t>(member->second.offset), offset) << name;
         EXPECT_EQ(static_cast<std::size_t>(member->second.stride), stride) << name;
     };
-#define UMBRA_EXPECT_MEMBER(array, Type, member) \
-    expect(array "." #member, offsetof(gpu::Type, member), sizeof(gpu::Type))
-    UMBRA_EXPECT_MEMBER("spheres", Sphere, centerRadius);
-    UMBRA_EXPECT_MEMBER("spheres", Sphere, info);
-    UMBRA_EXPECT_MEMBER("planes", Plane, point);
-    UMBRA_EXPECT_MEMBER("planes", Plane, normal);
-    UMBRA_EXPECT_MEMBER("planes", Plane, info);
-    UMBRA_EXPECT_MEMBER("triangles", Triangle, vertex0);
-    UMBRA_EXPECT_MEMBER("triangles", Triangle, vertex1);
-    UMBRA_EXPECT_MEMBER("triangles", Triangle, vertex2);
-    UMBRA_EXPECT_MEMBER("triangles", Triangle, normal0);
-    UMBRA_EXPECT_MEMBER("triangles", Triangle, normal1);
-    UMBRA_EXPECT_MEMBER("triangles", Triangle, normal2);
-    UMBRA_EXPECT_MEMBER("triangles", Triangle, info);
-    UMBRA_EXPECT_MEMBER("materials", Material, ambient);
-    UMBRA_EXPECT_MEMBER("materials", Material, diffuse);
-    UMBRA_EXPECT_MEMBER("materials", Material, specular);
-    UMBRA_EXPECT_MEMBER("materials", Material, emissive);
-    UMBRA_EXPECT_MEMBER("materials", Material, info);
-    UMBRA_EXPECT_MEMBER("materials", Material, textures);
-    UMBRA_EXPECT_MEMBER("triangleAttributes", TriangleAttributes, texcoords0);
-    UMBRA_EXPECT_MEMBER("triangleAttributes", TriangleAttributes, texcoords1);
-    UMBRA_EXPECT_MEMBER("triangleAttributes", TriangleAttributes, texcoords2);
-    UMBRA_EXPECT_MEMBER("triangleAttributes", TriangleAttributes, color0);
-    UMBRA_EXPECT_MEMBER("triangleAttributes", TriangleAttributes, color1);
-    UMBRA_EXPECT_MEMBER("triangleAttributes", TriangleAttributes, color2);
-    UMBRA_EXPECT_MEMBER("textures", Texture, image);
-    UMBRA_EXPECT_MEMBER("textures", Texture, wrap);
-    UMBRA_EXPECT_MEMBER("lights", Light, position);
-    UMBRA_EXPECT_MEMBER("lights", Light, direction);
-    UMBRA_EXPECT_MEMBER("lights", Light, diffuse);
-    UMBRA_EXPECT_MEMBER("lights", Light, specular);
-    UMBRA_EXPECT_MEMBER("lights", Light, attenuation);
-    UMBRA_EXPECT_MEMBER("lights", Light, cone);
-    UMBRA_EXPECT_MEMBER("lights", Light, info);
-    UMBRA_EXPECT_MEMBER("bvhNodes", BvhNode, lower);
-    UMBRA_EXPECT_MEMBER("bvhNodes", BvhNode, upper);
-#undef UMBRA_EXPECT_MEMBER
 #define UMBRA_EXPECT_MEMBER(block, Type, member) \
     expect(block "." #member, offsetof(gpu::Type, member), 0)
     UMBRA_EXPECT_MEMBER("scene", SceneUniforms, cameraPosition);
@@ -204,8 +168,6 @@ TEST(Layout, ShaderAndHostAgreeOnEveryOffsetAndSize) {
     UMBRA_EXPECT_MEMBER("counter", RayCounter, rays);
 #undef UMBRA_EXPECT_MEMBER
     expect("pixels", 0, sizeof(glm::vec4));
-    expect("bvhPrimitives", 0, sizeof(std::int32_t));
-    expect("texels", 0, sizeof(std::uint32_t));
 }
 
 }  // namespace
