@@ -8,8 +8,8 @@ packages=(
   g++ cmake ninja-build pkg-config
   # libraries of the core
   nlohmann-json3-dev libcli11-dev libstb-dev libglm-dev
-  # tests, and the micro-benchmarks of the bench preset
-  libgtest-dev libbenchmark-dev
+  # tests, and the micro-benchmarks and Embree comparison of the bench preset
+  libgtest-dev libbenchmark-dev libembree-dev
   # Vulkan: loader, headers (Vulkan-Hpp), lavapipe, validation layer, run-time GLSL compiler
   libvulkan-dev vulkan-validationlayers mesa-vulkan-drivers vulkan-tools
   glslang-dev glslang-tools spirv-tools
