@@ -9,7 +9,9 @@
 # bash tests/bench/compare_embree.sh [SCENE.json ...]   (default: scenes/bench/*.json)
 # FRAMES (5) and WARMUP (1) apply to all three; THREADS (default: every core) to the CPU
 # reference, to Embree and, through LP_NUM_THREADS, to lavapipe. PACKETS=1 adds a column:
-# Embree's 8-wide packets (rtcIntersect8 / rtcOccluded8), a second figure.
+# Embree's 8-wide packets (rtcIntersect8 / rtcOccluded8), a second figure. ROUNDS (1) runs
+# the three that many times, one after another, and keeps each one's fastest run: on a
+# machine that others share, the least disturbed.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -18,6 +20,7 @@ embree_bench="${EMBREE_BENCH:-$root/build/bench/tests/bench/umbra_embree_bench}"
 frames="${FRAMES:-5}"
 warmup="${WARMUP:-1}"
 threads="${THREADS:-$(nproc)}"
+rounds="${ROUNDS:-1}"
 packets=()
 if [ "${PACKETS:-0}" = 1 ]; then packets=(--packets); fi
 
@@ -58,26 +61,38 @@ run() {
   fi
 }
 
-for scene in "${scenes[@]}"; do
-  name="$(basename "$scene" .json)"
-  echo "compare_embree: $name" >&2
-  run "$results/$name.gpu.json" "$umbra" bench "$scene" --backend gpu --json -q "${common[@]}"
-  run "$results/$name.cpu.json" \
-    "$umbra" bench "$scene" --backend cpu --json -q --threads "$threads" "${common[@]}"
-  run "$results/$name.embree.json" \
-    "$embree_bench" "$scene" --json -q --threads "$threads" "${common[@]}" "${packets[@]}"
+for round in $(seq 1 "$rounds"); do
+  for scene in "${scenes[@]}"; do
+    name="$(basename "$scene" .json)"
+    echo "compare_embree: round $round of $rounds: $name" >&2
+    run "$results/$name.gpu.$round.json" \
+      "$umbra" bench "$scene" --backend gpu --json -q "${common[@]}"
+    run "$results/$name.cpu.$round.json" \
+      "$umbra" bench "$scene" --backend cpu --json -q --threads "$threads" "${common[@]}"
+    run "$results/$name.embree.$round.json" \
+      "$embree_bench" "$scene" --json -q --threads "$threads" "${common[@]}" "${packets[@]}"
+  done
 done
 
-python3 - "$results" "$frames" "$warmup" "$threads" "${scenes[@]}" <<'EOF'
+python3 - "$results" "$frames" "$warmup" "$threads" "$rounds" "${scenes[@]}" <<'EOF'
 import json, os, sys
 
-results, frames, warmup, threads, scenes = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4], sys.argv[5:]
+results, frames, warmup, threads, rounds = sys.argv[1:6]
+scenes = sys.argv[6:]
+
+def mrays(run, kind):
+    return run["single"]["mraysPerSecond"] if kind == "embree" else run["variants"][0]["mraysPerSecond"]
 
 def load(name, kind):
-    with open(os.path.join(results, f"{name}.{kind}.json")) as f:
-        return json.load(f)
+    """The fastest of the rounds' runs."""
+    runs = []
+    for round in range(1, int(rounds) + 1):
+        with open(os.path.join(results, f"{name}.{kind}.{round}.json")) as f:
+            runs.append(json.load(f))
+    return max(runs, key=lambda run: mrays(run, kind))
 
-print(f"{frames} frames after {warmup} warm-up, medians; {threads} threads for the CPU reference, "
+best = f", the fastest of {rounds} rounds" if int(rounds) > 1 else ""
+print(f"{frames} frames after {warmup} warm-up, medians{best}; {threads} threads for the CPU reference, "
       "Embree and lavapipe; umbra GPU: shader time; ÷ Embree: Mrays/s over Embree's single-ray; "
       "build: the BVH, Embree's high quality and umbra's")
 print()
