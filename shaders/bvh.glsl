@@ -24,11 +24,17 @@ bool intersectPrimitive(int primitive, Ray ray, float tMin, out float t, out vec
                              barycentrics);
 }
 
+// Child c's box (layout.h BvhNode: axis by axis).
+vec3 childLower(BvhNode node, int c) { return vec3(node.x[2 * c], node.y[2 * c], node.z[2 * c]); }
+vec3 childUpper(BvhNode node, int c) {
+    return vec3(node.x[2 * c + 1], node.y[2 * c + 1], node.z[2 * c + 1]);
+}
+
 // --- The slab test with precomputed inverse direction ---
-precise float boxEntry(BvhNode node, vec3 origin, vec3 inverseDirection, float tMin,
+precise float boxEntry(vec3 lower, vec3 upper, vec3 origin, vec3 inverseDirection, float tMin,
                        float tMax) {
-    precise vec3 t0 = (vec3(node.lower) - origin) * inverseDirection;
-    precise vec3 t1 = (vec3(node.upper) - origin) * inverseDirection;
+    precise vec3 t0 = (lower - origin) * inverseDirection;
+    precise vec3 t1 = (upper - origin) * inverseDirection;
     precise vec3 near = min(t0, t1);
     precise vec3 far = max(t0, t1);
     precise float enter = max(max(near.x, near.y), max(near.z, tMin));
@@ -43,6 +49,14 @@ precise vec3 inverseOf(vec3 direction) {
     }
     return vec3(1.0) / safe;
 }
+
+// A traversal stack entry: an inner node's index (>= 0), or a leaf, negative, with its
+// first entry in the BVH primitive list and its count (< 16, layout.h kBvhMaxLeafSize).
+int childReference(int link, int count) {
+    return count == kBvhInnerChild ? link : ~((link << 4) | count);
+}
+int leafFirstOf(int reference) { return ~reference >> 4; }
+int leafCountOf(int reference) { return ~reference & 15; }
 
 // --- shading.md §2: closest hit — planes one by one, then the BVH, nearer child first ---
 bool closestHit(Ray ray, float tMin, out Hit hit) {
@@ -64,56 +78,61 @@ bool closestHit(Ray ray, float tMin, out Hit hit) {
     if (scene.bvh.x == 0) return hit.primitive != kNoPrimitive;
 
     precise vec3 inverseDirection = inverseOf(ray.direction);
+    // What is still to visit (inner nodes, and leaves farther than their sibling), and where
+    // the ray enters it. The root's box is never tested: its children's are.
     int stack[kBvhStackSize];
     float entries[kBvhStackSize];
-    int size = 0;
-    precise float rootEntry = boxEntry(bvhNodeAt(0), ray.origin, inverseDirection, tMin, hit.t);
-    if (rootEntry < kInfinity) {
-        stack[size] = 0;
-        entries[size] = rootEntry;
-        size = size + 1;
-    }
+    stack[0] = 0;
+    entries[0] = tMin;
+    int size = 1;
     while (size > 0) {
         size = size - 1;
         if (entries[size] > hit.t) continue;  // a nearer hit was found since it was pushed
-        BvhNode node = bvhNodeAt(stack[size]);
-        int count = floatBitsToInt(node.lower.w);
-        int link = floatBitsToInt(node.upper.w);
-        if (count > 0) {
-            for (int i = link; i < link + count; ++i) {
-                int primitive = bvhPrimitiveAt(i);
-                if (intersectPrimitive(primitive, ray, tMin, t, barycentrics) &&
-                    t < hit.t) {
-                    hit.t = t;
-                    hit.primitive = primitive;
-                    hit.barycentrics = barycentrics;
-                }
-            }
+        int reference = stack[size];
+        // The leaf whose primitives this step tests: the popped one, or the nearer child.
+        int leafFirst = 0;
+        int leafCount = 0;
+        if (reference < 0) {
+            leafFirst = leafFirstOf(reference);
+            leafCount = leafCountOf(reference);
         } else {
-            int nearer = stack[size] + 1;
-            int farther = link;
-            precise float nearerEntry =
-                boxEntry(bvhNodeAt(nearer), ray.origin, inverseDirection, tMin, hit.t);
-            precise float fartherEntry =
-                boxEntry(bvhNodeAt(farther), ray.origin, inverseDirection, tMin, hit.t);
-            if (fartherEntry < nearerEntry) {
-                int swappedNode = nearer;
-                nearer = farther;
-                farther = swappedNode;
-                precise float swappedEntry = nearerEntry;
-                nearerEntry = fartherEntry;
-                fartherEntry = swappedEntry;
+            BvhNode node = bvhNodeAt(reference);
+            precise float nearEntry = boxEntry(childLower(node, 0), childUpper(node, 0),
+                                               ray.origin, inverseDirection, tMin, hit.t);
+            precise float farEntry = boxEntry(childLower(node, 1), childUpper(node, 1),
+                                              ray.origin, inverseDirection, tMin, hit.t);
+            int nearReference = childReference(node.children.x, node.children.y);
+            int farReference = childReference(node.children.z, node.children.w);
+            if (farEntry < nearEntry) {
+                precise float swappedEntry = nearEntry;
+                nearEntry = farEntry;
+                farEntry = swappedEntry;
+                int swappedReference = nearReference;
+                nearReference = farReference;
+                farReference = swappedReference;
             }
-            // Popped last in, first out: the nearer child is visited first.
-            if (fartherEntry < kInfinity) {
-                stack[size] = farther;
-                entries[size] = fartherEntry;
+            // Popped last in, first out: the nearer child is visited first; a nearer leaf
+            // at once.
+            if (farEntry < kInfinity) {
+                stack[size] = farReference;
+                entries[size] = farEntry;
                 size = size + 1;
             }
-            if (nearerEntry < kInfinity) {
-                stack[size] = nearer;
-                entries[size] = nearerEntry;
+            if (nearEntry < kInfinity && nearReference >= 0) {
+                stack[size] = nearReference;
+                entries[size] = nearEntry;
                 size = size + 1;
+            } else if (nearEntry < kInfinity) {
+                leafFirst = leafFirstOf(nearReference);
+                leafCount = leafCountOf(nearReference);
+            }
+        }
+        for (int i = leafFirst; i < leafFirst + leafCount; ++i) {
+            int primitive = bvhPrimitiveAt(i);
+            if (intersectPrimitive(primitive, ray, tMin, t, barycentrics) && t < hit.t) {
+                hit.t = t;
+                hit.primitive = primitive;
+                hit.barycentrics = barycentrics;
             }
         }
     }
@@ -137,29 +156,42 @@ bool occluded(Ray ray, float tMax) {
 
     precise vec3 inverseDirection = inverseOf(ray.direction);
     int stack[kBvhStackSize];
-    int size = 0;
-    stack[size] = 0;
-    size = size + 1;
+    stack[0] = 0;
+    int size = 1;
     while (size > 0) {
         size = size - 1;
-        int index = stack[size];
-        BvhNode node = bvhNodeAt(index);
-        if (boxEntry(node, ray.origin, inverseDirection, 0.0, tMax) == kInfinity) continue;
-        int count = floatBitsToInt(node.lower.w);
-        int link = floatBitsToInt(node.upper.w);
-        if (count > 0) {
-            for (int i = link; i < link + count; ++i) {
-                if (intersectPrimitive(bvhPrimitiveAt(i), ray, 0.0, t,
-                                       barycentrics) &&
-                    t < tMax) {
-                    return true;
-                }
-            }
+        int reference = stack[size];
+        // The leaf whose primitives this step tests: the popped one, or child 0.
+        int leafFirst = 0;
+        int leafCount = 0;
+        if (reference < 0) {
+            leafFirst = leafFirstOf(reference);
+            leafCount = leafCountOf(reference);
         } else {
+            BvhNode node = bvhNodeAt(reference);
+            bool enters0 = boxEntry(childLower(node, 0), childUpper(node, 0), ray.origin,
+                                    inverseDirection, 0.0, tMax) < kInfinity;
+            bool enters1 = boxEntry(childLower(node, 1), childUpper(node, 1), ray.origin,
+                                    inverseDirection, 0.0, tMax) < kInfinity;
+            int reference0 = childReference(node.children.x, node.children.y);
+            int reference1 = childReference(node.children.z, node.children.w);
             // Any occluder will do: no ordering of the children.
-            stack[size] = link;
-            stack[size + 1] = index + 1;
-            size = size + 2;
+            if (enters1) {
+                stack[size] = reference1;
+                size = size + 1;
+            }
+            if (enters0 && reference0 >= 0) {
+                stack[size] = reference0;
+                size = size + 1;
+            } else if (enters0) {
+                leafFirst = leafFirstOf(reference0);
+                leafCount = leafCountOf(reference0);
+            }
+        }
+        for (int i = leafFirst; i < leafFirst + leafCount; ++i) {
+            if (intersectPrimitive(bvhPrimitiveAt(i), ray, 0.0, t, barycentrics) && t < tMax) {
+                return true;
+            }
         }
     }
     return false;

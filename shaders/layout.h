@@ -156,15 +156,24 @@ struct Light {
 };
 UMBRA_CONST int kLightWords = 7;
 
-// A node of the BVH over the spheres and triangles (planes are unbounded and stay outside),
-// flattened depth-first: an inner node's first child is the next node. The w components
-// hold integers (floatBitsToInt): lower.w = primitive count (0 for an inner node),
-// upper.w = a leaf's first entry in the BVH primitive list, or an inner node's second child.
+// An inner node of the BVH over the spheres and triangles (planes are unbounded and stay
+// outside), holding the boxes of its two children, so that one fetch tests both; node 0 is
+// the root, and nodes are in depth-first order. The boxes are stored axis by axis, and the
+// integers apart from the floats (a NaN bit pattern need not survive a float register).
+// Of child c: its link is an inner child's node index, or a leaf's first entry in the BVH
+// primitive list; its count is kBvhInnerChild for an inner child, else the leaf's primitive
+// count (0 for the empty second child that the root of a one-leaf tree has).
 struct BvhNode {
-    vec4 lower;  // xyz = the box's minimum corner
-    vec4 upper;  // xyz = the box's maximum corner
+    vec4 x;          // child 0's box spans [x, y] along x, child 1's [z, w]
+    vec4 y;          // along y likewise
+    vec4 z;          // along z likewise
+    ivec4 children;  // x = child 0's link, y = its count; z, w = child 1's
 };
-UMBRA_CONST int kBvhNodeWords = 2;
+UMBRA_CONST int kBvhNodeWords = 4;
+UMBRA_CONST int kBvhInnerChild = -1;
+// A leaf holds at most this many primitives: the traversals' stacks keep a leaf's count in
+// 4 bits (bvh.glsl leafReference).
+UMBRA_CONST int kBvhMaxLeafSize = 8;
 
 // The rays a render traced (cli.md `umbra bench`): every closestHit and occluded query is
 // one. A 64-bit count in two words, x = low, y = high, because 64-bit atomics are optional

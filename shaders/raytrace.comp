@@ -76,7 +76,9 @@ Light lightAt(int i) {
 }
 BvhNode bvhNodeAt(int i) {
     return BvhNode(floatSlot(bvhNodeWords, i, kBvhNodeWords, 0),
-                   floatSlot(bvhNodeWords, i, kBvhNodeWords, 1));
+                   floatSlot(bvhNodeWords, i, kBvhNodeWords, 1),
+                   floatSlot(bvhNodeWords, i, kBvhNodeWords, 2),
+                   intSlot(bvhNodeWords, i, kBvhNodeWords, 3));
 }
 int bvhPrimitiveAt(int i) { return int(texelFetch(bvhPrimitiveWords, i).x); }
 uint texelAt(int i) { return texelFetch(texelWords, i).x; }

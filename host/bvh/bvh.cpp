@@ -21,8 +21,8 @@ namespace {
 using glm::vec3;
 
 constexpr int kBins = 32;
-constexpr int kMaxLeafSize = 8;      // leaves never hold more, unless the SAH cannot split
-constexpr int kSmallestSplit = 2;    // fewer primitives always make a leaf
+static_assert(gpu::kBvhMaxLeafSize < 16, "the traversals keep a leaf's count in 4 bits");
+constexpr int kSmallestSplit = 2;       // fewer primitives always make a leaf
 constexpr float kTraversalCost = 1.0f;  // relative to one primitive test
 // Past this depth the builder splits at the object median, so that no tree is deeper than
 // log2(n) more levels: 40 + 24 < kBvhStackSize for 16M primitives.
@@ -44,7 +44,9 @@ Box emptyBox() {
     }
 }
 
-[[gnu::always_inline]] inline void grow(Box& box, vec3 point) { grow(box, Box{point, point}); }
+[[gnu::always_inline]] inline void grow(Box& box, vec3 point) {
+    grow(box, Box{point, point});
+}
 
 [[gnu::always_inline]] inline float halfArea(const Box& box) {
     const vec3 d = glm::max(box.upper - box.lower, vec3(0.0f));
@@ -52,11 +54,21 @@ Box emptyBox() {
 }
 
 // Halves first: lower + upper may overflow for coordinates near the float limit.
-vec3 centroid(const Box& box) { return 0.5f * box.lower + 0.5f * box.upper; }
+vec3 centroid(const Box& box) {
+    return 0.5f * box.lower + 0.5f * box.upper;
+}
 
-gpu::BvhNode makeNode(const Box& box, int count, int index) {
-    return {glm::vec4(box.lower, std::bit_cast<float>(count)),
-            glm::vec4(box.upper, std::bit_cast<float>(index))};
+// The binary tree as the builder makes it, flattened depth-first: an inner node's first
+// child is the next node. count = primitives of a leaf (0 for an inner node); link = a
+// leaf's first entry in the leaf order, or an inner node's second child.
+struct BinaryNode {
+    Box box;
+    int count;
+    int link;
+};
+
+BinaryNode makeNode(const Box& box, int count, int link) {
+    return {box, count, link};
 }
 
 // A set of primitives' bounds and the bounds of their centroids.
@@ -102,7 +114,7 @@ public:
     // second-child indices are relative to `base`, the index `nodes[0]` will have in the
     // final list.
     void build(std::size_t begin, std::size_t end, int depth, const Extent& extent,
-               std::vector<gpu::BvhNode>& nodes, int base) {
+               std::vector<BinaryNode>& nodes, int base) {
         const Box& bounds = extent.bounds;
         const Box& centroidBounds = extent.centroids;
         const std::size_t count = end - begin;
@@ -113,16 +125,16 @@ public:
 
         std::size_t middle = begin;
         const Split split = depth < kSahDepthLimit ? bestSplit(begin, end, extent) : Split{};
-        if (split.axis >= 0 && (split.cost < static_cast<float>(count) || count > kMaxLeafSize)) {
+        if (split.axis >= 0 &&
+            (split.cost < static_cast<float>(count) || count > gpu::kBvhMaxLeafSize)) {
             const BinMapping mapping(centroidBounds, count);
             middle = static_cast<std::size_t>(
                 std::partition(references_.begin() + begin, references_.begin() + end,
                                [&](const Reference& reference) {
-                                   return mapping.bin(reference.centroid, split.axis) <=
-                                          split.bin;
+                                   return mapping.bin(reference.centroid, split.axis) <= split.bin;
                                }) -
                 references_.begin());
-        } else if (count <= kMaxLeafSize) {
+        } else if (count <= gpu::kBvhMaxLeafSize) {
             return leaf();
         }
         if (middle == begin || middle == end) {
@@ -147,19 +159,15 @@ public:
         if (count >= kParallelThreshold && takeThread()) {
             // The second subtree goes to a thread of its own, into a list of its own that
             // is appended once both are done.
-            std::vector<gpu::BvhNode> secondNodes;
-            auto future = std::async(std::launch::async, [&] {
-                build(middle, end, depth + 1, second, secondNodes, 0);
-            });
+            std::vector<BinaryNode> secondNodes;
+            auto future = std::async(
+                std::launch::async, [&] { build(middle, end, depth + 1, second, secondNodes, 0); });
             build(begin, middle, depth + 1, first, nodes, base);
             future.get();
             const int secondIndex = base + static_cast<int>(nodes.size());
             nodes[self] = makeNode(bounds, 0, secondIndex);
-            for (gpu::BvhNode node : secondNodes) {
-                if (std::bit_cast<int>(node.lower.w) == 0) {
-                    node.upper.w = std::bit_cast<float>(std::bit_cast<int>(node.upper.w) +
-                                                        secondIndex);
-                }
+            for (BinaryNode node : secondNodes) {
+                if (node.count == 0) node.link += secondIndex;
                 nodes.push_back(node);
             }
         } else {
@@ -253,9 +261,10 @@ private:
                 grow(sweep, bins[axis][bin]);
                 sum += counts[axis][bin];
                 if (sum == 0 || rightCount[bin + 1] == 0) continue;
-                const float cost = kTraversalCost + (halfArea(sweep) * float(sum) +
-                                                     rightArea[bin + 1] * float(rightCount[bin + 1])) /
-                                                        parentArea;
+                const float cost =
+                    kTraversalCost + (halfArea(sweep) * float(sum) +
+                                      rightArea[bin + 1] * float(rightCount[bin + 1])) /
+                                         parentArea;
                 if (cost < best.cost) best = {axis, bin, cost};
             }
         }
@@ -266,32 +275,67 @@ private:
     std::atomic<unsigned> spareThreads_;
 };
 
-void measure(const std::vector<gpu::BvhNode>& nodes, BvhStats& stats) {
-    stats.nodes = static_cast<int>(nodes.size());
-    const auto area = [&](int i) {
-        return halfArea({vec3(nodes[i].lower), vec3(nodes[i].upper)});
-    };
-    const float rootArea = area(0);
+void measure(const std::vector<BinaryNode>& tree, BvhStats& stats) {
+    const float rootArea = halfArea(tree[0].box);
     // Depth-first walk with an explicit stack of (node, depth).
     std::vector<std::pair<int, int>> stack = {{0, 0}};
     double cost = 0.0;
     while (!stack.empty()) {
         const auto [index, depth] = stack.back();
         stack.pop_back();
+        const BinaryNode& node = tree[index];
         stats.depth = std::max(stats.depth, depth);
-        const double share = rootArea > 0.0f ? area(index) / rootArea : 1.0;
-        const int count = std::bit_cast<int>(nodes[index].lower.w);
-        if (count > 0) {
+        const double share = rootArea > 0.0f ? halfArea(node.box) / rootArea : 1.0;
+        if (node.count > 0) {
             ++stats.leaves;
-            stats.largestLeaf = std::max(stats.largestLeaf, count);
-            cost += share * count;
+            stats.largestLeaf = std::max(stats.largestLeaf, node.count);
+            cost += share * node.count;
         } else {
             cost += share * kTraversalCost * 2.0;  // both children's boxes are tested
             stack.push_back({index + 1, depth + 1});
-            stack.push_back({std::bit_cast<int>(nodes[index].upper.w), depth + 1});
+            stack.push_back({node.link, depth + 1});
         }
     }
     stats.sahCost = cost;
+}
+
+// Child `slot` (0 or 1) of a gpu::BvhNode (shaders/layout.h): its box, and what it is.
+void setChild(gpu::BvhNode& node, int slot, const BinaryNode& child, int innerIndex) {
+    for (int axis = 0; axis < 3; ++axis) {
+        glm::vec4& span = axis == 0 ? node.x : axis == 1 ? node.y : node.z;
+        span[2 * slot] = child.box.lower[axis];
+        span[2 * slot + 1] = child.box.upper[axis];
+    }
+    const bool inner = child.count == 0;
+    node.children[2 * slot] = inner ? innerIndex : child.link;
+    node.children[2 * slot + 1] = inner ? gpu::kBvhInnerChild : child.count;
+}
+
+// The layout both traversals read: only the inner nodes, each with its children's boxes,
+// in the same depth-first order. A tree that is one leaf gets a root whose second child is
+// an empty leaf.
+std::vector<gpu::BvhNode> withChildBoxes(const std::vector<BinaryNode>& tree) {
+    std::vector<int> innerIndex(tree.size(), -1);
+    int inner = 0;
+    for (std::size_t i = 0; i < tree.size(); ++i) {
+        if (tree[i].count == 0) innerIndex[i] = inner++;
+    }
+    std::vector<gpu::BvhNode> nodes(std::max(inner, 1));
+    if (inner == 0) {
+        setChild(nodes[0], 0, tree[0], 0);
+        setChild(nodes[0], 1, makeNode({vec3(0.0f), vec3(0.0f)}, 0, 0), 0);
+        nodes[0].children.w = 0;  // not an inner child: a leaf of no primitives
+        return nodes;
+    }
+    for (std::size_t i = 0; i < tree.size(); ++i) {
+        if (innerIndex[i] < 0) continue;
+        gpu::BvhNode& node = nodes[innerIndex[i]];
+        const std::size_t first = i + 1;
+        const std::size_t second = static_cast<std::size_t>(tree[i].link);
+        setChild(node, 0, tree[first], innerIndex[first]);
+        setChild(node, 1, tree[second], innerIndex[second]);
+    }
+    return nodes;
 }
 
 }  // namespace
@@ -305,10 +349,13 @@ Bvh buildBvh(std::span<const Box> boxes, unsigned threads) {
     }
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     Builder builder(boxes, threads == 0 ? cores : threads);
-    bvh.nodes.reserve(2 * boxes.size());
-    builder.build(0, boxes.size(), 0, builder.extentOf(0, boxes.size()), bvh.nodes, 0);
+    std::vector<BinaryNode> tree;
+    tree.reserve(2 * boxes.size());
+    builder.build(0, boxes.size(), 0, builder.extentOf(0, boxes.size()), tree, 0);
     bvh.order = builder.order();
-    measure(bvh.nodes, bvh.stats);
+    measure(tree, bvh.stats);
+    bvh.nodes = withChildBoxes(tree);
+    bvh.stats.nodes = static_cast<int>(bvh.nodes.size());
     if (bvh.stats.depth >= gpu::kBvhStackSize) {
         throw InputError("the BVH is " + std::to_string(bvh.stats.depth) +
                          " levels deep, more than the traversal stack (" +

@@ -1,6 +1,6 @@
 #pragma once
 // A binned-SAH bounding volume hierarchy over boxes, flattened depth-first into the
-// gpu::BvhNode layout of shaders/layout.h (DESIGN.md: built once per scene, part of the
+// gpu::BvhNode layout of shaders/layout.h (each node holds its two children's boxes) (DESIGN.md: built once per scene, part of the
 // PackedScene, traversed by both backends).
 #include <cstdint>
 #include <span>
@@ -18,9 +18,9 @@ struct Box {
 };
 
 struct BvhStats {
-    int nodes = 0;
+    int nodes = 0;        // gpu::BvhNode entries: the inner nodes of the binary tree
     int leaves = 0;
-    int depth = 0;        // levels below the root
+    int depth = 0;        // levels below the root, leaves included
     int largestLeaf = 0;  // primitives
     double sahCost = 0.0;  // expected cost of a random ray: 1 per box test, 1 per primitive
     double buildSeconds = 0.0;

@@ -28,10 +28,12 @@ static_assert(offsetof(gpu::SceneUniforms, options) == 128);
 static_assert(offsetof(gpu::SceneUniforms, bvh) == 144);
 static_assert(offsetof(gpu::SceneUniforms, srgbToLinear) == 160);
 
-static_assert(sizeof(gpu::BvhNode) == 32);
+static_assert(sizeof(gpu::BvhNode) == 64);
 static_assert(sizeof(gpu::BvhNode) == 16 * gpu::kBvhNodeWords);  // raytrace.comp reads it slot by slot
-static_assert(offsetof(gpu::BvhNode, lower) == 0);
-static_assert(offsetof(gpu::BvhNode, upper) == 16);
+static_assert(offsetof(gpu::BvhNode, x) == 0);
+static_assert(offsetof(gpu::BvhNode, y) == 16);
+static_assert(offsetof(gpu::BvhNode, z) == 32);
+static_assert(offsetof(gpu::BvhNode, children) == 48);
 
 static_assert(sizeof(gpu::TileConstants) == 16);
 

@@ -14,8 +14,6 @@ namespace {
 constexpr float kBoxSlack = 1.00000036f;
 constexpr float kInfinity = INFINITY;
 
-int floatBitsToInt(float value) { return std::bit_cast<int>(value); }
-
 // A BVH primitive: a sphere id, or a triangle's (shaders/layout.h primitive ids).
 bool intersectPrimitive(const PackedScene& scene, int primitive, const Ray& ray, float tMin,
                         float& t, vec2& barycentrics) {
@@ -25,15 +23,20 @@ bool intersectPrimitive(const PackedScene& scene, int primitive, const Ray& ray,
                              barycentrics);
 }
 
-}  // namespace
-
-thread_local std::uint32_t raysCast = 0;
+// Child c's box (shaders/layout.h BvhNode: axis by axis).
+vec3 childLower(const gpu::BvhNode& node, int c) {
+    return vec3(node.x[2 * c], node.y[2 * c], node.z[2 * c]);
+}
+vec3 childUpper(const gpu::BvhNode& node, int c) {
+    return vec3(node.x[2 * c + 1], node.y[2 * c + 1], node.z[2 * c + 1]);
+}
 
 // --- The slab test with precomputed inverse direction ---
-float boxEntry(const gpu::BvhNode& node, vec3 origin, vec3 inverseDirection, float tMin,
-               float tMax) {
-    const vec3 t0 = (vec3(node.lower) - origin) * inverseDirection;
-    const vec3 t1 = (vec3(node.upper) - origin) * inverseDirection;
+// Where the ray enters the box, if it does within (tMin, tMax); else infinity. Always
+// inlined: GCC at -O2 left it a call, a third of the time of a frame.
+[[gnu::always_inline]] inline float boxEntry(vec3 lower, vec3 upper, vec3 origin, vec3 inverseDirection, float tMin, float tMax) {
+    const vec3 t0 = (lower - origin) * inverseDirection;
+    const vec3 t1 = (upper - origin) * inverseDirection;
     const vec3 near = min(t0, t1);
     const vec3 far = max(t0, t1);
     const float enter = max(max(near.x, near.y), max(near.z, tMin));
@@ -41,6 +44,8 @@ float boxEntry(const gpu::BvhNode& node, vec3 origin, vec3 inverseDirection, flo
     return enter <= exit * kBoxSlack ? enter : kInfinity;
 }
 
+// 1 / direction, with components too small to invert replaced by ±1e-30, so that the slab
+// test never multiplies 0 by infinity.
 vec3 inverseOf(vec3 direction) {
     vec3 safe = direction;
     for (int axis = 0; axis < 3; ++axis) {
@@ -48,6 +53,22 @@ vec3 inverseOf(vec3 direction) {
     }
     return vec3(1.0f) / safe;
 }
+
+// A traversal stack entry: an inner node's index (>= 0), or a leaf, negative, with its
+// first entry in the BVH primitive list and its count (< 16, layout.h kBvhMaxLeafSize).
+int childReference(int link, int count) {
+    return count == gpu::kBvhInnerChild ? link : ~((link << 4) | count);
+}
+int leafFirstOf(int reference) {
+    return ~reference >> 4;
+}
+int leafCountOf(int reference) {
+    return ~reference & 15;
+}
+
+}  // namespace
+
+thread_local std::uint32_t raysCast = 0;
 
 // --- shading.md §2: closest hit — planes one by one, then the BVH, nearer child first ---
 bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) {
@@ -66,56 +87,61 @@ bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) 
     if (scene.uniforms.bvh.x == 0) return hit.primitive != gpu::kNoPrimitive;
 
     const vec3 inverseDirection = inverseOf(ray.direction);
+    // What is still to visit (inner nodes, and leaves farther than their sibling), and where
+    // the ray enters it. The root's box is never tested: its children's are.
     int stack[gpu::kBvhStackSize];
     float entries[gpu::kBvhStackSize];
-    int size = 0;
-    const float rootEntry = boxEntry(scene.bvhNodes[0], ray.origin, inverseDirection, tMin, hit.t);
-    if (rootEntry < kInfinity) {
-        stack[size] = 0;
-        entries[size] = rootEntry;
-        size = size + 1;
-    }
+    stack[0] = 0;
+    entries[0] = tMin;
+    int size = 1;
     while (size > 0) {
         size = size - 1;
         if (entries[size] > hit.t) continue;  // a nearer hit was found since it was pushed
-        const gpu::BvhNode node = scene.bvhNodes[stack[size]];
-        const int count = floatBitsToInt(node.lower.w);
-        const int link = floatBitsToInt(node.upper.w);
-        if (count > 0) {
-            for (int i = link; i < link + count; ++i) {
-                const int primitive = scene.bvhPrimitives[i];
-                if (intersectPrimitive(scene, primitive, ray, tMin, t, barycentrics) &&
-                    t < hit.t) {
-                    hit.t = t;
-                    hit.primitive = primitive;
-                    hit.barycentrics = barycentrics;
-                }
-            }
+        const int reference = stack[size];
+        // The leaf whose primitives this step tests: the popped one, or the nearer child.
+        int leafFirst = 0;
+        int leafCount = 0;
+        if (reference < 0) {
+            leafFirst = leafFirstOf(reference);
+            leafCount = leafCountOf(reference);
         } else {
-            int nearer = stack[size] + 1;
-            int farther = link;
-            float nearerEntry =
-                boxEntry(scene.bvhNodes[nearer], ray.origin, inverseDirection, tMin, hit.t);
-            float fartherEntry =
-                boxEntry(scene.bvhNodes[farther], ray.origin, inverseDirection, tMin, hit.t);
-            if (fartherEntry < nearerEntry) {
-                const int swappedNode = nearer;
-                nearer = farther;
-                farther = swappedNode;
-                const float swappedEntry = nearerEntry;
-                nearerEntry = fartherEntry;
-                fartherEntry = swappedEntry;
+            const gpu::BvhNode& node = scene.bvhNodes[reference];
+            float nearEntry = boxEntry(childLower(node, 0), childUpper(node, 0), ray.origin,
+                                       inverseDirection, tMin, hit.t);
+            float farEntry = boxEntry(childLower(node, 1), childUpper(node, 1), ray.origin,
+                                      inverseDirection, tMin, hit.t);
+            int nearReference = childReference(node.children.x, node.children.y);
+            int farReference = childReference(node.children.z, node.children.w);
+            if (farEntry < nearEntry) {
+                float swappedEntry = nearEntry;
+                nearEntry = farEntry;
+                farEntry = swappedEntry;
+                int swappedReference = nearReference;
+                nearReference = farReference;
+                farReference = swappedReference;
             }
-            // Popped last in, first out: the nearer child is visited first.
-            if (fartherEntry < kInfinity) {
-                stack[size] = farther;
-                entries[size] = fartherEntry;
+            // Popped last in, first out: the nearer child is visited first; a nearer leaf
+            // at once.
+            if (farEntry < kInfinity) {
+                stack[size] = farReference;
+                entries[size] = farEntry;
                 size = size + 1;
             }
-            if (nearerEntry < kInfinity) {
-                stack[size] = nearer;
-                entries[size] = nearerEntry;
+            if (nearEntry < kInfinity && nearReference >= 0) {
+                stack[size] = nearReference;
+                entries[size] = nearEntry;
                 size = size + 1;
+            } else if (nearEntry < kInfinity) {
+                leafFirst = leafFirstOf(nearReference);
+                leafCount = leafCountOf(nearReference);
+            }
+        }
+        for (int i = leafFirst; i < leafFirst + leafCount; ++i) {
+            const int primitive = scene.bvhPrimitives[i];
+            if (intersectPrimitive(scene, primitive, ray, tMin, t, barycentrics) && t < hit.t) {
+                hit.t = t;
+                hit.primitive = primitive;
+                hit.barycentrics = barycentrics;
             }
         }
     }
@@ -135,29 +161,43 @@ bool occluded(const PackedScene& scene, const Ray& ray, float tMax) {
 
     const vec3 inverseDirection = inverseOf(ray.direction);
     int stack[gpu::kBvhStackSize];
-    int size = 0;
-    stack[size] = 0;
-    size = size + 1;
+    stack[0] = 0;
+    int size = 1;
     while (size > 0) {
         size = size - 1;
-        const int index = stack[size];
-        const gpu::BvhNode node = scene.bvhNodes[index];
-        if (boxEntry(node, ray.origin, inverseDirection, 0.0f, tMax) == kInfinity) continue;
-        const int count = floatBitsToInt(node.lower.w);
-        const int link = floatBitsToInt(node.upper.w);
-        if (count > 0) {
-            for (int i = link; i < link + count; ++i) {
-                if (intersectPrimitive(scene, scene.bvhPrimitives[i], ray, 0.0f, t,
-                                       barycentrics) &&
-                    t < tMax) {
-                    return true;
-                }
-            }
+        const int reference = stack[size];
+        // The leaf whose primitives this step tests: the popped one, or child 0.
+        int leafFirst = 0;
+        int leafCount = 0;
+        if (reference < 0) {
+            leafFirst = leafFirstOf(reference);
+            leafCount = leafCountOf(reference);
         } else {
+            const gpu::BvhNode& node = scene.bvhNodes[reference];
+            const bool enters0 = boxEntry(childLower(node, 0), childUpper(node, 0), ray.origin,
+                                          inverseDirection, 0.0f, tMax) < kInfinity;
+            const bool enters1 = boxEntry(childLower(node, 1), childUpper(node, 1), ray.origin,
+                                          inverseDirection, 0.0f, tMax) < kInfinity;
+            const int reference0 = childReference(node.children.x, node.children.y);
+            const int reference1 = childReference(node.children.z, node.children.w);
             // Any occluder will do: no ordering of the children.
-            stack[size] = link;
-            stack[size + 1] = index + 1;
-            size = size + 2;
+            if (enters1) {
+                stack[size] = reference1;
+                size = size + 1;
+            }
+            if (enters0 && reference0 >= 0) {
+                stack[size] = reference0;
+                size = size + 1;
+            } else if (enters0) {
+                leafFirst = leafFirstOf(reference0);
+                leafCount = leafCountOf(reference0);
+            }
+        }
+        for (int i = leafFirst; i < leafFirst + leafCount; ++i) {
+            if (intersectPrimitive(scene, scene.bvhPrimitives[i], ray, 0.0f, t, barycentrics) &&
+                t < tMax) {
+                return true;
+            }
         }
     }
     return false;

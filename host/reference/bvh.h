@@ -12,14 +12,6 @@ namespace umbra::reference {
 // is one, so the count is of rays actually cast.
 extern thread_local std::uint32_t raysCast;
 
-// Where the ray enters the node's box, if it does within (tMin, tMax); else infinity.
-float boxEntry(const gpu::BvhNode& node, vec3 origin, vec3 inverseDirection, float tMin,
-               float tMax);
-
-// 1 / direction, with components too small to invert replaced by ±1e-30, so that the slab
-// test never multiplies 0 by infinity.
-vec3 inverseOf(vec3 direction);
-
 // The closest hit with t > tMin (shading.md §2): the same hit as closestHitBruteForce.
 bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit);
 

@@ -1,11 +1,14 @@
 // The BVH (host/bvh, host/reference/bvh.cpp, shaders/bvh.glsl) finds exactly what testing
 // every primitive finds: the same closest primitive at the same t, the same occlusion.
+#include <algorithm>
 #include <bit>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <random>
 #include <set>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -93,12 +96,31 @@ TEST(BvhBuild, EveryPrimitiveIsInExactlyOneLeaf) {
     ASSERT_EQ(packed.bvhPrimitives.size(), primitives);
     std::set<int> seen(packed.bvhPrimitives.begin(), packed.bvhPrimitives.end());
     EXPECT_EQ(seen.size(), primitives);
-    // Leaves cover the primitive list in order, without gaps.
-    std::size_t covered = 0;
+    // The leaves (children of the inner nodes) cover the primitive list once, in order, and
+    // every inner node but the root is the child of exactly one node.
+    std::vector<std::pair<int, int>> leaves;  // first entry, count
+    std::vector<int> parents(packed.bvhNodes.size(), 0);
     for (const gpu::BvhNode& node : packed.bvhNodes) {
-        covered += static_cast<std::size_t>(std::bit_cast<int>(node.lower.w));
+        for (const auto& [link, count] : {std::pair(node.children.x, node.children.y),
+                                          std::pair(node.children.z, node.children.w)}) {
+            if (count == gpu::kBvhInnerChild) {
+                ASSERT_GT(link, 0);
+                ASSERT_LT(link, static_cast<int>(packed.bvhNodes.size()));
+                ++parents[link];
+            } else {
+                leaves.emplace_back(link, count);
+            }
+        }
     }
-    EXPECT_EQ(covered, primitives);
+    EXPECT_EQ(parents[0], 0);
+    for (std::size_t i = 1; i < parents.size(); ++i) EXPECT_EQ(parents[i], 1) << "node " << i;
+    std::sort(leaves.begin(), leaves.end());
+    int next = 0;
+    for (const auto& [first, count] : leaves) {
+        EXPECT_EQ(first, next);
+        next = first + count;
+    }
+    EXPECT_EQ(next, static_cast<int>(primitives));
     EXPECT_EQ(packed.bvhStats.nodes, static_cast<int>(packed.bvhNodes.size()));
     EXPECT_LE(packed.bvhStats.largestLeaf, 8);
     EXPECT_LT(packed.bvhStats.depth, 40);
@@ -143,7 +165,8 @@ TEST(BvhTraversal, SpheresTrianglesAndPlanesMixed) {
     Scene scene = sceneWithMaterial();
     Random random(7);
     for (int i = 0; i < 300; ++i) {
-        scene.spheres.push_back({random.inBox(vec3(-5.0f), vec3(5.0f)), random.uniform(0.05f, 0.8f), 0});
+        scene.spheres.push_back(
+            {random.inBox(vec3(-5.0f), vec3(5.0f)), random.uniform(0.05f, 0.8f), 0});
         const vec3 a = random.inBox(vec3(-5.0f), vec3(5.0f));
         scene.triangles.push_back({{a, a + random.inBox(vec3(-1.0f), vec3(1.0f)),
                                     a + random.inBox(vec3(-1.0f), vec3(1.0f))},
@@ -154,15 +177,31 @@ TEST(BvhTraversal, SpheresTrianglesAndPlanesMixed) {
     expectBvhMatchesBruteForce(scene, vec3(-5.0f), vec3(5.0f), 100000);
 }
 
+// A tree that is one leaf still has an inner root (layout.h: its second child is an empty
+// leaf), which both traversals enter.
+TEST(BvhTraversal, TreesOfOneLeaf) {
+    // One sphere; three coincident ones (no split can separate them).
+    for (int spheres : {1, 3}) {
+        Scene scene = sceneWithMaterial();
+        for (int i = 0; i < spheres; ++i) scene.spheres.push_back({vec3(0.2f), 0.4f, 0});
+        const PackedScene packed = pack(scene);
+        ASSERT_EQ(packed.bvhNodes.size(), 1u) << spheres << " spheres";
+        EXPECT_EQ(packed.bvhNodes[0].children.y, spheres);
+        EXPECT_EQ(packed.bvhNodes[0].children.w, 0);
+        expectBvhMatchesBruteForce(scene, vec3(-0.2f), vec3(0.6f), 4000, /*tieShare=*/1.0,
+                                   /*hitShare=*/0.1);
+    }
+}
+
 TEST(BvhTraversal, DegenerateTriangles) {
     Scene scene = sceneWithMaterial();
     Random random(11);
     for (int i = 0; i < 500; ++i) {
         const vec3 a = random.inBox(vec3(-2.0f), vec3(2.0f));
         const vec3 b = random.inBox(vec3(-2.0f), vec3(2.0f));
-        scene.triangles.push_back({{a, a, b}, {}, 0});                     // repeated vertex
-        scene.triangles.push_back({{a, 0.5f * (a + b), b}, {}, 0});        // zero area, a line
-        scene.triangles.push_back({{a, a, a}, {}, 0});                     // a point
+        scene.triangles.push_back({{a, a, b}, {}, 0});               // repeated vertex
+        scene.triangles.push_back({{a, 0.5f * (a + b), b}, {}, 0});  // zero area, a line
+        scene.triangles.push_back({{a, a, a}, {}, 0});               // a point
         scene.triangles.push_back({{a, b, random.inBox(vec3(-2.0f), vec3(2.0f))}, {}, 0});
     }
     expectBvhMatchesBruteForce(scene, vec3(-2.0f), vec3(2.0f), 100000);
@@ -226,7 +265,8 @@ TEST_P(GpuBvh, SameHitsAsBruteForce) {
     const bool inside = GetParam();
     Scene scene = sceneWithMaterial();
     addBumpySphere(scene, 6000, vec3(0.0f), 1.0f, 0);
-    for (int i = 0; i < 8; ++i) scene.spheres.push_back({vec3(float(i) - 3.5f, 1.3f, 0.5f), 0.3f, 0});
+    for (int i = 0; i < 8; ++i)
+        scene.spheres.push_back({vec3(float(i) - 3.5f, 1.3f, 0.5f), 0.3f, 0});
     scene.planes.push_back({vec3(0, -1.2f, 0), vec3(0, 1, 0), 0});
     scene.lights.push_back(test::pointLight({3, 4, 5}));
     scene.lights.push_back(test::directionalLight({-0.3f, -1.0f, 0.2f}));
