@@ -11,8 +11,10 @@ using vec4 = glm::vec4;
 using ivec4 = glm::ivec4;
 using uvec4 = glm::uvec4;
 #define UMBRA_CONST inline constexpr
+#define UMBRA_CACHE_LINE alignas(64)  // a BVH node is one cache line of the CPU's
 #else
 #define UMBRA_CONST const
+#define UMBRA_CACHE_LINE
 #endif
 
 // Descriptor bindings of set 0. The scene's arrays (1-5, 7-11) are read-only uniform texel
@@ -163,7 +165,7 @@ UMBRA_CONST int kLightWords = 7;
 // Of child c: its link is an inner child's node index, or a leaf's first entry in the BVH
 // primitive list; its count is kBvhInnerChild for an inner child, else the leaf's primitive
 // count (0 for the empty second child that the root of a one-leaf tree has).
-struct BvhNode {
+struct UMBRA_CACHE_LINE BvhNode {
     vec4 x;          // child 0's box spans [x, y] along x, child 1's [z, w]
     vec4 y;          // along y likewise
     vec4 z;          // along z likewise
@@ -189,4 +191,5 @@ struct RayCounter {
 }  // namespace umbra::gpu
 #endif
 #undef UMBRA_CONST
+#undef UMBRA_CACHE_LINE
 #endif
