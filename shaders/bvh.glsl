@@ -31,6 +31,7 @@ vec3 childUpper(BvhNode node, int c) {
 }
 
 // --- The slab test with precomputed inverse direction ---
+// Where the ray enters the box, if it does within (tMin, tMax); else infinity.
 precise float boxEntry(vec3 lower, vec3 upper, vec3 origin, vec3 inverseDirection, float tMin,
                        float tMax) {
     precise vec3 t0 = (lower - origin) * inverseDirection;
@@ -42,6 +43,8 @@ precise float boxEntry(vec3 lower, vec3 upper, vec3 origin, vec3 inverseDirectio
     return enter <= exit * kBoxSlack ? enter : kInfinity;
 }
 
+// 1 / direction, with components too small to invert replaced by ±1e-30, so that the slab
+// test never multiplies 0 by infinity.
 precise vec3 inverseOf(vec3 direction) {
     precise vec3 safe = direction;
     for (int axis = 0; axis < 3; ++axis) {

@@ -174,7 +174,7 @@ struct UMBRA_CACHE_LINE BvhNode {
 UMBRA_CONST int kBvhNodeWords = 4;
 UMBRA_CONST int kBvhInnerChild = -1;
 // A leaf holds at most this many primitives: the traversals' stacks keep a leaf's count in
-// 4 bits (bvh.glsl leafReference).
+// 4 bits (bvh.glsl childReference).
 UMBRA_CONST int kBvhMaxLeafSize = 8;
 
 // The rays a render traced (cli.md `umbra bench`): every closestHit and occluded query is

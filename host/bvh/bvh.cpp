@@ -3,11 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <bit>
 #include <chrono>
 #include <future>
 #include <limits>
-#include <numeric>
 #include <thread>
 
 #include <glm/common.hpp>
@@ -25,7 +23,7 @@ static_assert(gpu::kBvhMaxLeafSize < 16, "the traversals keep a leaf's count in 
 constexpr int kSmallestSplit = 2;       // fewer primitives always make a leaf
 constexpr float kTraversalCost = 1.0f;  // relative to one primitive test
 // Past this depth the builder splits at the object median, so that no tree is deeper than
-// log2(n) more levels: 40 + 24 < kBvhStackSize for 16M primitives.
+// about log2(n / kBvhMaxLeafSize) more levels: 40 + 21 < kBvhStackSize for 16M primitives.
 constexpr int kSahDepthLimit = 40;
 // Subtrees this large are built on a thread of their own.
 constexpr std::size_t kParallelThreshold = 64 * 1024;
@@ -110,7 +108,7 @@ public:
         return order;
     }
 
-    // Appends the subtree over order_[begin, end) to `nodes` depth-first; its inner nodes'
+    // Appends the subtree over references_[begin, end) to `nodes` depth-first; its inner nodes'
     // second-child indices are relative to `base`, the index `nodes[0]` will have in the
     // final list.
     void build(std::size_t begin, std::size_t end, int depth, const Extent& extent,
@@ -344,8 +342,9 @@ Bvh buildBvh(std::span<const Box> boxes, unsigned threads) {
     const auto start = std::chrono::steady_clock::now();
     Bvh bvh;
     if (boxes.empty()) return bvh;
-    if (boxes.size() > (std::size_t{1} << 31) - 1) {
-        throw InputError("too many primitives for one BVH (at most 2^31 - 1)");
+    // The traversals' stacks keep a leaf's first entry above 4 bits of its count.
+    if (boxes.size() > (std::size_t{1} << 27)) {
+        throw InputError("too many primitives for one BVH (at most 2^27)");
     }
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     Builder builder(boxes, threads == 0 ? cores : threads);

@@ -1,7 +1,7 @@
 #pragma once
 // A binned-SAH bounding volume hierarchy over boxes, flattened depth-first into the
-// gpu::BvhNode layout of shaders/layout.h (each node holds its two children's boxes) (DESIGN.md: built once per scene, part of the
-// PackedScene, traversed by both backends).
+// gpu::BvhNode layout of shaders/layout.h, where each node holds its two children's boxes
+// (DESIGN.md: built once per scene, part of the PackedScene, traversed by both backends).
 #include <cstdint>
 #include <span>
 #include <vector>

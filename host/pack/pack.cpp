@@ -14,7 +14,8 @@ namespace umbra {
 using glm::vec4;
 using glm::ivec4;
 
-// std430 / std140 layout of shaders/layout.h: every member a 16-byte slot.
+// std430 / std140 layout of shaders/layout.h: every member a 16-byte slot. The scene's
+// arrays are read slot by slot (raytrace.comp): each struct is its k...Words slots.
 static_assert(sizeof(gpu::SceneUniforms) == 160 + 64 * 16);
 static_assert(offsetof(gpu::SceneUniforms, cameraPosition) == 0);
 static_assert(offsetof(gpu::SceneUniforms, cameraRight) == 16);
@@ -29,7 +30,7 @@ static_assert(offsetof(gpu::SceneUniforms, bvh) == 144);
 static_assert(offsetof(gpu::SceneUniforms, srgbToLinear) == 160);
 
 static_assert(sizeof(gpu::BvhNode) == 64);
-static_assert(sizeof(gpu::BvhNode) == 16 * gpu::kBvhNodeWords);  // raytrace.comp reads it slot by slot
+static_assert(sizeof(gpu::BvhNode) == 16 * gpu::kBvhNodeWords);
 static_assert(offsetof(gpu::BvhNode, x) == 0);
 static_assert(offsetof(gpu::BvhNode, y) == 16);
 static_assert(offsetof(gpu::BvhNode, z) == 32);
@@ -38,18 +39,18 @@ static_assert(offsetof(gpu::BvhNode, children) == 48);
 static_assert(sizeof(gpu::TileConstants) == 16);
 
 static_assert(sizeof(gpu::Sphere) == 32);
-static_assert(sizeof(gpu::Sphere) == 16 * gpu::kSphereWords);  // raytrace.comp reads it slot by slot
+static_assert(sizeof(gpu::Sphere) == 16 * gpu::kSphereWords);
 static_assert(offsetof(gpu::Sphere, centerRadius) == 0);
 static_assert(offsetof(gpu::Sphere, info) == 16);
 
 static_assert(sizeof(gpu::Plane) == 48);
-static_assert(sizeof(gpu::Plane) == 16 * gpu::kPlaneWords);  // raytrace.comp reads it slot by slot
+static_assert(sizeof(gpu::Plane) == 16 * gpu::kPlaneWords);
 static_assert(offsetof(gpu::Plane, point) == 0);
 static_assert(offsetof(gpu::Plane, normal) == 16);
 static_assert(offsetof(gpu::Plane, info) == 32);
 
 static_assert(sizeof(gpu::Triangle) == 112);
-static_assert(sizeof(gpu::Triangle) == 16 * gpu::kTriangleWords);  // raytrace.comp reads it slot by slot
+static_assert(sizeof(gpu::Triangle) == 16 * gpu::kTriangleWords);
 static_assert(offsetof(gpu::Triangle, vertex0) == 0);
 static_assert(offsetof(gpu::Triangle, vertex1) == 16);
 static_assert(offsetof(gpu::Triangle, vertex2) == 32);
@@ -59,7 +60,7 @@ static_assert(offsetof(gpu::Triangle, normal2) == 80);
 static_assert(offsetof(gpu::Triangle, info) == 96);
 
 static_assert(sizeof(gpu::TriangleAttributes) == 96);
-static_assert(sizeof(gpu::TriangleAttributes) == 16 * gpu::kTriangleAttributesWords);  // raytrace.comp reads it slot by slot
+static_assert(sizeof(gpu::TriangleAttributes) == 16 * gpu::kTriangleAttributesWords);
 static_assert(offsetof(gpu::TriangleAttributes, texcoords0) == 0);
 static_assert(offsetof(gpu::TriangleAttributes, texcoords1) == 16);
 static_assert(offsetof(gpu::TriangleAttributes, texcoords2) == 32);
@@ -68,12 +69,12 @@ static_assert(offsetof(gpu::TriangleAttributes, color1) == 64);
 static_assert(offsetof(gpu::TriangleAttributes, color2) == 80);
 
 static_assert(sizeof(gpu::Texture) == 32);
-static_assert(sizeof(gpu::Texture) == 16 * gpu::kTextureWords);  // raytrace.comp reads it slot by slot
+static_assert(sizeof(gpu::Texture) == 16 * gpu::kTextureWords);
 static_assert(offsetof(gpu::Texture, image) == 0);
 static_assert(offsetof(gpu::Texture, wrap) == 16);
 
 static_assert(sizeof(gpu::Material) == 96);
-static_assert(sizeof(gpu::Material) == 16 * gpu::kMaterialWords);  // raytrace.comp reads it slot by slot
+static_assert(sizeof(gpu::Material) == 16 * gpu::kMaterialWords);
 static_assert(offsetof(gpu::Material, ambient) == 0);
 static_assert(offsetof(gpu::Material, diffuse) == 16);
 static_assert(offsetof(gpu::Material, specular) == 32);
@@ -82,7 +83,7 @@ static_assert(offsetof(gpu::Material, info) == 64);
 static_assert(offsetof(gpu::Material, textures) == 80);
 
 static_assert(sizeof(gpu::Light) == 112);
-static_assert(sizeof(gpu::Light) == 16 * gpu::kLightWords);  // raytrace.comp reads it slot by slot
+static_assert(sizeof(gpu::Light) == 16 * gpu::kLightWords);
 static_assert(offsetof(gpu::Light, position) == 0);
 static_assert(offsetof(gpu::Light, direction) == 16);
 static_assert(offsetof(gpu::Light, diffuse) == 32);

@@ -1,7 +1,6 @@
 // Mirrors shaders/bvh.glsl
 #include "reference/bvh.h"
 
-#include <bit>
 
 #include "pack/pack.h"
 
@@ -34,7 +33,8 @@ vec3 childUpper(const gpu::BvhNode& node, int c) {
 // --- The slab test with precomputed inverse direction ---
 // Where the ray enters the box, if it does within (tMin, tMax); else infinity. Always
 // inlined: GCC at -O2 left it a call, a third of the time of a frame.
-[[gnu::always_inline]] inline float boxEntry(vec3 lower, vec3 upper, vec3 origin, vec3 inverseDirection, float tMin, float tMax) {
+[[gnu::always_inline]] inline float boxEntry(vec3 lower, vec3 upper, vec3 origin,
+                                             vec3 inverseDirection, float tMin, float tMax) {
     const vec3 t0 = (lower - origin) * inverseDirection;
     const vec3 t1 = (upper - origin) * inverseDirection;
     const vec3 near = min(t0, t1);

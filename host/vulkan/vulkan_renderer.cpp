@@ -392,9 +392,10 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
                              .count();
 
         // --- Descriptors ---
+        const auto texelBuffers = static_cast<std::uint32_t>(std::size(arrays));
         const vk::DescriptorPoolSize poolSizes[] = {
             {vk::DescriptorType::eUniformBuffer, 1},
-            {vk::DescriptorType::eUniformTexelBuffer, static_cast<std::uint32_t>(std::size(arrays))},
+            {vk::DescriptorType::eUniformTexelBuffer, texelBuffers},
             {vk::DescriptorType::eStorageBuffer, 2}};
         const vk::raii::DescriptorPool descriptorPool(
             context.device,

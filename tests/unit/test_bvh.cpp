@@ -1,7 +1,6 @@
 // The BVH (host/bvh, host/reference/bvh.cpp, shaders/bvh.glsl) finds exactly what testing
 // every primitive finds: the same closest primitive at the same t, the same occlusion.
 #include <algorithm>
-#include <bit>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
