@@ -8,6 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 include(cmake/warnings.cmake)
 include(cmake/embed.cmake)
+include(cmake/modules.cmake)
 
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
@@ -19,15 +20,12 @@ find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
 find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
 
-# Text that ships inside the binary, so that umbra works from any folder.
-set(UMBRA_SHADERS
-  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/layout.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/camera.glsl
-  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/intersect.glsl
-  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/bvh.glsl
-  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/texture.glsl
-  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/shade.glsl
-  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/raytrace.comp)
+# Text that ships inside the binary, so that umbra works from any folder: the default scene
+# (in umbra_scene) and every file of shaders/ (in umbra_vulkan), listed from the folder.
+file(GLOB UMBRA_SHADERS CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.comp
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.h)
 umbra_embed_files(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded/default_scene.cpp
   FUNCTION defaultSceneFiles
@@ -37,7 +35,29 @@ umbra_embed_files(
   FUNCTION shaderFiles
   FILES ${UMBRA_SHADERS})
 
-add_library(umbra_core STATIC
+# The modules, upstream first (cmake/modules.cmake). Each links only what is upstream of
+# it, and sees only the headers of what it links.
+
+# host/base: the error types of the exit codes, the embedded files' declarations.
+add_library(umbra_base INTERFACE)
+umbra_expose(umbra_base INTERFACE host/base)
+
+# shaders/layout.h: the GPU data layout, for C++ and GLSL.
+add_library(umbra_layout INTERFACE)
+umbra_expose(umbra_layout INTERFACE shaders)
+target_link_libraries(umbra_layout INTERFACE glm::glm)
+
+# host/image: the float image, its 8-bit encodings and writers, the agreement figures.
+add_library(umbra_image STATIC
+  host/image/image.cpp
+  host/image/write.cpp
+  host/image/agreement.cpp)
+umbra_expose(umbra_image PUBLIC host/image)
+target_include_directories(umbra_image SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(umbra_image PUBLIC umbra_base glm::glm)
+
+# host/scene: the scene model and its loaders.
+add_library(umbra_scene STATIC
   host/scene/scene.cpp
   host/scene/scene_json.cpp
   host/scene/mesh.cpp
@@ -46,49 +66,80 @@ add_library(umbra_core STATIC
   host/scene/image_decode.cpp
   host/scene/framing.cpp
   host/scene/procedural_mesh.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded/default_scene.cpp)
+umbra_expose(umbra_scene PUBLIC host/scene)
+target_link_libraries(umbra_scene
+  PUBLIC umbra_base umbra_image glm::glm
+  PRIVATE nlohmann_json::nlohmann_json PNG::PNG JPEG::JPEG)
+
+# host/pack + host/bvh: the flat GPU-layout arrays and the BVH they are ordered by.
+add_library(umbra_pack STATIC
   host/pack/pack.cpp
-  host/bvh/bvh.cpp
+  host/bvh/bvh.cpp)
+umbra_expose(umbra_pack PUBLIC host/pack host/bvh)
+target_link_libraries(umbra_pack PUBLIC umbra_scene umbra_layout Threads::Threads)
+
+# host/backend: what every backend is asked and what it reports (the Backend interface).
+add_library(umbra_backend STATIC
+  host/backend/backend.cpp)
+umbra_expose(umbra_backend PUBLIC host/backend)
+target_link_libraries(umbra_backend PUBLIC umbra_pack umbra_image)
+
+# host/reference: the CPU reference backend.
+add_library(umbra_reference STATIC
   host/reference/bvh.cpp
   host/reference/camera.cpp
   host/reference/intersect.cpp
   host/reference/shade.cpp
   host/reference/texture.cpp
-  host/reference/raytrace.cpp
-  host/image/image.cpp
-  host/image/write.cpp
-  host/image/agreement.cpp
+  host/reference/raytrace.cpp)
+umbra_expose(umbra_reference PUBLIC host/reference)
+target_link_libraries(umbra_reference PUBLIC umbra_backend Threads::Threads)
+
+# host/vulkan + shaders/: the Vulkan compute backend. The Vulkan loader is opened at run
+# time (vk::raii::Context), never linked: without one, umbra still starts and says so.
+add_library(umbra_vulkan STATIC
   host/vulkan/context.cpp
   host/vulkan/shader_compiler.cpp
   host/vulkan/vulkan_renderer.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/embedded/default_scene.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded/shaders.cpp)
-target_include_directories(umbra_core PUBLIC host ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(umbra_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
-# The Vulkan loader is opened at run time (vk::raii::Context), never linked: without one,
-# umbra still starts and says so.
-target_link_libraries(umbra_core
-  PUBLIC glm::glm Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json Vulkan::Headers ${CMAKE_DL_LIBS}
-          glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
-          PNG::PNG JPEG::JPEG)
-target_compile_definitions(umbra_core PUBLIC UMBRA_VERSION="${PROJECT_VERSION}")
-umbra_project_warnings(umbra_core)
+umbra_expose(umbra_vulkan PUBLIC host/vulkan)
+target_link_libraries(umbra_vulkan
+  PUBLIC umbra_backend
+  PRIVATE Vulkan::Headers ${CMAKE_DL_LIBS}
+          glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
 
-add_executable(umbra
-  host/cli/main.cpp
+# host/cli: the sub-commands; main.cpp is the executable.
+add_library(umbra_cli STATIC
   host/cli/common.cpp
   host/cli/progress.cpp
   host/cli/render_command.cpp
   host/cli/compare_command.cpp
   host/cli/devices_command.cpp
-  host/cli/bench_command.cpp)
-target_link_libraries(umbra PRIVATE umbra_core CLI11::CLI11 nlohmann_json::nlohmann_json)
-umbra_project_warnings(umbra)
+  host/cli/bench_command.cpp
+  host/cli/bench_report.cpp)
+umbra_expose(umbra_cli PUBLIC host/cli)
+target_link_libraries(umbra_cli
+  PUBLIC umbra_reference umbra_vulkan CLI11::CLI11
+  PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(umbra_cli PRIVATE UMBRA_VERSION="${PROJECT_VERSION}")
+
+add_executable(umbra host/cli/main.cpp)
+target_link_libraries(umbra PRIVATE umbra_cli)
+target_compile_definitions(umbra PRIVATE UMBRA_VERSION="${PROJECT_VERSION}")
+
+foreach(module umbra_image umbra_scene umbra_pack umbra_backend umbra_reference umbra_vulkan
+               umbra_cli umbra)
+  umbra_project_warnings(${module})
+endforeach()
+foreach(module umbra_image umbra_scene umbra_pack umbra_reference)
+  umbra_exact_floating_point(${module})
+endforeach()
 
 # The meshes of scenes/bench/ (README "Benchmarks"), generated rather than committed:
 # `cmake --build build/default --target bench-meshes` writes them into the source tree.
 add_executable(umbra_bench_meshes tools/bench_meshes.cpp)
-target_link_libraries(umbra_bench_meshes PRIVATE umbra_core)
+target_link_libraries(umbra_bench_meshes PRIVATE umbra_scene)
 umbra_project_warnings(umbra_bench_meshes)
 add_custom_target(bench-meshes
   COMMAND umbra_bench_meshes ${CMAKE_CURRENT_SOURCE_DIR}/scenes/bench/meshes

@@ -13,6 +13,20 @@ target_compile_definitions(umbra_test_environment PRIVATE
   UMBRA_LAVAPIPE_ICD="${UMBRA_LAVAPIPE_ICD}")
 umbra_project_warnings(umbra_test_environment)
 
+# tests/support: the fixture that runs one body on both backends, and the scene builders.
+add_library(umbra_test_support INTERFACE)
+target_include_directories(umbra_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(umbra_test_support INTERFACE
+  umbra_reference umbra_vulkan GTest::gtest_main)
+
+# Every test executable: the project's warnings and the floating-point model of the
+# reference (cmake/modules.cmake), since tests compute known answers in float by hand.
+function(umbra_test_target target)
+  umbra_project_warnings(${target})
+  umbra_exact_floating_point(${target})
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
+endfunction()
+
 # Known-answer and unit tests of the core library, one file per host folder.
 add_executable(umbra_unit_tests
   unit/test_scene_json.cpp
@@ -32,11 +46,10 @@ add_executable(umbra_unit_tests
   unit/test_procedural_mesh.cpp)
 target_include_directories(umbra_unit_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(umbra_unit_tests PRIVATE
-  umbra_core umbra_test_environment GTest::gtest_main Vulkan::Headers ${CMAKE_DL_LIBS})
+  umbra_test_support umbra_test_environment Vulkan::Headers ${CMAKE_DL_LIBS})
 target_compile_definitions(umbra_unit_tests PRIVATE
   UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-umbra_project_warnings(umbra_unit_tests)
-gtest_discover_tests(umbra_unit_tests DISCOVERY_TIMEOUT 60)
+umbra_test_target(umbra_unit_tests)
 
 # The CLI as a process: exit codes, the one-line errors, output files.
 add_executable(umbra_cli_tests cli/test_cli.cpp)
@@ -45,18 +58,15 @@ target_link_libraries(umbra_cli_tests PRIVATE
 target_compile_definitions(umbra_cli_tests PRIVATE
   UMBRA_EXECUTABLE="$<TARGET_FILE:umbra>"
   UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-umbra_project_warnings(umbra_cli_tests)
 add_dependencies(umbra_cli_tests umbra)
-gtest_discover_tests(umbra_cli_tests DISCOVERY_TIMEOUT 60)
+umbra_test_target(umbra_cli_tests)
 
 # GPU against CPU reference: every shipped scene and seeded random scenes (DESIGN.md).
 add_executable(umbra_parity_tests
   parity/random_scene.cpp
   parity/test_parity.cpp)
-target_include_directories(umbra_parity_tests PRIVATE unit)
 target_link_libraries(umbra_parity_tests PRIVATE
-  umbra_core umbra_test_environment GTest::gtest_main nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+  umbra_test_support umbra_test_environment nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(umbra_parity_tests PRIVATE
   UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-umbra_project_warnings(umbra_parity_tests)
-gtest_discover_tests(umbra_parity_tests DISCOVERY_TIMEOUT 60)
+umbra_test_target(umbra_parity_tests)

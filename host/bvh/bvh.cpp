@@ -10,7 +10,7 @@
 
 #include <glm/common.hpp>
 
-#include "errors.h"
+#include "base/errors.h"
 
 namespace umbra {
 

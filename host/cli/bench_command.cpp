@@ -1,22 +1,15 @@
 // `umbra bench` (cli.md): times a scene's frames on one backend, optionally several shader
 // variants interleaved frame by frame, and reports medians and rays per second.
-#include <algorithm>
-#include <chrono>
-#include <cstdint>
-#include <cstdio>
-#include <iostream>
 #include <memory>
 #include <optional>
 #include <set>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "base/errors.h"
+#include "cli/bench_report.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
-#include "errors.h"
 #include "pack/pack.h"
 #include "reference/raytrace.h"
 
@@ -43,38 +36,6 @@ struct Variant {
     GpuFlags flags;
     GpuOptions options;
 };
-
-// One frame's figures, in seconds; the GPU parts are 0 on the CPU backend.
-struct Frame {
-    double whole = 0.0;
-    double upload = 0.0;
-    double shader = 0.0;
-    double readback = 0.0;
-    std::uint64_t rays = 0;
-};
-
-struct Spread {
-    double median = 0.0;
-    double min = 0.0;
-    double max = 0.0;
-};
-
-template <typename T>
-Spread spreadOf(std::vector<T> values) {
-    std::sort(values.begin(), values.end());
-    const std::size_t n = values.size();
-    // The mean of the two middle values for an even count.
-    const double median = n % 2 == 1 ? double(values[n / 2])
-                                     : 0.5 * (double(values[n / 2 - 1]) + double(values[n / 2]));
-    return {median, double(values.front()), double(values.back())};
-}
-
-template <typename Field>
-Spread spreadOf(const std::vector<Frame>& frames, Field field) {
-    std::vector<double> values;
-    for (const Frame& frame : frames) values.push_back(double(frame.*field));
-    return spreadOf(values);
-}
 
 std::string trim(const std::string& text) {
     const auto first = text.find_first_not_of(" \t");
@@ -139,157 +100,6 @@ std::string describe(const GpuFlags& flags) {
     return text + "--workgroup " + flags.workgroup;
 }
 
-double ms(double seconds) {
-    return seconds * 1e3;
-}
-
-nlohmann::json msJson(const Spread& spread) {
-    return {{"median", ms(spread.median)}, {"min", ms(spread.min)}, {"max", ms(spread.max)}};
-}
-
-// The figures of one variant (or of the CPU backend) over its counted frames.
-struct Result {
-    std::string name;
-    std::string flags;  // empty on the CPU backend
-    std::vector<std::string> defines;
-    std::string workgroup;
-    std::string shaderDir;
-    std::vector<Frame> frames;
-
-    Spread whole() const { return spreadOf(frames, &Frame::whole); }
-    Spread upload() const { return spreadOf(frames, &Frame::upload); }
-    Spread shader() const { return spreadOf(frames, &Frame::shader); }
-    Spread readback() const { return spreadOf(frames, &Frame::readback); }
-    std::uint64_t rays() const { return std::uint64_t(spreadOf(frames, &Frame::rays).median); }
-};
-
-// The time that rays/s and the ratios are taken over: what a shader experiment changes
-// (the shader's own time) on the GPU, the whole frame on the CPU.
-double keyTime(const Result& result, bool gpu) {
-    return gpu ? result.shader().median : result.whole().median;
-}
-
-double mraysPerSecond(const Result& result, bool gpu) {
-    const double seconds = keyTime(result, gpu);
-    return seconds > 0.0 ? double(result.rays()) / seconds / 1e6 : 0.0;
-}
-
-struct Report {
-    std::string scene;
-    std::string backend;
-    std::string device;
-    std::string driver;
-    const Scene* sceneData = nullptr;
-    const PackedScene* packed = nullptr;
-    int frames = 0;
-    int warmup = 0;
-    unsigned threads = 0;
-    std::vector<Result> results;
-};
-
-void printJson(const Report& report) {
-    const bool gpu = report.backend == "gpu";
-    const Scene& scene = *report.sceneData;
-    const BvhStats& bvh = report.packed->bvhStats;
-    nlohmann::json variants = nlohmann::json::array();
-    const double baseline = keyTime(report.results.front(), gpu);
-    for (const Result& result : report.results) {
-        nlohmann::json entry = {{"name", result.name},
-                                {"frameMs", msJson(result.whole())},
-                                {"rays", result.rays()},
-                                {"mraysPerSecond", mraysPerSecond(result, gpu)},
-                                {"ratio", baseline > 0.0 ? keyTime(result, gpu) / baseline : 0.0}};
-        if (gpu) {
-            entry["defines"] = result.defines;
-            entry["workgroup"] = result.workgroup;
-            entry["shaderDir"] = result.shaderDir;
-            entry["uploadMs"] = msJson(result.upload());
-            entry["shaderMs"] = msJson(result.shader());
-            entry["readbackMs"] = msJson(result.readback());
-        }
-        variants.push_back(entry);
-    }
-    nlohmann::json out = {
-        {"scene", report.scene},
-        {"backend", report.backend},
-        {"device", report.device},
-        {"driver", report.driver},
-        {"width", scene.camera.width},
-        {"height", scene.camera.height},
-        {"samples", scene.samples},
-        {"frames", report.frames},
-        {"warmup", report.warmup},
-        {"primitives",
-         {{"spheres", scene.spheres.size()},
-          {"planes", scene.planes.size()},
-          {"triangles", scene.triangles.size()},
-          {"lights", scene.lights.size()}}},
-        {"bvh",
-         {{"buildMs", ms(bvh.buildSeconds)},
-          {"nodes", bvh.nodes},
-          {"depth", bvh.depth},
-          {"sahCost", bvh.sahCost}}},
-        {"variants", variants},
-    };
-    if (!gpu) out["threads"] = report.threads;
-    std::cout << out.dump(2) << '\n';
-}
-
-std::string count(std::size_t n, const std::string& thing) {
-    return std::to_string(n) + " " + thing + (n == 1 ? "" : "s");
-}
-
-void printTable(const Report& report) {
-    const bool gpu = report.backend == "gpu";
-    const Scene& scene = *report.sceneData;
-    const BvhStats& bvh = report.packed->bvhStats;
-    std::printf("scene: %s, %dx%d, %s, %s, %s, %s, %s\n", report.scene.c_str(), scene.camera.width,
-                scene.camera.height, count(scene.samples, "sample").c_str(),
-                count(scene.spheres.size(), "sphere").c_str(),
-                count(scene.planes.size(), "plane").c_str(),
-                count(scene.triangles.size(), "triangle").c_str(),
-                count(scene.lights.size(), "light").c_str());
-    std::printf("bvh: %d nodes, depth %d, SAH cost %.4g, built in %.1f ms\n", bvh.nodes, bvh.depth,
-                bvh.sahCost, ms(bvh.buildSeconds));
-    if (gpu) {
-        std::printf("device: %s, driver %s\n", report.device.c_str(), report.driver.c_str());
-    } else {
-        std::printf("device: %s\n", report.device.c_str());
-    }
-    std::printf("frames: %d per variant after %d warm-up%s; medians in ms\n", report.frames,
-                report.warmup, report.results.size() > 1 ? ", interleaved frame by frame" : "");
-    const double baseline = keyTime(report.results.front(), gpu);
-    if (gpu) {
-        std::printf("%-12s %10s %9s %10s %10s %12s %9s %7s  %s\n", "variant", "frame", "upload",
-                    "shader", "read-back", "rays/frame", "Mrays/s", "ratio", "flags");
-    } else {
-        std::printf("%-12s %10s %12s %9s\n", "variant", "frame", "rays/frame", "Mrays/s");
-    }
-    for (const Result& result : report.results) {
-        const double ratio = baseline > 0.0 ? keyTime(result, gpu) / baseline : 0.0;
-        if (gpu) {
-            std::printf("%-12s %10.2f %9.2f %10.2f %10.2f %12llu %9.2f %7.3f  %s\n",
-                        result.name.c_str(), ms(result.whole().median), ms(result.upload().median),
-                        ms(result.shader().median), ms(result.readback().median),
-                        static_cast<unsigned long long>(result.rays()), mraysPerSecond(result, gpu),
-                        ratio, result.flags.c_str());
-        } else {
-            std::printf("%-12s %10.2f %12llu %9.2f\n", result.name.c_str(),
-                        ms(result.whole().median), static_cast<unsigned long long>(result.rays()),
-                        mraysPerSecond(result, gpu));
-        }
-    }
-    if (gpu) {
-        std::printf(
-            "Mrays/s: rays over the shader time; ratio: shader time over the "
-            "baseline's\n");
-    }
-}
-
-double secondsSince(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 int runBench(const BenchOptions& options) {
     const bool gpu = options.backend == "gpu";
     if (!gpu && !options.variants.empty()) {
@@ -302,7 +112,7 @@ int runBench(const BenchOptions& options) {
     options.overrides.applyTo(scene);
     const PackedScene packed = pack(scene);
 
-    Report report;
+    BenchReport report;
     report.scene = options.scene;
     report.backend = options.backend;
     report.sceneData = &scene;
@@ -310,65 +120,45 @@ int runBench(const BenchOptions& options) {
     report.frames = options.frames;
     report.warmup = options.warmup;
 
+    // One backend per variant, each its own pipeline on the same device; on the CPU, the
+    // reference alone. All render the same PackedScene.
+    std::vector<std::unique_ptr<Backend>> backends;
+    if (gpu) {
+        for (const Variant& variant : variants) {
+            backends.push_back(std::make_unique<VulkanRenderer>(variant.options));
+            report.results.push_back({variant.name,
+                                      describe(variant.flags),
+                                      variant.flags.defines,
+                                      variant.flags.workgroup,
+                                      variant.flags.shaderDir,
+                                      {}});
+        }
+    } else {
+        auto reference = std::make_unique<ReferenceRenderer>(options.threads);
+        report.threads = reference->threads();
+        backends.push_back(std::move(reference));
+        report.results.push_back({"cpu", "", {}, "", "", {}});
+    }
+    report.device = backends.front()->device();
+    report.driver = backends.front()->driver();
+
+    // A B A B ...: drift of the machine's speed hits every variant alike.
     const int rounds = options.warmup + options.frames;
     ProgressLine progress("umbra: bench", options.quiet);
     const auto show = progress.callback();
-    if (gpu) {
-        // Each variant its own pipeline on the same device; all render the same PackedScene.
-        std::vector<std::unique_ptr<VulkanRenderer>> renderers;
-        for (const Variant& variant : variants) {
-            renderers.push_back(std::make_unique<VulkanRenderer>(variant.options));
-            Result result;
-            result.name = variant.name;
-            result.flags = describe(variant.flags);
-            result.defines = variant.flags.defines;
-            result.workgroup = variant.flags.workgroup;
-            result.shaderDir = variant.flags.shaderDir;
-            report.results.push_back(std::move(result));
+    for (int round = 0; round < rounds; ++round) {
+        for (std::size_t v = 0; v < backends.size(); ++v) {
+            RenderStats stats;
+            backends[v]->render(packed, {}, &stats);
+            if (round >= options.warmup) report.results[v].frames.push_back(stats);
+            if (show) show(double(round * backends.size() + v + 1) / (rounds * backends.size()));
         }
-        report.device = renderers.front()->device().name;
-        report.driver = renderers.front()->device().driver;
-        // A B A B ...: drift of the machine's speed hits every variant alike.
-        for (int round = 0; round < rounds; ++round) {
-            for (std::size_t v = 0; v < renderers.size(); ++v) {
-                VulkanRenderer& renderer = *renderers[v];
-                const auto start = std::chrono::steady_clock::now();
-                renderer.render(packed, {});
-                Frame frame;
-                frame.whole = secondsSince(start);
-                frame.upload = renderer.lastTimings().upload;
-                frame.shader = renderer.lastTimings().shader;
-                frame.readback = renderer.lastTimings().readback;
-                frame.rays = renderer.lastRaysCast();
-                if (round >= options.warmup) report.results[v].frames.push_back(frame);
-                if (show)
-                    show(double(round * renderers.size() + v + 1) / (rounds * renderers.size()));
-            }
-        }
-    } else {
-        RenderSettings settings;
-        settings.threads = options.threads;
-        report.threads = options.threads != 0 ? options.threads
-                                              : std::max(1u, std::thread::hardware_concurrency());
-        report.device = "cpu reference, " + std::to_string(report.threads) +
-                        (report.threads == 1 ? " thread" : " threads");
-        Result result;
-        result.name = "cpu";
-        for (int round = 0; round < rounds; ++round) {
-            const auto start = std::chrono::steady_clock::now();
-            Frame frame;
-            renderReference(packed, settings, &frame.rays);
-            frame.whole = secondsSince(start);
-            if (round >= options.warmup) result.frames.push_back(frame);
-            if (show) show(double(round + 1) / rounds);
-        }
-        report.results.push_back(std::move(result));
     }
 
     if (options.json) {
-        printJson(report);
+        printBenchJson(report);
     } else {
-        printTable(report);
+        printBenchTable(report);
     }
     return kExitOk;
 }

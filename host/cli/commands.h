@@ -3,12 +3,14 @@
 // function that runs it once the command line has been parsed; it returns the exit status
 // or throws InputError / DeviceError.
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "reference/raytrace.h"
 #include "scene/scene.h"
 #include "vulkan/vulkan_renderer.h"
 
@@ -41,6 +43,11 @@ struct SceneOverrides {
     void addTo(CLI::App& command);
     void applyTo(Scene& scene) const;  // throws InputError for a bad sample count
 };
+
+// The backend that --backend names: "gpu", on the device and with the shader of `gpu`, or
+// "cpu", the CPU reference with `threads` threads (0: every core).
+std::unique_ptr<Backend> makeBackend(const std::string& name, const GpuFlags& gpu,
+                                     unsigned threads = 0);
 
 // SCENE, or the built-in default scene when it is empty.
 // `quiet` (cli.md --quiet) drops the loaders' warnings.

@@ -1,8 +1,8 @@
 // Flags and steps that several commands share.
 #include <charconv>
 
+#include "base/errors.h"
 #include "cli/commands.h"
-#include "errors.h"
 
 namespace umbra::cli {
 
@@ -20,7 +20,8 @@ GpuOptions GpuFlags::options() const {
     GpuOptions options;
     options.device = device;
     if (!shaderDir.empty()) options.shaderDir = shaderDir;
-    for (const std::string& define : defines) options.defines.push_back(ShaderDefine::parse(define));
+    for (const std::string& define : defines)
+        options.defines.push_back(ShaderDefine::parse(define));
     // WxH, each a positive integer.
     const std::size_t x = workgroup.find('x');
     const auto parse = [](std::string_view text, int& value) {
@@ -54,6 +55,13 @@ void SceneOverrides::applyTo(Scene& scene) const {
         }
         scene.samples = *samples;
     }
+}
+
+std::unique_ptr<Backend> makeBackend(const std::string& name, const GpuFlags& gpu,
+                                     unsigned threads) {
+    if (name == "gpu") return std::make_unique<VulkanRenderer>(gpu.options());
+    if (name == "cpu") return std::make_unique<ReferenceRenderer>(threads);
+    throw InputError("--backend " + name + ": expected gpu or cpu");
 }
 
 Scene loadSceneOrDefault(const std::string& scene, bool quiet) {

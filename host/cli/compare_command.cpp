@@ -6,12 +6,11 @@
 #include <iostream>
 #include <memory>
 
+#include "base/errors.h"
 #include "cli/commands.h"
-#include "errors.h"
 #include "image/agreement.h"
 #include "image/write.h"
 #include "pack/pack.h"
-#include "reference/raytrace.h"
 
 namespace umbra::cli {
 
@@ -30,12 +29,11 @@ struct BackendImages {
     Image shadow;
 };
 
-template <typename Render>
-BackendImages renderAll(const Render& render) {
+BackendImages renderAll(Backend& backend, const PackedScene& packed) {
     const auto with = [&](Aov aov) {
         RenderSettings settings;
         settings.aov = aov;
-        return render(settings);
+        return backend.render(packed, settings);
     };
     return {with(Aov::None), with(Aov::Primitive), with(Aov::Shadow)};
 }
@@ -45,20 +43,18 @@ int runCompare(const CompareOptions& options) {
     options.overrides.applyTo(scene);
     const PackedScene packed = pack(scene);
 
-    VulkanRenderer renderer(options.gpu.options());
-    const BackendImages gpu = renderAll(
-        [&](const RenderSettings& settings) { return renderer.render(packed, settings); });
-    const BackendImages cpu = renderAll(
-        [&](const RenderSettings& settings) { return renderReference(packed, settings); });
+    const std::unique_ptr<Backend> gpuBackend = makeBackend("gpu", options.gpu);
+    const std::unique_ptr<Backend> cpuBackend = makeBackend("cpu", options.gpu);
+    const BackendImages gpu = renderAll(*gpuBackend, packed);
+    const BackendImages cpu = renderAll(*cpuBackend, packed);
 
     const Agreement agreement = compareImages(gpu.colour, cpu.colour);
     const DifferenceCauses causes = classifyDifferences(gpu.colour, cpu.colour, gpu.primitive,
                                                         cpu.primitive, gpu.shadow, cpu.shadow);
-    std::cout << std::fixed << std::setprecision(4)
-              << "gpu: " << renderer.device().name << "\ncpu: reference\n"
-              << "pixels over 2 levels: " << agreement.pixelsOverTwo << " of "
-              << agreement.pixels << " (" << 100.0 * agreement.shareOverTwo
-              << "%, at most 0.1000%)\n"
+    std::cout << std::fixed << std::setprecision(4) << "gpu: " << gpuBackend->device()
+              << "\ncpu: reference\n"
+              << "pixels over 2 levels: " << agreement.pixelsOverTwo << " of " << agreement.pixels
+              << " (" << 100.0 * agreement.shareOverTwo << "%, at most 0.1000%)\n"
               << "largest difference: " << agreement.largestDifference << " levels\n"
               << "mean absolute difference: " << agreement.meanAbsoluteDifference
               << " levels (below 0.0500)\n"
@@ -77,8 +73,7 @@ int runCompare(const CompareOptions& options) {
         // cli.md: no partial output, so a failure removes what this report wrote before it.
         const std::filesystem::path files[] = {folder / "gpu.png", folder / "cpu.png",
                                                folder / "diff.png"};
-        const Image images[] = {gpu.colour, cpu.colour,
-                                differenceHeatMap(gpu.colour, cpu.colour)};
+        const Image images[] = {gpu.colour, cpu.colour, differenceHeatMap(gpu.colour, cpu.colour)};
         const Encoding encodings[] = {scene.encoding, scene.encoding, Encoding::Linear};
         for (int i = 0; i < 3; ++i) {
             try {

@@ -7,12 +7,11 @@
 #include <optional>
 #include <string>
 
+#include "base/errors.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
-#include "errors.h"
 #include "image/write.h"
 #include "pack/pack.h"
-#include "reference/raytrace.h"
 
 namespace umbra::cli {
 
@@ -60,16 +59,14 @@ int runRender(const RenderOptions& options) {
     const PackedScene packed = pack(scene);
     if (options.verbose && !options.quiet) {
         const BvhStats& bvh = packed.bvhStats;
-        std::cout << "bvh: " << scene.spheres.size() + scene.triangles.size()
-                  << " primitives, " << bvh.nodes << " nodes (" << bvh.leaves
-                  << " leaves, largest " << bvh.largestLeaf << "), depth " << bvh.depth
-                  << ", SAH cost " << bvh.sahCost << ", built in " << bvh.buildSeconds
-                  << " s\n";
+        std::cout << "bvh: " << scene.spheres.size() + scene.triangles.size() << " primitives, "
+                  << bvh.nodes << " nodes (" << bvh.leaves << " leaves, largest " << bvh.largestLeaf
+                  << "), depth " << bvh.depth << ", SAH cost " << bvh.sahCost << ", built in "
+                  << bvh.buildSeconds << " s\n";
     }
 
     RenderSettings settings;
     settings.aov = options.aov ? kAovNames.at(*options.aov) : Aov::None;
-    settings.threads = options.threads;
 
     const auto start = std::chrono::steady_clock::now();
     Image image;
@@ -77,14 +74,14 @@ int runRender(const RenderOptions& options) {
     {
         ProgressLine progress("umbra: rendering", options.quiet);
         settings.progress = progress.callback();
-        if (options.backend == "gpu") {
-            VulkanRenderer renderer(options.gpu.options());
-            image = renderer.render(packed, settings);
-            backend = renderer.device().name + ", shader " +
-                      std::to_string(renderer.lastTimings().shader) + " s";
-        } else {
-            image = renderReference(packed, settings);
-            backend = "cpu reference";
+        const std::unique_ptr<Backend> renderer =
+            makeBackend(options.backend, options.gpu, options.threads);
+        RenderStats stats;
+        image = renderer->render(packed, settings, &stats);
+        backend = renderer->device();
+        if (stats.shader.clock == Clock::Device) {
+            backend += ", shader " + std::to_string(stats.shader.seconds) + " s (" +
+                       clockName(stats.shader.clock) + ")";
         }
     }
     const std::chrono::duration<double> seconds = std::chrono::steady_clock::now() - start;
@@ -92,8 +89,8 @@ int runRender(const RenderOptions& options) {
     writeImage(image, output, scene.encoding);
     if (!options.quiet) {
         std::cout << "wrote " << output.string() << " (" << image.width << "x" << image.height
-                  << ", " << scene.samples << (scene.samples == 1 ? " sample" : " samples")
-                  << ", " << backend << ", " << seconds.count() << " s)\n";
+                  << ", " << scene.samples << (scene.samples == 1 ? " sample" : " samples") << ", "
+                  << backend << ", " << seconds.count() << " s)\n";
     }
     return kExitOk;
 }
@@ -107,19 +104,20 @@ Command addRenderCommand(CLI::App& app) {
                        "a .json scene (default: the built-in default scene)");
     render->add_option("-o,--output", options->output,
                        "output image: .png, .ppm or .pfm (default: SCENE's name with .png)");
-    render->add_option("--backend", options->backend,
-                       "gpu (the Vulkan compute shader) or cpu (the CPU reference)")
+    render
+        ->add_option("--backend", options->backend,
+                     "gpu (the Vulkan compute shader) or cpu (the CPU reference)")
         ->check(CLI::IsMember({"gpu", "cpu"}))
         ->capture_default_str();
     options->overrides.addTo(*render);
     render->add_option("--encoding", options->encoding, "8-bit encoding: linear or srgb")
         ->check(CLI::IsMember({"linear", "srgb"}));
-    render->add_option("--aov", options->aov,
-                       "write a debug output instead: depth, normal, primitive or shadow")
+    render
+        ->add_option("--aov", options->aov,
+                     "write a debug output instead: depth, normal, primitive or shadow")
         ->check(CLI::IsMember({"depth", "normal", "primitive", "shadow"}));
     options->gpu.addTo(*render);
-    render->add_option("--threads", options->threads,
-                       "CPU reference threads (default: every core)")
+    render->add_option("--threads", options->threads, "CPU reference threads (default: every core)")
         ->check(CLI::Range(0u, 1024u));
     render->add_flag("-q,--quiet", options->quiet, "print nothing but errors");
     render->add_flag("-v,--verbose", options->verbose,

@@ -15,7 +15,7 @@
 #include <system_error>
 #include <vector>
 
-#include "errors.h"
+#include "base/errors.h"
 
 // Static, so that another library in the program (a glTF loader, say) may carry its own copy.
 #define STB_IMAGE_WRITE_STATIC

@@ -7,12 +7,12 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
-#include "errors.h"
+#include "base/errors.h"
 
 namespace umbra {
 
-using glm::vec4;
 using glm::ivec4;
+using glm::vec4;
 
 // std430 / std140 layout of shaders/layout.h: every member a 16-byte slot. The scene's
 // arrays are read slot by slot (raytrace.comp): each struct is its k...Words slots.
@@ -103,8 +103,8 @@ gpu::SceneUniforms packUniforms(const Scene& scene) {
     const vec3 right = glm::normalize(glm::cross(forward, camera.up));
     const vec3 up = glm::cross(right, forward);
     const bool orthographic = camera.projection == Projection::Orthographic;
-    const float h = orthographic ? camera.orthoHeight / 2.0f
-                                 : std::tan(glm::radians(camera.fov) / 2.0f);
+    const float h =
+        orthographic ? camera.orthoHeight / 2.0f : std::tan(glm::radians(camera.fov) / 2.0f);
 
     gpu::SceneUniforms uniforms{};
     uniforms.cameraPosition = vec4(camera.position, h);
@@ -113,13 +113,12 @@ gpu::SceneUniforms packUniforms(const Scene& scene) {
     uniforms.cameraForward = vec4(forward, 0.0f);
     uniforms.background = vec4(scene.background, 0.0f);
     uniforms.ambient = vec4(scene.ambient, scene.shadowBias);
-    uniforms.image = ivec4(camera.width, camera.height, samplesPerAxis(scene.samples),
-                           orthographic ? gpu::kProjectionOrthographic
-                                        : gpu::kProjectionPerspective);
-    uniforms.counts = ivec4(static_cast<int>(scene.spheres.size()),
-                            static_cast<int>(scene.planes.size()),
-                            static_cast<int>(scene.triangles.size()),
-                            static_cast<int>(scene.lights.size()));
+    uniforms.image =
+        ivec4(camera.width, camera.height, samplesPerAxis(scene.samples),
+              orthographic ? gpu::kProjectionOrthographic : gpu::kProjectionPerspective);
+    uniforms.counts =
+        ivec4(static_cast<int>(scene.spheres.size()), static_cast<int>(scene.planes.size()),
+              static_cast<int>(scene.triangles.size()), static_cast<int>(scene.lights.size()));
     uniforms.options = ivec4(gpu::kAovNone, 0, 0, 0);
     for (int code = 0; code < 256; ++code) {
         // The sRGB transfer function (IEC 61966-2-1), in double, rounded once to float.
@@ -139,8 +138,10 @@ gpu::TriangleAttributes packAttributes(const Triangle& triangle) {
     vec4* texcoords[3] = {&packed.texcoords0, &packed.texcoords1, &packed.texcoords2};
     vec4* colors[3] = {&packed.color0, &packed.color1, &packed.color2};
     for (std::size_t k = 0; k < 3; ++k) {
-        const glm::vec2 set0 = triangle.texcoords[0] ? (*triangle.texcoords[0])[k] : glm::vec2(0.0f);
-        const glm::vec2 set1 = triangle.texcoords[1] ? (*triangle.texcoords[1])[k] : glm::vec2(0.0f);
+        const glm::vec2 set0 =
+            triangle.texcoords[0] ? (*triangle.texcoords[0])[k] : glm::vec2(0.0f);
+        const glm::vec2 set1 =
+            triangle.texcoords[1] ? (*triangle.texcoords[1])[k] : glm::vec2(0.0f);
         *texcoords[k] = vec4(set0, set1);
         *colors[k] = vec4(triangle.colors ? (*triangle.colors)[k] : vec3(1.0f), 0.0f);
     }
@@ -164,9 +165,12 @@ gpu::Triangle packTriangle(const Triangle& triangle, int attributes) {
 
 int packWrap(Wrap wrap) {
     switch (wrap) {
-        case Wrap::Repeat: return gpu::kWrapRepeat;
-        case Wrap::Clamp: return gpu::kWrapClamp;
-        case Wrap::Mirror: return gpu::kWrapMirror;
+        case Wrap::Repeat:
+            return gpu::kWrapRepeat;
+        case Wrap::Clamp:
+            return gpu::kWrapClamp;
+        case Wrap::Mirror:
+            return gpu::kWrapMirror;
     }
     return gpu::kWrapRepeat;
 }
@@ -186,17 +190,16 @@ void packTextures(const Scene& scene, PackedScene& packed) {
     for (const TextureImage& image : scene.images) {
         firstTexel.push_back(static_cast<int>(packed.texels.size()));
         for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
-            packed.texels.push_back(std::uint32_t{image.rgba[i]} |
-                                    std::uint32_t{image.rgba[i + 1]} << 8 |
-                                    std::uint32_t{image.rgba[i + 2]} << 16 |
-                                    std::uint32_t{image.rgba[i + 3]} << 24);
+            packed.texels.push_back(
+                std::uint32_t{image.rgba[i]} | std::uint32_t{image.rgba[i + 1]} << 8 |
+                std::uint32_t{image.rgba[i + 2]} << 16 | std::uint32_t{image.rgba[i + 3]} << 24);
         }
     }
     for (const Texture& texture : scene.textures) {
         const TextureImage& image = scene.images[static_cast<std::size_t>(texture.image)];
-        packed.textures.push_back(
-            {ivec4(image.width, image.height, firstTexel[static_cast<std::size_t>(texture.image)], 0),
-             ivec4(packWrap(texture.wrapS), packWrap(texture.wrapT), 0, 0)});
+        packed.textures.push_back({ivec4(image.width, image.height,
+                                         firstTexel[static_cast<std::size_t>(texture.image)], 0),
+                                   ivec4(packWrap(texture.wrapS), packWrap(texture.wrapT), 0, 0)});
     }
 }
 
@@ -206,21 +209,24 @@ gpu::Material packMaterial(const Material& material) {
     packed.diffuse = vec4(material.diffuse, 0.0f);
     packed.specular = vec4(material.specular, material.shininess);
     packed.emissive = vec4(material.emissive, 0.0f);
-    packed.info = ivec4(material.model == ShadingModel::Blinn ? gpu::kModelBlinn
-                                                               : gpu::kModelPhong,
-                        0, 0, 0);
-    packed.textures = ivec4(material.diffuseTexture < 0 ? gpu::kNoTexture : material.diffuseTexture,
-                            material.diffuseTexCoord,
-                            material.emissiveTexture < 0 ? gpu::kNoTexture : material.emissiveTexture,
-                            material.emissiveTexCoord);
+    packed.info =
+        ivec4(material.model == ShadingModel::Blinn ? gpu::kModelBlinn : gpu::kModelPhong, 0, 0, 0);
+    packed.textures =
+        ivec4(material.diffuseTexture < 0 ? gpu::kNoTexture : material.diffuseTexture,
+              material.diffuseTexCoord,
+              material.emissiveTexture < 0 ? gpu::kNoTexture : material.emissiveTexture,
+              material.emissiveTexCoord);
     return packed;
 }
 
 int packLightType(LightType type) {
     switch (type) {
-        case LightType::Point: return gpu::kLightPoint;
-        case LightType::Spot: return gpu::kLightSpot;
-        case LightType::Directional: return gpu::kLightDirectional;
+        case LightType::Point:
+            return gpu::kLightPoint;
+        case LightType::Spot:
+            return gpu::kLightSpot;
+        case LightType::Directional:
+            return gpu::kLightDirectional;
     }
     return gpu::kLightPoint;
 }
@@ -301,8 +307,8 @@ PackedScene pack(const Scene& scene) {
     }
     for (const Plane& plane : scene.planes) {
         // shading.md §2 uses n as given for t and the parallel test; Ng = normalize(n).
-        packed.planes.push_back({vec4(plane.point, 0.0f), vec4(plane.normal, 0.0f),
-                                 ivec4(plane.material, 0, 0, 0)});
+        packed.planes.push_back(
+            {vec4(plane.point, 0.0f), vec4(plane.normal, 0.0f), ivec4(plane.material, 0, 0, 0)});
     }
     for (const Material& material : scene.materials) {
         packed.materials.push_back(packMaterial(material));

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -42,16 +44,15 @@ vec3 renderPixel(const PackedScene& scene, int x, int y, int aov) {
     if (aov != gpu::kAovNone) {
         // cli.md: debug outputs use the first sample only.
         const vec2 s = samplePosition(0, 0, n);
-        return traceSample(scene, cameraRay(scene.uniforms, float(x) + s.x, float(y) + s.y),
-                           aov);
+        return traceSample(scene, cameraRay(scene.uniforms, float(x) + s.x, float(y) + s.y), aov);
     }
     vec3 sum = vec3(0.0f);
     for (int j = 0; j < n; ++j) {
         for (int i = 0; i < n; ++i) {
             const vec2 s = samplePosition(i, j, n);
-            sum = sum + traceSample(scene,
-                                    cameraRay(scene.uniforms, float(x) + s.x, float(y) + s.y),
-                                    gpu::kAovNone);
+            sum =
+                sum + traceSample(scene, cameraRay(scene.uniforms, float(x) + s.x, float(y) + s.y),
+                                  gpu::kAovNone);
         }
     }
     return sum / float(n * n);
@@ -59,14 +60,19 @@ vec3 renderPixel(const PackedScene& scene, int x, int y, int aov) {
 
 }  // namespace reference
 
-Image renderReference(const PackedScene& scene, const RenderSettings& settings,
-                      std::uint64_t* raysCast) {
+ReferenceRenderer::ReferenceRenderer(unsigned threads)
+    : threads_(threads != 0 ? threads : std::max(1u, std::thread::hardware_concurrency())) {}
+
+std::string ReferenceRenderer::device() const {
+    return "cpu reference, " + std::to_string(threads_) + (threads_ == 1 ? " thread" : " threads");
+}
+
+Image ReferenceRenderer::renderImage(const PackedScene& scene, const RenderSettings& settings,
+                                     RenderStats& stats) {
+    const auto start = std::chrono::steady_clock::now();
     Image image(scene.width(), scene.height(), imageKindOf(settings.aov));
     const int aov = aovConstant(settings.aov);
-    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    const unsigned threads =
-        std::min<unsigned>(settings.threads == 0 ? cores : settings.threads,
-                           static_cast<unsigned>(image.height));
+    const unsigned threads = std::min<unsigned>(threads_, static_cast<unsigned>(image.height));
 
     // Rows are handed out one at a time; every pixel depends only on the scene, so the
     // order (and the thread count) cannot change the result.
@@ -92,7 +98,9 @@ Image renderReference(const PackedScene& scene, const RenderSettings& settings,
         for (unsigned i = 1; i < threads; ++i) pool.emplace_back(work, false);
         work(true);
     }
-    if (raysCast) *raysCast = rays.load();
+    stats.rays = rays.load();
+    stats.shader = {std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                    Clock::Host};
     return image;
 }
 

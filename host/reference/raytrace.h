@@ -3,18 +3,31 @@
 // CPU reference backend's entry point.
 #include <cstdint>
 
+#include "backend/backend.h"
 #include "image/image.h"
 #include "pack/pack.h"
 #include "reference/glsl.h"
-#include "render_settings.h"
 
 namespace umbra {
 
-// The image of shading.md. Deterministic: the same pixels for any thread count. With
-// `raysCast`, also the number of rays traced (primary plus shadow rays, as the shader
-// counts them: umbra bench).
-Image renderReference(const PackedScene& scene, const RenderSettings& settings,
-                      std::uint64_t* raysCast = nullptr);
+// The CPU reference backend. Deterministic: the same pixels for any thread count. Its
+// stats count the rays as the shader counts them (umbra bench); its shader time is the
+// pixel loop's, on the host's wall clock.
+class ReferenceRenderer final : public Backend {
+public:
+    explicit ReferenceRenderer(unsigned threads = 0);  // 0: every core
+
+    std::string name() const override { return "cpu"; }
+    std::string device() const override;  // "cpu reference, N threads"
+    unsigned threads() const { return threads_; }
+
+protected:
+    Image renderImage(const PackedScene& scene, const RenderSettings& settings,
+                      RenderStats& stats) override;
+
+private:
+    unsigned threads_;
+};
 
 namespace reference {
 

@@ -8,7 +8,7 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
-#include "errors.h"
+#include "base/errors.h"
 
 namespace umbra {
 namespace {

@@ -50,7 +50,7 @@
 #include <tiny_gltf.h>
 #pragma GCC diagnostic pop
 
-#include "errors.h"
+#include "base/errors.h"
 #include "scene/framing.h"
 #include "scene/image_decode.h"
 #include "scene/obj.h"
@@ -135,7 +135,8 @@ struct FileGuard {
             reason = error.message();
             return false;
         }
-        const auto [end, rest] = std::mismatch(folder.begin(), folder.end(), path.begin(), path.end());
+        const auto [end, rest] =
+            std::mismatch(folder.begin(), folder.end(), path.begin(), path.end());
         if (end != folder.end()) {
             reason = "is outside the model's folder";
             return false;
@@ -162,7 +163,9 @@ bool guardFileExists(const std::string& name, void* user) {
     return false;
 }
 
-std::string guardExpandPath(const std::string& name, void*) { return name; }  // no ~ or $VAR
+std::string guardExpandPath(const std::string& name, void*) {
+    return name;
+}  // no ~ or $VAR
 
 bool guardReadFile(std::vector<unsigned char>* out, std::string* err, const std::string& name,
                    void* user) {
@@ -173,7 +176,8 @@ bool guardReadFile(std::vector<unsigned char>* out, std::string* err, const std:
         if (err) *err = guard.refusal;
         return false;
     }
-    const std::string data = readWhole(fs::weakly_canonical(guard.resolve(name)), guard.budget, reason);
+    const std::string data =
+        readWhole(fs::weakly_canonical(guard.resolve(name)), guard.budget, reason);
     if (!reason.empty()) {
         guard.refusal = "file " + quoted(displayName(name, guard)) + " " + reason;
         if (err) *err = guard.refusal;
@@ -285,9 +289,8 @@ public:
         const int size = componentSize(accessor.componentType, name);
         const std::size_t element = static_cast<std::size_t>(size * components);
         if (accessor.bufferView >= 0) {
-            const auto [data, stride] =
-                elements(accessor.bufferView, accessor.byteOffset, accessor.count, element, true,
-                         name);
+            const auto [data, stride] = elements(accessor.bufferView, accessor.byteOffset,
+                                                 accessor.count, element, true, name);
             for (std::size_t i = 0; i < accessor.count; ++i) {
                 for (int c = 0; c < components; ++c) {
                     values[i * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)] =
@@ -305,16 +308,16 @@ public:
                 fail(name + ": a sparse byteOffset is negative");
             }
             const auto count = static_cast<std::size_t>(sparse.count);
-            const std::vector<std::uint32_t> targets =
-                integers(sparse.indices.bufferView, static_cast<std::size_t>(sparse.indices.byteOffset),
-                         count, sparse.indices.componentType, name + " sparse indices");
-            const auto [data, stride] =
-                elements(sparse.values.bufferView, static_cast<std::size_t>(sparse.values.byteOffset),
-                         count, element, false, name + " sparse values");
+            const std::vector<std::uint32_t> targets = integers(
+                sparse.indices.bufferView, static_cast<std::size_t>(sparse.indices.byteOffset),
+                count, sparse.indices.componentType, name + " sparse indices");
+            const auto [data, stride] = elements(sparse.values.bufferView,
+                                                 static_cast<std::size_t>(sparse.values.byteOffset),
+                                                 count, element, false, name + " sparse values");
             for (std::size_t k = 0; k < count; ++k) {
                 if (targets[k] >= accessor.count) {
-                    fail(name + ": sparse index " + std::to_string(targets[k]) +
-                         " is past its " + std::to_string(accessor.count) + " elements");
+                    fail(name + ": sparse index " + std::to_string(targets[k]) + " is past its " +
+                         std::to_string(accessor.count) + " elements");
                 }
                 for (int c = 0; c < components; ++c) {
                     values[targets[k] * static_cast<std::size_t>(components) +
@@ -369,23 +372,32 @@ private:
 
     static int componentsOf(int type) {
         switch (type) {
-            case TINYGLTF_TYPE_SCALAR: return 1;
-            case TINYGLTF_TYPE_VEC2: return 2;
-            case TINYGLTF_TYPE_VEC3: return 3;
-            case TINYGLTF_TYPE_VEC4: return 4;
-            default: return 0;
+            case TINYGLTF_TYPE_SCALAR:
+                return 1;
+            case TINYGLTF_TYPE_VEC2:
+                return 2;
+            case TINYGLTF_TYPE_VEC3:
+                return 3;
+            case TINYGLTF_TYPE_VEC4:
+                return 4;
+            default:
+                return 0;
         }
     }
 
     int componentSize(int type, const std::string& name) const {
         switch (type) {
             case TINYGLTF_COMPONENT_TYPE_BYTE:
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+                return 1;
             case TINYGLTF_COMPONENT_TYPE_SHORT:
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+                return 2;
             case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-            case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-            default: fail(name + " has an unknown componentType " + std::to_string(type));
+            case TINYGLTF_COMPONENT_TYPE_FLOAT:
+                return 4;
+            default:
+                fail(name + " has an unknown componentType " + std::to_string(type));
         }
     }
 
@@ -406,7 +418,8 @@ private:
             fail(viewName + " names buffer " + std::to_string(view.buffer) + ", but the file has " +
                  std::to_string(model.buffers.size()));
         }
-        const std::size_t bufferSize = model.buffers[static_cast<std::size_t>(view.buffer)].data.size();
+        const std::size_t bufferSize =
+            model.buffers[static_cast<std::size_t>(view.buffer)].data.size();
         if (view.byteOffset > bufferSize || view.byteLength > bufferSize - view.byteOffset) {
             fail(viewName + " points outside buffer " + std::to_string(view.buffer) + " (bytes " +
                  std::to_string(view.byteOffset) + " + " + std::to_string(view.byteLength) +
@@ -422,10 +435,11 @@ private:
         }
         if (count > 0) {
             // count <= 2^26 and stride <= 2^32: no overflow in 64 bits.
-            const std::uint64_t end = std::uint64_t{offset} + std::uint64_t{count - 1} * stride + element;
+            const std::uint64_t end =
+                std::uint64_t{offset} + std::uint64_t{count - 1} * stride + element;
             if (offset > view.byteLength || end > view.byteLength) {
-                fail(name + " reads past the end of " + viewName + " (" +
-                     std::to_string(end) + " > " + std::to_string(view.byteLength) + " bytes)");
+                fail(name + " reads past the end of " + viewName + " (" + std::to_string(end) +
+                     " > " + std::to_string(view.byteLength) + " bytes)");
             }
         }
         const auto& data = model.buffers[static_cast<std::size_t>(view.buffer)].data;
@@ -460,13 +474,18 @@ private:
 
     static double component(const unsigned char* p, int type, bool normalized) {
         switch (type) {
-            case TINYGLTF_COMPONENT_TYPE_BYTE: return decode<std::int8_t>(p, normalized);
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return decode<std::uint8_t>(p, normalized);
-            case TINYGLTF_COMPONENT_TYPE_SHORT: return decode<std::int16_t>(p, normalized);
+            case TINYGLTF_COMPONENT_TYPE_BYTE:
+                return decode<std::int8_t>(p, normalized);
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+                return decode<std::uint8_t>(p, normalized);
+            case TINYGLTF_COMPONENT_TYPE_SHORT:
+                return decode<std::int16_t>(p, normalized);
             case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
                 return decode<std::uint16_t>(p, normalized);
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return decode<std::uint32_t>(p, normalized);
-            default: return decode<float>(p, false);
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+                return decode<std::uint32_t>(p, normalized);
+            default:
+                return decode<float>(p, false);
         }
     }
 
@@ -480,7 +499,9 @@ double number(const std::vector<double>& values, std::size_t i, double fallback)
     return i < values.size() && std::isfinite(values[i]) ? values[i] : fallback;
 }
 
-float clamp01(double value) { return static_cast<float>(std::clamp(value, 0.0, 1.0)); }
+float clamp01(double value) {
+    return static_cast<float>(std::clamp(value, 0.0, 1.0));
+}
 
 Material gltfMaterial(const std::vector<double>& baseColor, double metallic, double roughness,
                       const std::vector<double>& emissive, double emissiveStrength,
@@ -496,11 +517,10 @@ Material gltfMaterial(const std::vector<double>& baseColor, double metallic, dou
     m.specular = glm::mix(vec3(0.04f), base, metal);
     const double r = std::clamp(std::isfinite(roughness) ? roughness : 1.0, 0.0, 1.0);
     const double r4 = r * r * r * r;
-    m.shininess = r4 <= 2.0 / 1002.0 ? 1000.0f
-                                     : static_cast<float>(std::clamp(2.0 / r4 - 2.0, 1.0, 1000.0));
-    const double strength = std::isfinite(emissiveStrength) && emissiveStrength >= 0.0
-                                ? emissiveStrength
-                                : 1.0;
+    m.shininess =
+        r4 <= 2.0 / 1002.0 ? 1000.0f : static_cast<float>(std::clamp(2.0 / r4 - 2.0, 1.0, 1000.0));
+    const double strength =
+        std::isfinite(emissiveStrength) && emissiveStrength >= 0.0 ? emissiveStrength : 1.0;
     m.emissive = vec3(static_cast<float>(std::max(0.0, number(emissive, 0, 0.0)) * strength),
                       static_cast<float>(std::max(0.0, number(emissive, 1, 0.0)) * strength),
                       static_cast<float>(std::max(0.0, number(emissive, 2, 0.0)) * strength));
@@ -532,8 +552,7 @@ public:
             visit(root, glm::dmat4(1.0), "scene " + std::to_string(sceneIndex));
         }
         if (needsDefaultMaterial) {
-            result.mesh.materials.push_back(
-                gltfMaterial({}, 1.0, 1.0, {}, 1.0, "default"));
+            result.mesh.materials.push_back(gltfMaterial({}, 1.0, 1.0, {}, 1.0, "default"));
             const int index = static_cast<int>(result.mesh.materials.size()) - 1;
             for (Triangle& t : result.mesh.triangles) {
                 if (t.material < 0) t.material = index;
@@ -606,7 +625,8 @@ private:
                     reader.fail(textureName + " names sampler " + std::to_string(t.sampler) +
                                 ", but the file has " + std::to_string(model.samplers.size()));
                 }
-                const tinygltf::Sampler& sampler = model.samplers[static_cast<std::size_t>(t.sampler)];
+                const tinygltf::Sampler& sampler =
+                    model.samplers[static_cast<std::size_t>(t.sampler)];
                 texture.wrapS = wrap(sampler.wrapS, textureName);
                 texture.wrapT = wrap(sampler.wrapT, textureName);
             }
@@ -643,7 +663,8 @@ private:
         if (!guard.allowed(path, reason)) {
             reader.fail("file " + quoted(displayName(path, guard)) + " " + reason);
         }
-        std::string bytes = readWhole(fs::weakly_canonical(guard.resolve(path)), guard.budget, reason);
+        std::string bytes =
+            readWhole(fs::weakly_canonical(guard.resolve(path)), guard.budget, reason);
         if (!reason.empty()) reader.fail("file " + quoted(displayName(path, guard)) + " " + reason);
         guard.budget -= bytes.size();
         return bytes;
@@ -651,10 +672,14 @@ private:
 
     Wrap wrap(int mode, const std::string& name) const {
         switch (mode) {
-            case TINYGLTF_TEXTURE_WRAP_REPEAT: return Wrap::Repeat;
-            case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return Wrap::Clamp;
-            case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return Wrap::Mirror;
-            default: reader.fail(name + " has an unknown wrap mode " + std::to_string(mode));
+            case TINYGLTF_TEXTURE_WRAP_REPEAT:
+                return Wrap::Repeat;
+            case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
+                return Wrap::Clamp;
+            case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT:
+                return Wrap::Mirror;
+            default:
+                reader.fail(name + " has an unknown wrap mode " + std::to_string(mode));
         }
     }
 
@@ -667,10 +692,10 @@ private:
         if (imageSlots.empty()) imageSlots.assign(model.images.size(), -1);
         if (imageSlots[key] < 0) {
             const tinygltf::Image& image = model.images[key];
-            const std::string name = fileName + ": images[" + std::to_string(index) + "]" +
-                                     (image.uri.empty() || image.uri.starts_with("data:")
-                                          ? std::string()
-                                          : " " + quoted(image.uri));
+            const std::string name =
+                fileName + ": images[" + std::to_string(index) + "]" +
+                (image.uri.empty() || image.uri.starts_with("data:") ? std::string()
+                                                                     : " " + quoted(image.uri));
             std::string file;
             if (image.image.empty() && !image.uri.empty() && !image.uri.starts_with("data:")) {
                 file = imageFile(image.uri);
@@ -703,13 +728,15 @@ private:
             if (node.matrix.size() != 16) reader.fail(name + ": matrix must have 16 numbers");
             glm::dmat4 m(1.0);
             for (int c = 0; c < 4; ++c) {
-                for (int r = 0; r < 4; ++r) m[c][r] = node.matrix[static_cast<std::size_t>(c * 4 + r)];
+                for (int r = 0; r < 4; ++r)
+                    m[c][r] = node.matrix[static_cast<std::size_t>(c * 4 + r)];
             }
             return m;
         }
         glm::dmat4 t(1.0);
         if (!node.translation.empty()) {
-            if (node.translation.size() != 3) reader.fail(name + ": translation must have 3 numbers");
+            if (node.translation.size() != 3)
+                reader.fail(name + ": translation must have 3 numbers");
             t[3] = glm::dvec4(node.translation[0], node.translation[1], node.translation[2], 1.0);
         }
         glm::dmat4 r(1.0);
@@ -745,17 +772,20 @@ private:
         const glm::dmat4 world = parent * localMatrix(node, name);
         for (int c = 0; c < 4; ++c) {
             for (int r = 0; r < 4; ++r) {
-                if (!std::isfinite(world[c][r])) reader.fail(name + ": its world transform is not finite");
+                if (!std::isfinite(world[c][r]))
+                    reader.fail(name + ": its world transform is not finite");
             }
         }
         if (node.mesh >= 0) addMesh(node.mesh, world, name);
-        if (node.mesh < -1 || (node.mesh >= 0 && static_cast<std::size_t>(node.mesh) >= model.meshes.size()))
+        if (node.mesh < -1 ||
+            (node.mesh >= 0 && static_cast<std::size_t>(node.mesh) >= model.meshes.size()))
             reader.fail(name + " names mesh " + std::to_string(node.mesh) + ", not in the file");
         if (node.camera >= 0 && !result.camera) result.camera = camera(node.camera, world, name);
         const auto light = node.extensions.find("KHR_lights_punctual");
         if (light != node.extensions.end() && light->second.Has("light")) {
             const tinygltf::Value& value = light->second.Get("light");
-            if (!value.IsNumber()) reader.fail(name + ": KHR_lights_punctual light must be a number");
+            if (!value.IsNumber())
+                reader.fail(name + ": KHR_lights_punctual light must be a number");
             addLight(value.GetNumberAsInt(), world, name);
         }
         onPath[i] = true;
@@ -785,7 +815,8 @@ private:
         const std::string cameraName = "camera " + std::to_string(index);
         if (c.type == "orthographic") {
             const double ymag = std::fabs(c.orthographic.ymag);
-            if (!(ymag > 0.0) || !std::isfinite(ymag)) reader.fail(cameraName + ": ymag must not be 0");
+            if (!(ymag > 0.0) || !std::isfinite(ymag))
+                reader.fail(cameraName + ": ymag must not be 0");
             camera.projection = Projection::Orthographic;
             camera.orthoHeight = static_cast<float>(2.0 * ymag);
             const double xmag = std::fabs(c.orthographic.xmag);
@@ -843,7 +874,8 @@ private:
             const double inner = l.spot.innerConeAngle;
             const double outer = l.spot.outerConeAngle;
             if (!(inner >= 0.0 && inner < outer && outer <= kHalfPi)) {
-                reader.fail(lightName + ": spot cone angles must satisfy 0 <= inner < outer <= pi/2");
+                reader.fail(lightName +
+                            ": spot cone angles must satisfy 0 <= inner < outer <= pi/2");
             }
             light.innerAngle = static_cast<float>(inner * 180.0 / std::acos(-1.0));
             light.outerAngle = static_cast<float>(outer * 180.0 / std::acos(-1.0));
@@ -877,9 +909,11 @@ private:
         int mode = primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;
         if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
             mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-            if (mode < 0 || mode > 6) reader.fail(name + " has an unknown mode " + std::to_string(mode));
+            if (mode < 0 || mode > 6)
+                reader.fail(name + " has an unknown mode " + std::to_string(mode));
             if (!warnedModes) {
-                warn(fileName + ": skipping point and line primitives (only triangles are rendered)");
+                warn(fileName +
+                     ": skipping point and line primitives (only triangles are rendered)");
             }
             warnedModes = true;
             return;
@@ -930,20 +964,24 @@ private:
             texcoords[set] = perVertex("TEXCOORD_" + std::to_string(set), 2);
         }
         int colorComponents = 0;
-        if (const auto color = primitive.attributes.find("COLOR_0"); color != primitive.attributes.end()) {
+        if (const auto color = primitive.attributes.find("COLOR_0");
+            color != primitive.attributes.end()) {
             colorComponents = reader.components(color->second, "COLOR_0");
-            if (colorComponents != 3 && colorComponents != 4) reader.fail(name + ": COLOR_0 must be VEC3 or VEC4");
+            if (colorComponents != 3 && colorComponents != 4)
+                reader.fail(name + ": COLOR_0 must be VEC3 or VEC4");
             // glTF 2.0 §3.7.2.1: float, or normalized unsigned byte or short.
-            const tinygltf::Accessor& accessor = model.accessors[static_cast<std::size_t>(color->second)];
+            const tinygltf::Accessor& accessor =
+                model.accessors[static_cast<std::size_t>(color->second)];
             const bool normalizedInteger =
-                accessor.normalized && (accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
-                                        accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
+                accessor.normalized &&
+                (accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                 accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
             if (accessor.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT && !normalizedInteger) {
                 reader.fail(name + ": COLOR_0 must be float or normalized unsigned byte or short");
             }
         }
-        const std::vector<double> colors = colorComponents ? perVertex("COLOR_0", colorComponents)
-                                                           : std::vector<double>();
+        const std::vector<double> colors =
+            colorComponents ? perVertex("COLOR_0", colorComponents) : std::vector<double>();
         if (!warnedColorSets && primitive.attributes.count("COLOR_1")) {
             warn(fileName + ": umbra uses COLOR_0 only; ignoring COLOR_1 and above");
             warnedColorSets = true;
@@ -962,7 +1000,8 @@ private:
             for (std::size_t i = 0; i < vertices; ++i) order[i] = static_cast<std::uint32_t>(i);
         }
         const auto corner = [&](std::uint32_t i) {
-            return vec3(static_cast<float>(positions[3 * i]), static_cast<float>(positions[3 * i + 1]),
+            return vec3(static_cast<float>(positions[3 * i]),
+                        static_cast<float>(positions[3 * i + 1]),
                         static_cast<float>(positions[3 * i + 2]));
         };
         const auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
@@ -979,8 +1018,10 @@ private:
                     const glm::dvec3 v(normals[3 * ids[k]], normals[3 * ids[k] + 1],
                                        normals[3 * ids[k] + 2]);
                     const double length = glm::length(v);
-                    if (!(length > 0.0) || !std::isfinite(length)) usable = false;
-                    else n[static_cast<std::size_t>(k)] = vec3(v / length);
+                    if (!(length > 0.0) || !std::isfinite(length))
+                        usable = false;
+                    else
+                        n[static_cast<std::size_t>(k)] = vec3(v / length);
                 }
                 if (usable) t.normals = n;
             }
@@ -1013,13 +1054,16 @@ private:
         } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
             // glTF 2.0 §3.7.2.1: odd triangles swap their last two corners.
             for (std::size_t i = 0; i + 2 < n; ++i) {
-                if (i % 2 == 0) emit(order[i], order[i + 1], order[i + 2]);
-                else emit(order[i], order[i + 2], order[i + 1]);
+                if (i % 2 == 0)
+                    emit(order[i], order[i + 1], order[i + 2]);
+                else
+                    emit(order[i], order[i + 2], order[i + 1]);
             }
         } else {
             for (std::size_t i = 1; i + 1 < n; ++i) emit(order[i], order[i + 1], order[0]);
         }
-        if (part.triangles.size() > kMaxObjTriangles) reader.fail("the model has more than 2^26 triangles");
+        if (part.triangles.size() > kMaxObjTriangles)
+            reader.fail("the model has more than 2^26 triangles");
     }
 
     const tinygltf::Model& model;
@@ -1064,8 +1108,8 @@ GltfModel loadGltf(const std::filesystem::path& file, const Warnings& warn) {
         precheck(jsonText(bytes, binary), fileName);
         tinygltf::TinyGLTF gltf;
         gltf.SetImageLoader(keepEncodedImage, nullptr);
-        gltf.SetFsCallbacks(
-            tinygltf::FsCallbacks{guardFileExists, guardExpandPath, guardReadFile, refuseWrite, &guard});
+        gltf.SetFsCallbacks(tinygltf::FsCallbacks{guardFileExists, guardExpandPath, guardReadFile,
+                                                  refuseWrite, &guard});
         std::string err;
         std::string warnings;
         const std::string baseDir = guard.folder.string();

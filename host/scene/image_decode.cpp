@@ -9,7 +9,7 @@
 #include <jpeglib.h>
 #include <png.h>
 
-#include "errors.h"
+#include "base/errors.h"
 
 namespace umbra {
 namespace {
@@ -32,7 +32,8 @@ TextureImage decodePng(std::string_view bytes, const std::string& name) {
     std::memset(&png, 0, sizeof png);
     png.version = PNG_IMAGE_VERSION;
     // The simplified API never longjmps out: it reports through png.message.
-    if (!png_image_begin_read_from_memory(&png, bytes.data(), bytes.size())) refuse(name, png.message);
+    if (!png_image_begin_read_from_memory(&png, bytes.data(), bytes.size()))
+        refuse(name, png.message);
     const std::unique_ptr<png_image, void (*)(png_imagep)> release(&png, png_image_free);
     checkSize(png.width, png.height, name);
     png.format = PNG_FORMAT_RGBA;  // 8-bit sRGB, palette and grey expanded, alpha 255 if none
@@ -41,7 +42,8 @@ TextureImage decodePng(std::string_view bytes, const std::string& name) {
     image.width = static_cast<int>(png.width);
     image.height = static_cast<int>(png.height);
     image.rgba.resize(std::size_t{png.width} * png.height * 4);
-    if (!png_image_finish_read(&png, nullptr, image.rgba.data(), 0, nullptr)) refuse(name, png.message);
+    if (!png_image_finish_read(&png, nullptr, image.rgba.data(), 0, nullptr))
+        refuse(name, png.message);
     return image;
 }
 
@@ -90,7 +92,8 @@ bool decodeJpegInto(std::string_view bytes, TextureImage& image, JpegErrors& err
     info.out_color_space = JCS_EXT_RGBA;
     jpeg_start_decompress(&info);
     while (info.output_scanline < info.output_height) {
-        JSAMPROW row = image.rgba.data() + std::size_t{info.output_scanline} * info.output_width * 4;
+        JSAMPROW row =
+            image.rgba.data() + std::size_t{info.output_scanline} * info.output_width * 4;
         jpeg_read_scanlines(&info, &row, 1);
     }
     jpeg_finish_decompress(&info);

@@ -17,7 +17,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "errors.h"
+#include "base/errors.h"
 #include "scene/image_decode.h"
 
 namespace umbra {
@@ -227,8 +227,9 @@ bool isTextureStatement(std::string_view keyword) {
 std::string textureMap(std::string_view arguments, std::string_view keyword,
                        const LineReader& lines, Wrap& wrap, bool& optionsIgnored) {
     static const std::map<std::string_view, std::size_t, std::less<>> kValues = {
-        {"-blendu", 1}, {"-blendv", 1}, {"-bm", 1}, {"-boost", 1}, {"-cc", 1}, {"-clamp", 1},
-        {"-imfchan", 1}, {"-mm", 2}, {"-o", 3}, {"-s", 3}, {"-t", 3}, {"-texres", 1}, {"-type", 1}};
+        {"-blendu", 1}, {"-blendv", 1},  {"-bm", 1},  {"-boost", 1}, {"-cc", 1},
+        {"-clamp", 1},  {"-imfchan", 1}, {"-mm", 2},  {"-o", 3},     {"-s", 3},
+        {"-t", 3},      {"-texres", 1},  {"-type", 1}};
     std::string_view rest = trim(arguments);
     while (rest.starts_with('-')) {
         std::string_view peek = rest;
@@ -243,12 +244,14 @@ std::string textureMap(std::string_view arguments, std::string_view keyword,
             const std::string_view value = nextToken(next);
             if (value.empty()) break;
             // -o, -s, -t take 1 to 3 numbers; the first non-number starts the file name.
-            const bool numeric = value.find_first_not_of("+-.0123456789eE") == std::string_view::npos;
+            const bool numeric =
+                value.find_first_not_of("+-.0123456789eE") == std::string_view::npos;
             if (i > 0 && known->second == 3 && !numeric) break;
             values.push_back(value);
             peek = next;
         }
-        if (values.empty()) lines.fail(std::string(keyword) + ": " + shownText(option) + " needs a value");
+        if (values.empty())
+            lines.fail(std::string(keyword) + ": " + shownText(option) + " needs a value");
         if (option == "-clamp") {
             if (values[0] != "on" && values[0] != "off") {
                 lines.fail(std::string(keyword) + ": -clamp must be on or off");

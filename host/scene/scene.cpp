@@ -5,8 +5,8 @@
 #include <iostream>
 #include <string>
 
-#include "embedded.h"
-#include "errors.h"
+#include "base/embedded.h"
+#include "base/errors.h"
 #include "scene/framing.h"
 #include "scene/gltf.h"
 #include "scene/mesh.h"

@@ -12,13 +12,14 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include "image/image.h"  // Encoding: how the output image is written
+
 namespace umbra {
 
 using glm::vec2;
 using glm::vec3;
 
 enum class Projection { Perspective, Orthographic };
-enum class Encoding { Linear, Srgb };
 enum class ShadingModel { Phong, Blinn };
 enum class LightType { Point, Spot, Directional };
 enum class Wrap { Repeat, Clamp, Mirror };  // shading.md §3a, per texture axis

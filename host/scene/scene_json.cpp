@@ -26,7 +26,7 @@
 #include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
 
-#include "errors.h"
+#include "base/errors.h"
 #include "scene/gltf.h"
 #include "scene/mesh.h"
 #include "scene/obj.h"

@@ -5,7 +5,7 @@
 #include <cstring>
 #include <vector>
 
-#include "errors.h"
+#include "base/errors.h"
 
 namespace umbra {
 
@@ -47,11 +47,16 @@ vk::raii::Context openLoader() {
 
 std::string typeName(vk::PhysicalDeviceType type) {
     switch (type) {
-        case vk::PhysicalDeviceType::eDiscreteGpu: return "discrete";
-        case vk::PhysicalDeviceType::eIntegratedGpu: return "integrated";
-        case vk::PhysicalDeviceType::eVirtualGpu: return "virtual";
-        case vk::PhysicalDeviceType::eCpu: return "cpu";
-        default: return "other";
+        case vk::PhysicalDeviceType::eDiscreteGpu:
+            return "discrete";
+        case vk::PhysicalDeviceType::eIntegratedGpu:
+            return "integrated";
+        case vk::PhysicalDeviceType::eVirtualGpu:
+            return "virtual";
+        case vk::PhysicalDeviceType::eCpu:
+            return "cpu";
+        default:
+            return "other";
     }
 }
 
@@ -153,19 +158,34 @@ vk::raii::Instance createInstance(const vk::raii::Context& context, bool validat
     }
 }
 
-Context::Context(std::optional<int> deviceIndex, bool validation) : context(openLoader()) {
+Instance::Instance(bool validation) : context(openLoader()) {
     try {
-        instance = createInstance(context, validation, debugUtils, validationLog);
-        if (validation) messenger = vk::raii::DebugUtilsMessengerEXT(instance, messengerInfo(validationLog));
-        vk::raii::PhysicalDevices devices(instance);
+        handle = createInstance(context, validation, debugUtils, validationLog);
+        if (validation) {
+            messenger = vk::raii::DebugUtilsMessengerEXT(handle, messengerInfo(validationLog));
+        }
+    } catch (const vk::SystemError&) {
+        rethrowAsDeviceError("Vulkan initialisation failed");
+    }
+}
+
+void Instance::checkValidation() const {
+    if (validationLog.messages > 0) {
+        throw DeviceError("validation: " + std::to_string(validationLog.messages) +
+                          " message(s); the first: " + validationLog.first);
+    }
+}
+
+Context::Context(std::optional<int> deviceIndex, bool validation) : instance(validation) {
+    try {
+        vk::raii::PhysicalDevices devices(instance.handle);
         if (devices.empty()) throw DeviceError("no Vulkan device found");
 
         int chosen = -1;
         if (deviceIndex) {
             if (*deviceIndex < 0 || *deviceIndex >= static_cast<int>(devices.size())) {
                 throw InputError("--device " + std::to_string(*deviceIndex) + ": there are " +
-                                 std::to_string(devices.size()) +
-                                 " devices (see umbra devices)");
+                                 std::to_string(devices.size()) + " devices (see umbra devices)");
             }
             if (!usable(devices[*deviceIndex])) {
                 throw DeviceError("device " + std::to_string(*deviceIndex) +
@@ -174,8 +194,8 @@ Context::Context(std::optional<int> deviceIndex, bool validation) : context(open
             chosen = *deviceIndex;
         } else {
             // cli.md: the first discrete GPU, else the first integrated one, else any other.
-            for (vk::PhysicalDeviceType wanted : {vk::PhysicalDeviceType::eDiscreteGpu,
-                                                  vk::PhysicalDeviceType::eIntegratedGpu}) {
+            for (vk::PhysicalDeviceType wanted :
+                 {vk::PhysicalDeviceType::eDiscreteGpu, vk::PhysicalDeviceType::eIntegratedGpu}) {
                 for (int i = 0; chosen < 0 && i < static_cast<int>(devices.size()); ++i) {
                     if (devices[i].getProperties().deviceType == wanted && usable(devices[i])) {
                         chosen = i;
@@ -202,34 +222,20 @@ Context::Context(std::optional<int> deviceIndex, bool validation) : context(open
     checkValidation();
 }
 
-void Context::checkValidation() const {
-    if (validationLog.messages > 0) {
-        throw DeviceError("validation: " + std::to_string(validationLog.messages) +
-                          " message(s); the first: " + validationLog.first);
-    }
-}
-
 }  // namespace vulkan
 
 std::vector<DeviceInfo> listDevices(bool validation) {
-    vulkan::ValidationLog log;
+    const vulkan::Instance instance(validation);
     std::vector<DeviceInfo> list;
     try {
-        vk::raii::Context context = vulkan::openLoader();
-        bool debugUtils = false;
-        vk::raii::Instance instance = vulkan::createInstance(context, validation, debugUtils, log);
-        vk::raii::DebugUtilsMessengerEXT messenger = nullptr;
-        if (validation) {
-            messenger = vk::raii::DebugUtilsMessengerEXT(instance, vulkan::messengerInfo(log));
-        }
-        vk::raii::PhysicalDevices devices(instance);
+        vk::raii::PhysicalDevices devices(instance.handle);
         for (std::size_t i = 0; i < devices.size(); ++i) {
             list.push_back(vulkan::describe(devices[i], static_cast<int>(i)));
         }
     } catch (const vk::SystemError&) {
         vulkan::rethrowAsDeviceError("listing the Vulkan devices failed");
     }
-    if (log.messages > 0) throw DeviceError("validation: " + log.first);
+    instance.checkValidation();
     return list;
 }
 

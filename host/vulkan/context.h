@@ -17,34 +17,47 @@ struct ValidationLog {
     std::string first;
 };
 
-class Context {
+// The loader, the instance and, with validation, the debug messenger: what both a Context
+// and `umbra devices` (listDevices) need. Not movable: the messenger writes into the log.
+class Instance {
 public:
-    Context(std::optional<int> deviceIndex, bool validation);
+    explicit Instance(bool validation);
+    Instance(const Instance&) = delete;
+    Instance& operator=(const Instance&) = delete;
 
     // Throws DeviceError with the first validation message, if there was any.
     void checkValidation() const;
 
+    // Member order is construction order; destruction runs the other way.
+    ValidationLog validationLog;  // outlives the messenger that writes it
+    vk::raii::Context context;
+    vk::raii::Instance handle = nullptr;
+    vk::raii::DebugUtilsMessengerEXT messenger = nullptr;
+    bool debugUtils = false;
+};
+
+class Context {
+public:
+    Context(std::optional<int> deviceIndex, bool validation);
+
+    void checkValidation() const { instance.checkValidation(); }
+
     // Gives `object` a debug name (when VK_EXT_debug_utils is there).
     template <typename T>
     void name(const T& object, const std::string& text) const {
-        if (!debugUtils) return;
+        if (!instance.debugUtils) return;
         device.setDebugUtilsObjectNameEXT(vk::DebugUtilsObjectNameInfoEXT(
-            T::objectType,
-            reinterpret_cast<std::uint64_t>(static_cast<typename T::CType>(*object)),
+            T::objectType, reinterpret_cast<std::uint64_t>(static_cast<typename T::CType>(*object)),
             text.c_str()));
     }
 
     // Member order is construction order; destruction runs the other way.
-    ValidationLog validationLog;  // outlives the messenger that writes it
-    vk::raii::Context context;
-    vk::raii::Instance instance = nullptr;
-    vk::raii::DebugUtilsMessengerEXT messenger = nullptr;
+    Instance instance;
     vk::raii::PhysicalDevice physicalDevice = nullptr;
     DeviceInfo info;
     std::uint32_t queueFamily = 0;
     vk::raii::Device device = nullptr;
     vk::raii::Queue queue = nullptr;
-    bool debugUtils = false;
 };
 
 // A vk::SystemError (Vulkan-Hpp's exceptions) as umbra's DeviceError.

@@ -5,9 +5,11 @@
 #include <cstring>
 #include <functional>
 #include <span>
+#include <stdexcept>
 #include <type_traits>
+#include <vector>
 
-#include "errors.h"
+#include "base/errors.h"
 #include "vulkan/context.h"
 
 namespace umbra {
@@ -24,9 +26,10 @@ constexpr std::uint64_t kFenceTimeoutNs = 60ull * 1000 * 1000 * 1000;
 constexpr int kTileSize = 256;
 constexpr std::uint32_t kTimestampQueries = 2;
 
+// Member order is destruction order reversed: the memory outlives the buffer bound to it.
 struct Buffer {
-    vk::raii::Buffer buffer = nullptr;
     vk::raii::DeviceMemory memory = nullptr;
+    vk::raii::Buffer buffer = nullptr;
     vk::DeviceSize size = 0;
     void* mapped = nullptr;  // host-visible buffers stay mapped
 };
@@ -71,50 +74,129 @@ Buffer createBuffer(const Context& context, vk::DeviceSize size, vk::BufferUsage
 void fullBarrier(const vk::raii::CommandBuffer& commands) {
     using Stage = vk::PipelineStageFlagBits;
     using Access = vk::AccessFlagBits;
-    const vk::MemoryBarrier barrier(
-        Access::eShaderWrite | Access::eTransferWrite,
-        Access::eShaderRead | Access::eShaderWrite | Access::eUniformRead |
-            Access::eTransferRead | Access::eTransferWrite | Access::eHostRead);
+    const vk::MemoryBarrier barrier(Access::eShaderWrite | Access::eTransferWrite,
+                                    Access::eShaderRead | Access::eShaderWrite |
+                                        Access::eUniformRead | Access::eTransferRead |
+                                        Access::eTransferWrite | Access::eHostRead);
     commands.pipelineBarrier(Stage::eComputeShader | Stage::eTransfer,
-                             Stage::eComputeShader | Stage::eTransfer | Stage::eHost, {},
-                             barrier, {}, {});
+                             Stage::eComputeShader | Stage::eTransfer | Stage::eHost, {}, barrier,
+                             {}, {});
 }
-
-// The read-only arrays of the scene (shaders/layout.h bindings), each a uniform texel
-// buffer of 32-bit words rather than a storage buffer: lavapipe (Mesa 22) loads from a
-// storage buffer one lane and one component at a time, with a branch for each, where a
-// texel fetch is a gather for all lanes at once (README "Benchmarks").
-constexpr int kSceneArrayBindings[] = {
-    gpu::kBindingSpheres,   gpu::kBindingPlanes,        gpu::kBindingTriangles,
-    gpu::kBindingMaterials, gpu::kBindingLights,        gpu::kBindingBvhNodes,
-    gpu::kBindingBvhPrimitives, gpu::kBindingTriangleAttributes, gpu::kBindingTextures,
-    gpu::kBindingTexels};
 
 // One array of the scene: what it holds, how big its buffer is, and the texel format the
 // shader reads it in: four words per texel for arrays of the vec4-slot structs, one for
 // arrays of 32-bit values.
 struct SceneArray {
-    int binding;
-    const void* data;
-    vk::DeviceSize dataBytes;
-    vk::DeviceSize bufferBytes;  // a buffer may not be empty: an empty array gets 16 bytes
-    vk::Format format;
-    vk::DeviceSize texelBytes;
-    const char* name;
+    const void* data = nullptr;
+    vk::DeviceSize dataBytes = 0;
+    vk::DeviceSize bufferBytes = 0;  // a buffer may not be empty: an empty array gets 16 bytes
+    vk::Format format = vk::Format::eUndefined;
+    vk::DeviceSize texelBytes = 0;
 };
 
-template <typename T>
-SceneArray arrayOf(int binding, const std::vector<T>& items, const char* name) {
+template <auto member>
+SceneArray arrayOf(const PackedScene& scene) {
+    const auto& items = scene.*member;
+    using T = typename std::remove_cvref_t<decltype(items)>::value_type;
     static_assert(sizeof(T) % 16 == 0 || sizeof(T) == 4);
     const bool words = sizeof(T) == 4;
     const vk::DeviceSize bytes = items.size() * sizeof(T);
-    return {binding,
-            items.data(),
-            bytes,
-            std::max<vk::DeviceSize>(16, bytes),
+    return {items.data(), bytes, std::max<vk::DeviceSize>(16, bytes),
             words ? vk::Format::eR32Uint : vk::Format::eR32G32B32A32Uint,
-            words ? vk::DeviceSize{4} : vk::DeviceSize{16},
-            name};
+            words ? vk::DeviceSize{4} : vk::DeviceSize{16}};
+}
+
+// Every binding of set 0 (shaders/layout.h), once: the descriptor-set layout, the pool, the
+// buffers and the descriptor writes are all made from this table. The scene's read-only
+// arrays are uniform texel buffers of 32-bit words rather than storage buffers: lavapipe
+// (Mesa 22) loads from a storage buffer one lane and one component at a time, with a branch
+// for each, where a texel fetch is a gather for all lanes at once (README "Benchmarks").
+enum class Contents { Uniforms, SceneArray, ImageBand, RayCounter };
+
+struct Binding {
+    int binding;
+    Contents contents;
+    const char* name;
+    SceneArray (*array)(const PackedScene&) = nullptr;  // Contents::SceneArray only
+
+    vk::DescriptorType type() const {
+        switch (contents) {
+            case Contents::Uniforms:
+                return vk::DescriptorType::eUniformBuffer;
+            case Contents::SceneArray:
+                return vk::DescriptorType::eUniformTexelBuffer;
+            case Contents::ImageBand:
+            case Contents::RayCounter:
+                return vk::DescriptorType::eStorageBuffer;
+        }
+        return vk::DescriptorType::eStorageBuffer;
+    }
+};
+
+constexpr Binding kBindings[] = {
+    {gpu::kBindingScene, Contents::Uniforms, "umbra scene uniforms"},
+    {gpu::kBindingSpheres, Contents::SceneArray, "umbra spheres", &arrayOf<&PackedScene::spheres>},
+    {gpu::kBindingPlanes, Contents::SceneArray, "umbra planes", &arrayOf<&PackedScene::planes>},
+    {gpu::kBindingTriangles, Contents::SceneArray, "umbra triangles",
+     &arrayOf<&PackedScene::triangles>},
+    {gpu::kBindingMaterials, Contents::SceneArray, "umbra materials",
+     &arrayOf<&PackedScene::materials>},
+    {gpu::kBindingLights, Contents::SceneArray, "umbra lights", &arrayOf<&PackedScene::lights>},
+    {gpu::kBindingImage, Contents::ImageBand, "umbra image band"},
+    {gpu::kBindingBvhNodes, Contents::SceneArray, "umbra BVH nodes",
+     &arrayOf<&PackedScene::bvhNodes>},
+    {gpu::kBindingBvhPrimitives, Contents::SceneArray, "umbra BVH primitives",
+     &arrayOf<&PackedScene::bvhPrimitives>},
+    {gpu::kBindingTriangleAttributes, Contents::SceneArray, "umbra triangle attributes",
+     &arrayOf<&PackedScene::triangleAttributes>},
+    {gpu::kBindingTextures, Contents::SceneArray, "umbra textures",
+     &arrayOf<&PackedScene::textures>},
+    {gpu::kBindingTexels, Contents::SceneArray, "umbra texels", &arrayOf<&PackedScene::texels>},
+    {gpu::kBindingRayCounter, Contents::RayCounter, "umbra ray counter"},
+};
+constexpr std::size_t kBindingCount = std::size(kBindings);
+
+// The rows of the image that one storage buffer holds: the image is rendered and read back
+// band by band when it exceeds maxStorageBufferRange.
+struct Banding {
+    vk::DeviceSize rowBytes = 0;
+    int rows = 0;
+    vk::DeviceSize bytes() const { return rowBytes * rows; }
+};
+
+// The tiles of one render: each one submission, about as many rays each whatever the
+// sample count.
+struct Tiling {
+    int width = 0;
+    int height = 0;
+    int total = 0;
+};
+
+// The buffers of one render, one for each entry of kBindings (in its order), and what only
+// the host reads: the staging copies of the image band and of the ray counter.
+struct RenderBuffers {
+    std::vector<Buffer> bound;
+    std::vector<vk::raii::BufferView> views;  // one per SceneArray binding, kBindings' order
+    Buffer bandReadback;
+    Buffer rayCounterReadback;
+
+    const Buffer& of(Contents contents) const {
+        for (std::size_t i = 0; i < kBindingCount; ++i) {
+            if (kBindings[i].contents == contents) return bound[i];
+        }
+        throw std::logic_error("no binding holds that");
+    }
+};
+
+// The descriptor set of one render, with the pool it came from.
+struct Descriptors {
+    vk::raii::DescriptorPool pool = nullptr;
+    vk::raii::DescriptorSets sets = nullptr;
+    const vk::raii::DescriptorSet& set() const { return sets.front(); }
+};
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace
@@ -122,12 +204,26 @@ SceneArray arrayOf(int binding, const std::vector<T>& items, const char* name) {
 struct VulkanRenderer::Impl {
     Impl(const GpuOptions& options);
 
+    // The steps of one render, in order.
+    std::vector<SceneArray> sceneArrays(const PackedScene& scene) const;  // kBindings' order
+    Banding bandingFor(int width, int height) const;
+    Tiling tilingFor(const PackedScene& scene) const;
+    void checkMemory(std::span<const SceneArray> arrays, const Banding& banding) const;
+    RenderBuffers createBuffers(std::span<const SceneArray> arrays, const Banding& banding) const;
+    Timing upload(const RenderBuffers& buffers, const gpu::SceneUniforms& uniforms,
+                  std::span<const SceneArray> arrays);
+    Descriptors bindDescriptors(const RenderBuffers& buffers) const;
+    Timing dispatchTile(const Descriptors& descriptors, const gpu::TileConstants& tile, int width,
+                        int height);
+    Timing readBand(const RenderBuffers& buffers, int bandStart, int bandEnd, bool last,
+                    Image& image);
+    std::uint64_t raysCounted(const RenderBuffers& buffers) const;
+
     void checkOptions() const;
-    void checkMemory(std::span<const SceneArray> arrays, vk::DeviceSize bandBytes) const;
     void submitAndWait(const std::function<void(const vk::raii::CommandBuffer&)>& record,
                        const char* what);
     double elapsedSeconds() const;  // between the two timestamps of the last submission
-    Image render(const PackedScene& scene, const RenderSettings& settings);
+    Image render(const PackedScene& scene, const RenderSettings& settings, RenderStats& stats);
 
     GpuOptions options;
     Context context;
@@ -138,8 +234,6 @@ struct VulkanRenderer::Impl {
     vk::raii::Pipeline pipeline = nullptr;
     vk::raii::CommandPool commandPool = nullptr;
     vk::raii::QueryPool queryPool = nullptr;
-    GpuTimings timings;
-    std::uint64_t raysCast = 0;
 };
 
 VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
@@ -152,14 +246,8 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
         compileComputeShader(sources, "raytrace.comp", options.defines);
     try {
         std::vector<vk::DescriptorSetLayoutBinding> bindings;
-        bindings.emplace_back(gpu::kBindingScene, vk::DescriptorType::eUniformBuffer, 1,
-                              vk::ShaderStageFlagBits::eCompute);
-        for (int binding : kSceneArrayBindings) {
-            bindings.emplace_back(binding, vk::DescriptorType::eUniformTexelBuffer, 1,
-                                  vk::ShaderStageFlagBits::eCompute);
-        }
-        for (int binding : {gpu::kBindingImage, gpu::kBindingRayCounter}) {
-            bindings.emplace_back(binding, vk::DescriptorType::eStorageBuffer, 1,
+        for (const Binding& binding : kBindings) {
+            bindings.emplace_back(binding.binding, binding.type(), 1,
                                   vk::ShaderStageFlagBits::eCompute);
         }
         setLayout = vk::raii::DescriptorSetLayout(context.device,
@@ -172,8 +260,7 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
             context.device, vk::PipelineLayoutCreateInfo({}, *setLayout, pushRange));
         context.name(pipelineLayout, "umbra raytrace pipeline layout");
 
-        const vk::raii::ShaderModule module(context.device,
-                                            vk::ShaderModuleCreateInfo({}, spirv));
+        const vk::raii::ShaderModule module(context.device, vk::ShaderModuleCreateInfo({}, spirv));
         context.name(module, "raytrace.comp");
         // DESIGN.md: the workgroup size is a specialization constant (ids 0 and 1).
         const std::uint32_t workgroup[2] = {static_cast<std::uint32_t>(options.workgroupWidth),
@@ -187,15 +274,15 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
         context.name(pipeline, "umbra raytrace pipeline");
 
         commandPool = vk::raii::CommandPool(
-            context.device, vk::CommandPoolCreateInfo(
-                                vk::CommandPoolCreateFlagBits::eResetCommandBuffer |
-                                    vk::CommandPoolCreateFlagBits::eTransient,
-                                context.queueFamily));
+            context.device,
+            vk::CommandPoolCreateInfo(vk::CommandPoolCreateFlagBits::eResetCommandBuffer |
+                                          vk::CommandPoolCreateFlagBits::eTransient,
+                                      context.queueFamily));
         context.name(commandPool, "umbra command pool");
 
         const auto families = context.physicalDevice.getQueueFamilyProperties();
-        timestamps = families[context.queueFamily].timestampValidBits > 0 &&
-                     limits.timestampPeriod > 0.0f;
+        timestamps =
+            families[context.queueFamily].timestampValidBits > 0 && limits.timestampPeriod > 0.0f;
         if (timestamps) {
             queryPool = vk::raii::QueryPool(
                 context.device,
@@ -231,11 +318,48 @@ void VulkanRenderer::Impl::checkOptions() const {
     }
 }
 
+// The arrays of the scene, one for each SceneArray entry of kBindings. Each must fit one
+// texel buffer.
+std::vector<SceneArray> VulkanRenderer::Impl::sceneArrays(const PackedScene& scene) const {
+    std::vector<SceneArray> arrays(kBindingCount);
+    for (std::size_t i = 0; i < kBindingCount; ++i) {
+        if (kBindings[i].contents != Contents::SceneArray) continue;
+        arrays[i] = kBindings[i].array(scene);
+        const vk::DeviceSize texels = arrays[i].bufferBytes / arrays[i].texelBytes;
+        if (texels > limits.maxTexelBufferElements) {
+            throw DeviceError(std::string(kBindings[i].name) + " need a texel buffer of " +
+                              std::to_string(texels) + " texels of " +
+                              std::to_string(arrays[i].texelBytes) + " bytes; " +
+                              context.info.name + " allows " +
+                              std::to_string(limits.maxTexelBufferElements));
+        }
+    }
+    return arrays;
+}
+
+Banding VulkanRenderer::Impl::bandingFor(int width, int height) const {
+    Banding banding;
+    banding.rowBytes = static_cast<vk::DeviceSize>(width) * sizeof(glm::vec4);
+    banding.rows = static_cast<int>(
+        std::min<vk::DeviceSize>(height, limits.maxStorageBufferRange / banding.rowBytes));
+    return banding;
+}
+
+Tiling VulkanRenderer::Impl::tilingFor(const PackedScene& scene) const {
+    const int side = std::max(1, kTileSize / scene.uniforms.image.z);
+    Tiling tiling;
+    tiling.width = std::max(1, side / options.workgroupWidth) * options.workgroupWidth;
+    tiling.height = std::max(1, side / options.workgroupHeight) * options.workgroupHeight;
+    tiling.total = ((scene.width() + tiling.width - 1) / tiling.width) *
+                   ((scene.height() + tiling.height - 1) / tiling.height);
+    return tiling;
+}
+
 // Refuses, with the numbers, a render whose buffers cannot fit the device's memory heaps,
 // rather than letting an allocation fail half-way.
 void VulkanRenderer::Impl::checkMemory(std::span<const SceneArray> arrays,
-                                       vk::DeviceSize bandBytes) const {
-    vk::DeviceSize needed = 2 * bandBytes + sizeof(gpu::SceneUniforms) +  // band + read-back
+                                       const Banding& banding) const {
+    vk::DeviceSize needed = 2 * banding.bytes() + sizeof(gpu::SceneUniforms) +  // + read-back
                             2 * sizeof(gpu::RayCounter);
     for (const SceneArray& array : arrays) needed += 2 * array.bufferBytes;  // + staging
     const auto memory = context.physicalDevice.getMemoryProperties();
@@ -248,6 +372,180 @@ void VulkanRenderer::Impl::checkMemory(std::span<const SceneArray> arrays,
                           " MiB of buffers; " + context.info.name + "'s largest memory heap has " +
                           std::to_string(largestHeap >> 20) + " MiB");
     }
+}
+
+RenderBuffers VulkanRenderer::Impl::createBuffers(std::span<const SceneArray> arrays,
+                                                  const Banding& banding) const {
+    using Usage = vk::BufferUsageFlagBits;
+    RenderBuffers buffers;
+    for (std::size_t i = 0; i < kBindingCount; ++i) {
+        const Binding& binding = kBindings[i];
+        switch (binding.contents) {
+            case Contents::Uniforms:
+                buffers.bound.push_back(createBuffer(context, sizeof(gpu::SceneUniforms),
+                                                     Usage::eUniformBuffer | Usage::eTransferDst,
+                                                     false, binding.name));
+                break;
+            case Contents::SceneArray:
+                buffers.bound.push_back(createBuffer(
+                    context, arrays[i].bufferBytes,
+                    Usage::eUniformTexelBuffer | Usage::eTransferDst, false, binding.name));
+                buffers.views.emplace_back(
+                    context.device, vk::BufferViewCreateInfo({}, *buffers.bound.back().buffer,
+                                                             arrays[i].format, 0, VK_WHOLE_SIZE));
+                context.name(buffers.views.back(), std::string(binding.name) + " view");
+                break;
+            case Contents::ImageBand:
+                buffers.bound.push_back(createBuffer(context, banding.bytes(),
+                                                     Usage::eStorageBuffer | Usage::eTransferSrc,
+                                                     false, binding.name));
+                break;
+            case Contents::RayCounter:
+                // Device-local, so that the shader's atomics stay on the device.
+                buffers.bound.push_back(
+                    createBuffer(context, sizeof(gpu::RayCounter),
+                                 Usage::eStorageBuffer | Usage::eTransferDst | Usage::eTransferSrc,
+                                 false, binding.name));
+                break;
+        }
+    }
+    buffers.bandReadback =
+        createBuffer(context, banding.bytes(), Usage::eTransferDst, true, "umbra image read-back");
+    buffers.rayCounterReadback = createBuffer(context, sizeof(gpu::RayCounter), Usage::eTransferDst,
+                                              true, "umbra ray counter read-back");
+    return buffers;
+}
+
+// One staging buffer, one copy per array; the ray counter starts at 0.
+Timing VulkanRenderer::Impl::upload(const RenderBuffers& buffers,
+                                    const gpu::SceneUniforms& uniforms,
+                                    std::span<const SceneArray> arrays) {
+    const auto start = std::chrono::steady_clock::now();
+    vk::DeviceSize stagingBytes = sizeof(uniforms);
+    for (const SceneArray& array : arrays) stagingBytes += array.bufferBytes;
+    const Buffer staging = createBuffer(
+        context, stagingBytes, vk::BufferUsageFlagBits::eTransferSrc, true, "umbra upload staging");
+    auto* bytes = static_cast<char*>(staging.mapped);
+    std::memset(bytes, 0, stagingBytes);
+    std::memcpy(bytes, &uniforms, sizeof(uniforms));
+    std::vector<vk::BufferCopy> copies(kBindingCount);  // kBindings' order
+    vk::DeviceSize offset = sizeof(uniforms);
+    for (std::size_t i = 0; i < kBindingCount; ++i) {
+        if (kBindings[i].contents == Contents::Uniforms) {
+            copies[i] = vk::BufferCopy(0, 0, sizeof(uniforms));
+        } else if (kBindings[i].contents == Contents::SceneArray) {
+            if (arrays[i].dataBytes > 0)
+                std::memcpy(bytes + offset, arrays[i].data, arrays[i].dataBytes);
+            copies[i] = vk::BufferCopy(offset, 0, arrays[i].bufferBytes);
+            offset += arrays[i].bufferBytes;
+        }
+    }
+    submitAndWait(
+        [&](const vk::raii::CommandBuffer& commands) {
+            for (std::size_t i = 0; i < kBindingCount; ++i) {
+                if (copies[i].size == 0) continue;
+                commands.copyBuffer(*staging.buffer, *buffers.bound[i].buffer, copies[i]);
+            }
+            commands.fillBuffer(*buffers.of(Contents::RayCounter).buffer, 0, VK_WHOLE_SIZE, 0);
+        },
+        "the upload");
+    return {secondsSince(start), Clock::Host};
+}
+
+Descriptors VulkanRenderer::Impl::bindDescriptors(const RenderBuffers& buffers) const {
+    std::vector<vk::DescriptorPoolSize> poolSizes;
+    for (const Binding& binding : kBindings) {
+        const auto same = std::find_if(poolSizes.begin(), poolSizes.end(), [&](const auto& size) {
+            return size.type == binding.type();
+        });
+        if (same == poolSizes.end()) {
+            poolSizes.emplace_back(binding.type(), 1);
+        } else {
+            ++same->descriptorCount;
+        }
+    }
+    Descriptors descriptors;
+    descriptors.pool = vk::raii::DescriptorPool(
+        context.device, vk::DescriptorPoolCreateInfo(
+                            vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSizes));
+    context.name(descriptors.pool, "umbra descriptor pool");
+    descriptors.sets = vk::raii::DescriptorSets(
+        context.device, vk::DescriptorSetAllocateInfo(*descriptors.pool, *setLayout));
+    context.name(descriptors.set(), "umbra scene descriptor set");
+
+    // Reserved, so that the writes' pointers into them stay valid.
+    std::vector<vk::DescriptorBufferInfo> bufferInfos;
+    std::vector<vk::BufferView> viewHandles;
+    bufferInfos.reserve(kBindingCount);
+    viewHandles.reserve(kBindingCount);
+    std::vector<vk::WriteDescriptorSet> writes;
+    std::size_t view = 0;
+    for (std::size_t i = 0; i < kBindingCount; ++i) {
+        const Binding& binding = kBindings[i];
+        if (binding.contents == Contents::SceneArray) {
+            viewHandles.push_back(*buffers.views[view++]);
+            writes.emplace_back(*descriptors.set(), binding.binding, 0, binding.type(), nullptr,
+                                nullptr, viewHandles.back());
+        } else {
+            bufferInfos.emplace_back(*buffers.bound[i].buffer, 0, VK_WHOLE_SIZE);
+            writes.emplace_back(*descriptors.set(), binding.binding, 0, binding.type(), nullptr,
+                                bufferInfos.back());
+        }
+    }
+    context.device.updateDescriptorSets(writes, {});
+    return descriptors;
+}
+
+Timing VulkanRenderer::Impl::dispatchTile(const Descriptors& descriptors,
+                                          const gpu::TileConstants& tile, int width, int height) {
+    const auto start = std::chrono::steady_clock::now();
+    submitAndWait(
+        [&](const vk::raii::CommandBuffer& commands) {
+            commands.bindPipeline(vk::PipelineBindPoint::eCompute, *pipeline);
+            commands.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *pipelineLayout, 0,
+                                        *descriptors.set(), {});
+            commands.pushConstants<gpu::TileConstants>(*pipelineLayout,
+                                                       vk::ShaderStageFlagBits::eCompute, 0, tile);
+            commands.dispatch((width + options.workgroupWidth - 1) / options.workgroupWidth,
+                              (height + options.workgroupHeight - 1) / options.workgroupHeight, 1);
+        },
+        "a tile");
+    if (timestamps) return {elapsedSeconds(), Clock::Device};
+    return {secondsSince(start), Clock::Host};
+}
+
+// Copies rows bandStart..bandEnd of the image band into `image`; with the last band, the
+// ray counter too.
+Timing VulkanRenderer::Impl::readBand(const RenderBuffers& buffers, int bandStart, int bandEnd,
+                                      bool last, Image& image) {
+    const auto start = std::chrono::steady_clock::now();
+    const int width = image.width;
+    const vk::DeviceSize bytes =
+        static_cast<vk::DeviceSize>(width) * sizeof(glm::vec4) * (bandEnd - bandStart);
+    submitAndWait(
+        [&](const vk::raii::CommandBuffer& commands) {
+            commands.copyBuffer(*buffers.of(Contents::ImageBand).buffer,
+                                *buffers.bandReadback.buffer, vk::BufferCopy(0, 0, bytes));
+            if (last) {
+                commands.copyBuffer(*buffers.of(Contents::RayCounter).buffer,
+                                    *buffers.rayCounterReadback.buffer,
+                                    vk::BufferCopy(0, 0, sizeof(gpu::RayCounter)));
+            }
+        },
+        "the read-back");
+    const auto* pixels = static_cast<const glm::vec4*>(buffers.bandReadback.mapped);
+    for (int y = bandStart; y < bandEnd; ++y) {
+        for (int x = 0; x < width; ++x) {
+            image.at(x, y) = glm::vec3(pixels[static_cast<std::size_t>(y - bandStart) * width + x]);
+        }
+    }
+    return {secondsSince(start), Clock::Host};
+}
+
+std::uint64_t VulkanRenderer::Impl::raysCounted(const RenderBuffers& buffers) const {
+    gpu::RayCounter counter;
+    std::memcpy(&counter, buffers.rayCounterReadback.mapped, sizeof(counter));
+    return (std::uint64_t(counter.rays.y) << 32) | counter.rays.x;
 }
 
 void VulkanRenderer::Impl::submitAndWait(
@@ -289,199 +587,48 @@ double VulkanRenderer::Impl::elapsedSeconds() const {
     return static_cast<double>(ticks[1] - ticks[0]) * limits.timestampPeriod * 1e-9;
 }
 
-Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSettings& settings) {
+// Adds `part` to `sum`; the sum keeps the clock of its parts.
+void accumulate(Timing& sum, const Timing& part) {
+    sum.seconds += part.seconds;
+    sum.clock = part.clock;
+}
+
+Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSettings& settings,
+                                   RenderStats& stats) {
     const int width = scene.width();
     const int height = scene.height();
     Image image(width, height, imageKindOf(settings.aov));
-    timings = GpuTimings{};
-    raysCast = 0;
-
-    // The arrays of the scene, one for each of kSceneArrayBindings. Each must fit one texel
-    // buffer; the image is a storage buffer, split into bands of rows that fit one.
-    const SceneArray arrays[] = {
-        arrayOf(gpu::kBindingSpheres, scene.spheres, "umbra spheres"),
-        arrayOf(gpu::kBindingPlanes, scene.planes, "umbra planes"),
-        arrayOf(gpu::kBindingTriangles, scene.triangles, "umbra triangles"),
-        arrayOf(gpu::kBindingMaterials, scene.materials, "umbra materials"),
-        arrayOf(gpu::kBindingLights, scene.lights, "umbra lights"),
-        arrayOf(gpu::kBindingBvhNodes, scene.bvhNodes, "umbra BVH nodes"),
-        arrayOf(gpu::kBindingBvhPrimitives, scene.bvhPrimitives, "umbra BVH primitives"),
-        arrayOf(gpu::kBindingTriangleAttributes, scene.triangleAttributes,
-                "umbra triangle attributes"),
-        arrayOf(gpu::kBindingTextures, scene.textures, "umbra textures"),
-        arrayOf(gpu::kBindingTexels, scene.texels, "umbra texels"),
-    };
-    static_assert(std::extent_v<decltype(arrays)> == std::size(kSceneArrayBindings));
-    for (const SceneArray& array : arrays) {
-        const vk::DeviceSize texels = array.bufferBytes / array.texelBytes;
-        if (texels > limits.maxTexelBufferElements) {
-            throw DeviceError(std::string(array.name) + " need a texel buffer of " +
-                              std::to_string(texels) + " texels of " +
-                              std::to_string(array.texelBytes) + " bytes; " +
-                              context.info.name + " allows " +
-                              std::to_string(limits.maxTexelBufferElements));
-        }
-    }
-    const vk::DeviceSize range = limits.maxStorageBufferRange;
-    const vk::DeviceSize rowBytes = static_cast<vk::DeviceSize>(width) * sizeof(glm::vec4);
-    const int bandRows = static_cast<int>(std::min<vk::DeviceSize>(height, range / rowBytes));
-    const vk::DeviceSize bandBytes = rowBytes * bandRows;
-    checkMemory(arrays, bandBytes);
+    const std::vector<SceneArray> arrays = sceneArrays(scene);
+    const Banding banding = bandingFor(width, height);
+    checkMemory(arrays, banding);
+    const Tiling tiling = tilingFor(scene);
 
     gpu::SceneUniforms uniforms = scene.uniforms;
     uniforms.options.x = aovConstant(settings.aov);
-
     try {
-        using Usage = vk::BufferUsageFlagBits;
-        Buffer uniformBuffer = createBuffer(context, sizeof(uniforms),
-                                            Usage::eUniformBuffer | Usage::eTransferDst, false,
-                                            "umbra scene uniforms");
-        std::vector<Buffer> sceneBuffers;
-        std::vector<vk::raii::BufferView> sceneViews;
-        for (const SceneArray& array : arrays) {
-            sceneBuffers.push_back(createBuffer(context, array.bufferBytes,
-                                                Usage::eUniformTexelBuffer | Usage::eTransferDst,
-                                                false, array.name));
-            sceneViews.emplace_back(context.device,
-                                    vk::BufferViewCreateInfo({}, *sceneBuffers.back().buffer,
-                                                             array.format, 0, VK_WHOLE_SIZE));
-            context.name(sceneViews.back(), std::string(array.name) + " view");
-        }
-        Buffer band = createBuffer(context, bandBytes, Usage::eStorageBuffer | Usage::eTransferSrc,
-                                   false, "umbra image band");
-        Buffer readback = createBuffer(context, bandBytes, Usage::eTransferDst, true,
-                                       "umbra image read-back");
-        // Device-local, so that the shader's atomics stay on the device; copied out at the end.
-        Buffer rayCounter = createBuffer(context, sizeof(gpu::RayCounter),
-                                         Usage::eStorageBuffer | Usage::eTransferDst |
-                                             Usage::eTransferSrc,
-                                         false, "umbra ray counter");
-        Buffer rayCounterReadback = createBuffer(context, sizeof(gpu::RayCounter),
-                                                 Usage::eTransferDst, true,
-                                                 "umbra ray counter read-back");
+        const RenderBuffers buffers = createBuffers(arrays, banding);
+        stats.upload = upload(buffers, uniforms, arrays);
+        const Descriptors descriptors = bindDescriptors(buffers);
 
-        // --- Upload: one staging buffer, one copy per array ---
-        vk::DeviceSize stagingBytes = sizeof(uniforms);
-        for (const SceneArray& array : arrays) stagingBytes += array.bufferBytes;
-        Buffer staging = createBuffer(context, stagingBytes, Usage::eTransferSrc, true,
-                                      "umbra upload staging");
-        auto* bytes = static_cast<char*>(staging.mapped);
-        std::memset(bytes, 0, stagingBytes);
-        std::memcpy(bytes, &uniforms, sizeof(uniforms));
-        std::vector<vk::DeviceSize> offsets;
-        vk::DeviceSize offset = sizeof(uniforms);
-        for (const SceneArray& array : arrays) {
-            if (array.dataBytes > 0) std::memcpy(bytes + offset, array.data, array.dataBytes);
-            offsets.push_back(offset);
-            offset += array.bufferBytes;
-        }
-        const auto uploadStart = std::chrono::steady_clock::now();
-        submitAndWait(
-            [&](const vk::raii::CommandBuffer& commands) {
-                commands.copyBuffer(*staging.buffer, *uniformBuffer.buffer,
-                                    vk::BufferCopy(0, 0, sizeof(uniforms)));
-                for (std::size_t i = 0; i < sceneBuffers.size(); ++i) {
-                    commands.copyBuffer(*staging.buffer, *sceneBuffers[i].buffer,
-                                        vk::BufferCopy(offsets[i], 0, arrays[i].bufferBytes));
-                }
-                commands.fillBuffer(*rayCounter.buffer, 0, VK_WHOLE_SIZE, 0);
-            },
-            "the upload");
-        timings.upload = std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                                       uploadStart)
-                             .count();
-
-        // --- Descriptors ---
-        const auto texelBuffers = static_cast<std::uint32_t>(std::size(arrays));
-        const vk::DescriptorPoolSize poolSizes[] = {
-            {vk::DescriptorType::eUniformBuffer, 1},
-            {vk::DescriptorType::eUniformTexelBuffer, texelBuffers},
-            {vk::DescriptorType::eStorageBuffer, 2}};
-        const vk::raii::DescriptorPool descriptorPool(
-            context.device,
-            vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
-                                         1, poolSizes));
-        context.name(descriptorPool, "umbra descriptor pool");
-        vk::raii::DescriptorSets sets(context.device,
-                                      vk::DescriptorSetAllocateInfo(*descriptorPool, *setLayout));
-        const vk::raii::DescriptorSet& set = sets.front();
-        context.name(set, "umbra scene descriptor set");
-        const vk::DescriptorBufferInfo uniformInfo(*uniformBuffer.buffer, 0, VK_WHOLE_SIZE);
-        const vk::DescriptorBufferInfo bandInfo(*band.buffer, 0, VK_WHOLE_SIZE);
-        const vk::DescriptorBufferInfo counterInfo(*rayCounter.buffer, 0, VK_WHOLE_SIZE);
-        std::vector<vk::BufferView> viewHandles;
-        for (const vk::raii::BufferView& view : sceneViews) viewHandles.push_back(*view);
-        std::vector<vk::WriteDescriptorSet> writes;
-        writes.emplace_back(*set, gpu::kBindingScene, 0, vk::DescriptorType::eUniformBuffer,
-                            nullptr, uniformInfo);
-        writes.emplace_back(*set, gpu::kBindingImage, 0, vk::DescriptorType::eStorageBuffer,
-                            nullptr, bandInfo);
-        writes.emplace_back(*set, gpu::kBindingRayCounter, 0,
-                            vk::DescriptorType::eStorageBuffer, nullptr, counterInfo);
-        for (std::size_t i = 0; i < viewHandles.size(); ++i) {
-            writes.emplace_back(*set, arrays[i].binding, 0,
-                                vk::DescriptorType::eUniformTexelBuffer, nullptr, nullptr,
-                                viewHandles[i]);
-        }
-        context.device.updateDescriptorSets(writes, {});
-
-        // --- Tiles, band by band; each band read back before the next ---
-        const int tileSide = std::max(1, kTileSize / scene.uniforms.image.z);
-        const int tileWidth = std::max(1, tileSide / options.workgroupWidth) * options.workgroupWidth;
-        const int tileHeight =
-            std::max(1, tileSide / options.workgroupHeight) * options.workgroupHeight;
-        const int tilesAcross = (width + tileWidth - 1) / tileWidth;
-        const int tilesTotal = tilesAcross * ((height + tileHeight - 1) / tileHeight);
+        // Tiles, band by band; each band read back before the next.
         int tilesDone = 0;
-        for (int bandStart = 0; bandStart < height; bandStart += bandRows) {
-            const int bandEnd = std::min(height, bandStart + bandRows);
-            for (int y = bandStart; y < bandEnd; y += tileHeight) {
-                for (int x = 0; x < width; x += tileWidth) {
-                    const int w = std::min(tileWidth, width - x);
-                    const int h = std::min(tileHeight, bandEnd - y);
+        for (int bandStart = 0; bandStart < height; bandStart += banding.rows) {
+            const int bandEnd = std::min(height, bandStart + banding.rows);
+            for (int y = bandStart; y < bandEnd; y += tiling.height) {
+                for (int x = 0; x < width; x += tiling.width) {
                     const gpu::TileConstants tile{glm::ivec4(x, y, bandStart, bandEnd)};
-                    submitAndWait(
-                        [&](const vk::raii::CommandBuffer& commands) {
-                            commands.bindPipeline(vk::PipelineBindPoint::eCompute, *pipeline);
-                            commands.bindDescriptorSets(vk::PipelineBindPoint::eCompute,
-                                                        *pipelineLayout, 0, *set, {});
-                            commands.pushConstants<gpu::TileConstants>(
-                                *pipelineLayout, vk::ShaderStageFlagBits::eCompute, 0, tile);
-                            commands.dispatch(
-                                (w + options.workgroupWidth - 1) / options.workgroupWidth,
-                                (h + options.workgroupHeight - 1) / options.workgroupHeight, 1);
-                        },
-                        "a tile");
-                    timings.shader += elapsedSeconds();
-                    if (settings.progress) settings.progress(std::min(1.0, double(++tilesDone) / tilesTotal));
-                }
-            }
-            const vk::DeviceSize bytesInBand = rowBytes * (bandEnd - bandStart);
-            const auto readStart = std::chrono::steady_clock::now();
-            submitAndWait(
-                [&](const vk::raii::CommandBuffer& commands) {
-                    commands.copyBuffer(*band.buffer, *readback.buffer,
-                                        vk::BufferCopy(0, 0, bytesInBand));
-                    if (bandEnd == height) {
-                        commands.copyBuffer(*rayCounter.buffer, *rayCounterReadback.buffer,
-                                            vk::BufferCopy(0, 0, sizeof(gpu::RayCounter)));
+                    accumulate(stats.shader,
+                               dispatchTile(descriptors, tile, std::min(tiling.width, width - x),
+                                            std::min(tiling.height, bandEnd - y)));
+                    if (settings.progress) {
+                        settings.progress(std::min(1.0, double(++tilesDone) / tiling.total));
                     }
-                },
-                "the read-back");
-            const auto* pixels = static_cast<const glm::vec4*>(readback.mapped);
-            for (int y = bandStart; y < bandEnd; ++y) {
-                for (int x = 0; x < width; ++x) {
-                    image.at(x, y) = glm::vec3(
-                        pixels[static_cast<std::size_t>(y - bandStart) * width + x]);
                 }
             }
-            timings.readback += std::chrono::duration<double>(
-                                    std::chrono::steady_clock::now() - readStart)
-                                    .count();
+            accumulate(stats.readback,
+                       readBand(buffers, bandStart, bandEnd, bandEnd == height, image));
         }
-        gpu::RayCounter counter;
-        std::memcpy(&counter, rayCounterReadback.mapped, sizeof(counter));
-        raysCast = (std::uint64_t(counter.rays.y) << 32) | counter.rays.x;
+        stats.rays = raysCounted(buffers);
     } catch (const vk::SystemError&) {
         vulkan::rethrowAsDeviceError("rendering on " + context.info.name + " failed");
     }
@@ -494,14 +641,21 @@ VulkanRenderer::VulkanRenderer(const GpuOptions& options)
 
 VulkanRenderer::~VulkanRenderer() = default;
 
-Image VulkanRenderer::render(const PackedScene& scene, const RenderSettings& settings) {
-    return impl_->render(scene, settings);
+Image VulkanRenderer::renderImage(const PackedScene& scene, const RenderSettings& settings,
+                                  RenderStats& stats) {
+    return impl_->render(scene, settings, stats);
 }
 
-const DeviceInfo& VulkanRenderer::device() const { return impl_->context.info; }
+std::string VulkanRenderer::device() const {
+    return impl_->context.info.name;
+}
 
-const GpuTimings& VulkanRenderer::lastTimings() const { return impl_->timings; }
+std::string VulkanRenderer::driver() const {
+    return impl_->context.info.driver;
+}
 
-std::uint64_t VulkanRenderer::lastRaysCast() const { return impl_->raysCast; }
+const DeviceInfo& VulkanRenderer::deviceInfo() const {
+    return impl_->context.info;
+}
 
 }  // namespace umbra

@@ -2,22 +2,19 @@
 // The Vulkan compute backend (DESIGN.md "Vulkan"): uploads a PackedScene, runs
 // shaders/raytrace.comp in tiles, reads the image back. Vulkan-Hpp stays inside
 // host/vulkan/ (it is slow to compile), so this header shows none of it.
-#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "image/image.h"
-#include "pack/pack.h"
-#include "render_settings.h"
+#include "backend/backend.h"
 #include "vulkan/shader_compiler.h"
 
 namespace umbra {
 
 struct GpuOptions {
-    std::optional<int> device;                // index of listDevices(); default: cli.md's choice
+    std::optional<int> device;  // index of listDevices(); default: cli.md's choice
     std::optional<std::filesystem::path> shaderDir;  // default: the shaders built in
     std::vector<ShaderDefine> defines;
     int workgroupWidth = 8;  // specialization constants 0 and 1
@@ -40,28 +37,27 @@ struct DeviceInfo {
 // is no Vulkan loader.
 std::vector<DeviceInfo> listDevices(bool validation);
 
-// Timings of the last render, in seconds (GPU time from timestamp queries).
-struct GpuTimings {
-    double upload = 0.0;
-    double shader = 0.0;
-    double readback = 0.0;
-};
-
-class VulkanRenderer {
+// The Vulkan compute backend. Its stats: upload and read-back on the host's wall clock
+// (each a submission waited for), the shader time from timestamp queries around every
+// tile's dispatch (the host's wall clock where the queue has no timestamps), and the rays
+// counted by the shader (layout.h RayCounter).
+class VulkanRenderer final : public Backend {
 public:
     // Creates the instance, picks the device, compiles the shader and builds the pipeline.
     // Throws DeviceError (no device, Vulkan failure) or InputError (shader, options).
     explicit VulkanRenderer(const GpuOptions& options);
-    ~VulkanRenderer();
+    ~VulkanRenderer() override;
     VulkanRenderer(const VulkanRenderer&) = delete;
     VulkanRenderer& operator=(const VulkanRenderer&) = delete;
 
-    Image render(const PackedScene& scene, const RenderSettings& settings);
+    std::string name() const override { return "gpu"; }
+    std::string device() const override;
+    std::string driver() const override;
+    const DeviceInfo& deviceInfo() const;
 
-    const DeviceInfo& device() const;
-    const GpuTimings& lastTimings() const;
-    // The rays the last render traced, counted by the shader (layout.h RayCounter).
-    std::uint64_t lastRaysCast() const;
+protected:
+    Image renderImage(const PackedScene& scene, const RenderSettings& settings,
+                      RenderStats& stats) override;
 
 private:
     struct Impl;

@@ -3,7 +3,7 @@
 # build/bench/tests/bench/umbra_micro_bench.
 find_package(benchmark REQUIRED)
 add_executable(umbra_micro_bench micro_bench.cpp)
-target_link_libraries(umbra_micro_bench PRIVATE umbra_core benchmark::benchmark)
+target_link_libraries(umbra_micro_bench PRIVATE umbra_reference benchmark::benchmark)
 umbra_project_warnings(umbra_micro_bench)
 
 # A smoke run for `ctest --preset bench`: every benchmark once, on the smallest mesh; the
@@ -19,7 +19,7 @@ find_package(embree 3 QUIET)
 if(embree_FOUND)
   add_executable(umbra_embree_bench embree_bench.cpp)
   target_link_libraries(umbra_embree_bench
-    PRIVATE umbra_core embree CLI11::CLI11 nlohmann_json::nlohmann_json)
+    PRIVATE umbra_reference embree CLI11::CLI11 nlohmann_json::nlohmann_json)
   umbra_project_warnings(umbra_embree_bench)
 
   set(embree_smoke_scene ${PROJECT_SOURCE_DIR}/scenes/bench/spheres.json)

@@ -26,7 +26,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "errors.h"
+#include "base/errors.h"
 #include "pack/pack.h"
 #include "reference/camera.h"
 #include "reference/intersect.h"

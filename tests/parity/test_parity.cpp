@@ -17,13 +17,13 @@
 #include "image/agreement.h"
 #include "image/write.h"
 #include "random_scene.h"
-#include "scene_builders.h"
+#include "support/both_backends.h"
 
 namespace umbra {
 namespace {
 
 namespace fs = std::filesystem;
-using test::Backend;
+using test::BackendKind;
 
 struct Renders {
     Image colour;
@@ -31,7 +31,7 @@ struct Renders {
     Image shadow;
 };
 
-Renders renderAll(const PackedScene& packed, Backend backend) {
+Renders renderAll(const PackedScene& packed, BackendKind backend) {
     return {test::render(packed, Aov::None, backend), test::render(packed, Aov::Primitive, backend),
             test::render(packed, Aov::Shadow, backend)};
 }
@@ -56,8 +56,8 @@ std::string writeFailureImages(const std::string& name, const Renders& cpu, cons
 
 void expectParity(const Scene& scene, const std::string& name) {
     const PackedScene packed = pack(scene);
-    const Renders cpu = renderAll(packed, Backend::Cpu);
-    const Renders gpu = renderAll(packed, Backend::Gpu);
+    const Renders cpu = renderAll(packed, BackendKind::Cpu);
+    const Renders gpu = renderAll(packed, BackendKind::Gpu);
 
     // DESIGN.md: the primitive ids match, but for the §6 allowance of 0.1% for edges where
     // one ulp flips a hit.
@@ -131,14 +131,17 @@ struct Model {
 };
 
 // gtest prints a parameter in the test's name: the file, not its bytes.
-void PrintTo(const Model& model, std::ostream* out) { *out << model.file; }
+void PrintTo(const Model& model, std::ostream* out) {
+    *out << model.file;
+}
 
 std::vector<Model> shippedModels() {
     std::ifstream in(UMBRA_SOURCE_DIR "/scenes/models/models.json");
     const nlohmann::json manifest = nlohmann::json::parse(in);
     std::vector<Model> models;
     for (const auto& entry : manifest.at("models")) {
-        models.push_back({entry.at("file").get<std::string>(), entry.at("triangles").get<std::size_t>(),
+        models.push_back({entry.at("file").get<std::string>(),
+                          entry.at("triangles").get<std::size_t>(),
                           entry.at("images").get<std::size_t>(), entry.value("large", false)});
     }
     return models;

@@ -14,7 +14,7 @@
 #include "bvh/bvh.h"
 #include "reference/bvh.h"
 #include "scene/procedural_mesh.h"
-#include "scene_builders.h"
+#include "support/both_backends.h"
 
 namespace umbra {
 namespace {

@@ -14,12 +14,12 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include "base/errors.h"
 #include "encode_image.h"
-#include "errors.h"
-#include "scene_builders.h"
 #include "scene/framing.h"
 #include "scene/gltf.h"
 #include "scene/scene.h"
+#include "support/scene_builders.h"
 
 namespace umbra {
 namespace {
@@ -84,8 +84,10 @@ const Bytes& unitTriangle() {
 std::string triangleModel(const std::string& nodes, const std::string& roots,
                           const std::string& extra = "") {
     return R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[)" + roots +
-           R"(]}],"nodes":[)" + nodes + R"(],"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
-           R"("buffers":[{"byteLength":36,"uri":")" + unitTriangle().uri() +
+           R"(]}],"nodes":[)" + nodes +
+           R"(],"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+           R"("buffers":[{"byteLength":36,"uri":")" +
+           unitTriangle().uri() +
            R"("}],"bufferViews":[{"buffer":0,"byteLength":36}],)"
            R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"}])" +
            extra + "}";
@@ -192,7 +194,8 @@ TEST_F(Gltf, StripAndFanCounts) {
     // Points and lines are skipped with one warning.
     EXPECT_EQ(load(fiveVertices(1), "lines.gltf").mesh.triangles.size(), 0u);
     ASSERT_EQ(warnings.size(), 1u);
-    EXPECT_NE(warnings[0].find("lines.gltf: skipping point and line primitives"), std::string::npos);
+    EXPECT_NE(warnings[0].find("lines.gltf: skipping point and line primitives"),
+              std::string::npos);
 }
 
 // A quad (0,0), (1,0), (1,1), (0,1) with indices 0 1 2 0 2 3 of `componentType`.
@@ -201,18 +204,21 @@ std::string indexedQuad(int componentType, const Bytes& indices) {
     bytes.data += indices.data;
     return R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
            R"("meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],)"
-           R"("buffers":[{"byteLength":)" + bytes.size() + R"(,"uri":")" + bytes.uri() +
+           R"("buffers":[{"byteLength":)" +
+           bytes.size() + R"(,"uri":")" + bytes.uri() +
            R"("}],"bufferViews":[{"buffer":0,"byteLength":48},{"buffer":0,"byteOffset":48,"byteLength":)" +
-           indices.size() + R"(}],"accessors":[{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3"},)"
-           R"({"bufferView":1,"componentType":)" + std::to_string(componentType) +
-           R"(,"count":6,"type":"SCALAR"}]})";
+           indices.size() +
+           R"(}],"accessors":[{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3"},)"
+           R"({"bufferView":1,"componentType":)" +
+           std::to_string(componentType) + R"(,"count":6,"type":"SCALAR"}]})";
 }
 
 TEST_F(Gltf, IndexTypes) {
     const Bytes u8 = Bytes().add<std::uint8_t>({0, 1, 2, 0, 2, 3});
     const Bytes u16 = Bytes().add<std::uint16_t>({0, 1, 2, 0, 2, 3});
     const Bytes u32 = Bytes().add<std::uint32_t>({0, 1, 2, 0, 2, 3});
-    for (const auto& [type, bytes] : {std::pair{5121, u8}, std::pair{5123, u16}, std::pair{5125, u32}}) {
+    for (const auto& [type, bytes] :
+         {std::pair{5121, u8}, std::pair{5123, u16}, std::pair{5125, u32}}) {
         const GltfModel model = load(indexedQuad(type, bytes), std::to_string(type) + ".gltf");
         ASSERT_EQ(model.mesh.triangles.size(), 2u) << type;
         EXPECT_TRUE(near(model.mesh.triangles[1].vertices[1], {1, 1, 0})) << type;
@@ -252,7 +258,8 @@ TEST_F(Gltf, NoIndicesMeansSequential) {
     const GltfModel model = load(
         R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
         R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"buffers":[{"byteLength":72,"uri":")" +
-        bytes.uri() + R"("}],"bufferViews":[{"buffer":0,"byteLength":72}],)"
+        bytes.uri() +
+        R"("}],"bufferViews":[{"buffer":0,"byteLength":72}],)"
         R"("accessors":[{"bufferView":0,"componentType":5126,"count":6,"type":"VEC3"}]})");
     ASSERT_EQ(model.mesh.triangles.size(), 2u);
     EXPECT_TRUE(near(model.mesh.triangles[1].vertices[0], {0, 0, 1}));
@@ -261,12 +268,12 @@ TEST_F(Gltf, NoIndicesMeansSequential) {
 
 TEST_F(Gltf, InterleavedAttributesAndNormals) {
     // position, normal, position, normal, ...: byteStride 24; the normals are not unit length.
-    const Bytes bytes = Bytes().add<float>(
-        {0, 0, 0, 0, 0, 2, 1, 0, 0, 0, 3, 0, 0, 1, 0, 4, 0, 0});
+    const Bytes bytes = Bytes().add<float>({0, 0, 0, 0, 0, 2, 1, 0, 0, 0, 3, 0, 0, 1, 0, 4, 0, 0});
     const GltfModel model = load(
         R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
         R"("meshes":[{"primitives":[{"attributes":{"POSITION":0,"NORMAL":1}}]}],"buffers":[{"byteLength":72,"uri":")" +
-        bytes.uri() + R"("}],"bufferViews":[{"buffer":0,"byteLength":72,"byteStride":24}],)"
+        bytes.uri() +
+        R"("}],"bufferViews":[{"buffer":0,"byteLength":72,"byteStride":24}],)"
         R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"},)"
         R"({"bufferView":0,"byteOffset":12,"componentType":5126,"count":3,"type":"VEC3"}]})");
     ASSERT_EQ(model.mesh.triangles.size(), 1u);
@@ -286,7 +293,8 @@ TEST_F(Gltf, NormalizedAttribute) {
         R"({"asset":{"version":"2.0"},"extensionsRequired":["KHR_mesh_quantization"],)"
         R"("scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
         R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"buffers":[{"byteLength":12,"uri":")" +
-        bytes.uri() + R"("}],"bufferViews":[{"buffer":0,"byteLength":12,"byteStride":4}],)"
+        bytes.uri() +
+        R"("}],"bufferViews":[{"buffer":0,"byteLength":12,"byteStride":4}],)"
         R"("accessors":[{"bufferView":0,"componentType":5121,"normalized":true,"count":3,"type":"VEC3"}]})");
     ASSERT_EQ(model.mesh.triangles.size(), 1u);
     EXPECT_TRUE(near(model.mesh.triangles[0].vertices[1], {1, 0, 0}));
@@ -300,7 +308,8 @@ TEST_F(Gltf, SparseAccessorReplacesElements) {
     const GltfModel model = load(
         R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
         R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"buffers":[{"byteLength":52,"uri":")" +
-        bytes.uri() + R"("}],"bufferViews":[{"buffer":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":2},)"
+        bytes.uri() +
+        R"("}],"bufferViews":[{"buffer":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":2},)"
         R"({"buffer":0,"byteOffset":40,"byteLength":12}],)"
         R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","sparse":{"count":1,)"
         R"("indices":{"bufferView":1,"componentType":5123},"values":{"bufferView":2}}}]})");
@@ -319,7 +328,8 @@ TEST_F(Gltf, NodeCycleIsAnError) {
 std::string externalBuffer(const std::string& uri) {
     return R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
            R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"buffers":[{"byteLength":36,"uri":")" +
-           uri + R"("}],"bufferViews":[{"buffer":0,"byteLength":36}],)"
+           uri +
+           R"("}],"bufferViews":[{"buffer":0,"byteLength":36}],)"
            R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"}]})";
 }
 
@@ -404,8 +414,10 @@ TEST_F(Gltf, FirstCameraOfTheScene) {
     EXPECT_TRUE(near(scene.camera.position, {0, 0, 10}));
     EXPECT_EQ(scene.lights.size(), 2u);  // no lights in the file: the default rig
 
-    const GltfModel ortho = load(triangleModel(R"({"mesh":0},{"camera":0})", "0,1",
-        R"(,"cameras":[{"type":"orthographic","orthographic":{"xmag":4,"ymag":3,"znear":0.1,"zfar":100}}])"),
+    const GltfModel ortho = load(
+        triangleModel(
+            R"({"mesh":0},{"camera":0})", "0,1",
+            R"(,"cameras":[{"type":"orthographic","orthographic":{"xmag":4,"ymag":3,"znear":0.1,"zfar":100}}])"),
         "ortho.gltf");
     ASSERT_TRUE(ortho.camera.has_value());
     EXPECT_EQ(ortho.camera->projection, Projection::Orthographic);
@@ -424,7 +436,8 @@ TEST_F(Gltf, NoCameraIsFramed) {
 }
 
 TEST_F(Gltf, MaterialsMapMetallicRoughnessToPhong) {
-    std::string text = triangleModel(R"({"mesh":0})", "0",
+    std::string text = triangleModel(
+        R"({"mesh":0})", "0",
         R"(,"materials":[{"pbrMetallicRoughness":{"baseColorFactor":[0.5,0.25,1,1],"metallicFactor":0,)"
         R"("roughnessFactor":0.5},"emissiveFactor":[1,0.5,0],)"
         R"("extensions":{"KHR_materials_emissive_strength":{"emissiveStrength":4}}},)"
@@ -450,8 +463,8 @@ TEST_F(Gltf, MaterialsMapMetallicRoughnessToPhong) {
 // The unit triangle with TEXCOORD_0 (float), TEXCOORD_1 (normalized u16) and COLOR_0
 // (normalized u8 RGBA), one material with a base colour texture (set 0, clamp x mirror) and
 // an emissive texture (set 1, no sampler: repeat) of the same image, `imageUri`.
-std::string texturedModel(const std::string& imageUri, const std::string& baseColorTexture =
-                                                           R"({"index":0,"texCoord":0})") {
+std::string texturedModel(const std::string& imageUri,
+                          const std::string& baseColorTexture = R"({"index":0,"texCoord":0})") {
     Bytes bytes;
     bytes.add<float>({0, 0, 0, 1, 0, 0, 0, 1, 0});
     bytes.add<float>({0, 0, 1, 0, 0, 1});
@@ -460,12 +473,19 @@ std::string texturedModel(const std::string& imageUri, const std::string& baseCo
     return R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
            R"("meshes":[{"primitives":[{"attributes":{"POSITION":0,"TEXCOORD_0":1,"TEXCOORD_1":2,)"
            R"("COLOR_0":3},"material":0}]}],)"
-           R"("materials":[{"pbrMetallicRoughness":{"baseColorTexture":)" + baseColorTexture +
+           R"("materials":[{"pbrMetallicRoughness":{"baseColorTexture":)" +
+           baseColorTexture +
            R"(},"emissiveTexture":{"index":1,"texCoord":1},"emissiveFactor":[1,1,1]}],)"
            R"("textures":[{"source":0,"sampler":0},{"source":0}],)"
-           R"("samplers":[{"wrapS":33071,"wrapT":33648}],"images":[{"uri":")" + imageUri + R"("}],)"
-           R"("buffers":[{"byteLength":)" + bytes.size() + R"(,"uri":")" + bytes.uri() + R"("}],)"
-           R"("bufferViews":[{"buffer":0,"byteLength":)" + bytes.size() + R"(}],)"
+           R"("samplers":[{"wrapS":33071,"wrapT":33648}],"images":[{"uri":")" +
+           imageUri +
+           R"("}],)"
+           R"("buffers":[{"byteLength":)" +
+           bytes.size() + R"(,"uri":")" + bytes.uri() +
+           R"("}],)"
+           R"("bufferViews":[{"buffer":0,"byteLength":)" +
+           bytes.size() +
+           R"(}],)"
            R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"},)"
            R"({"bufferView":0,"byteOffset":36,"componentType":5126,"count":3,"type":"VEC2"},)"
            R"({"bufferView":0,"byteOffset":60,"componentType":5123,"normalized":true,"count":3,"type":"VEC2"},)"
@@ -565,9 +585,9 @@ TEST_F(Gltf, TexcoordSetsBeyondOneAreIgnoredWithAWarning) {
 }
 
 TEST_F(Gltf, JsonMeshObjectUsesTransformAndIgnoresLights) {
-    write("tri.gltf", triangleModel(R"({"mesh":0},{"extensions":{"KHR_lights_punctual":{"light":0}}})",
-                                    "0,1",
-                                    R"(,"extensions":{"KHR_lights_punctual":{"lights":[{"type":"point"}]}})"));
+    write("tri.gltf",
+          triangleModel(R"({"mesh":0},{"extensions":{"KHR_lights_punctual":{"light":0}}})", "0,1",
+                        R"(,"extensions":{"KHR_lights_punctual":{"lights":[{"type":"point"}]}})"));
     const fs::path scene = write("scene.json", R"({
         "camera": {"position": [0, 0, 5], "target": [0, 0, 0]},
         "materials": {"red": {"diffuse": [1, 0, 0]}},
@@ -607,7 +627,8 @@ TEST(GltfSamples, LoadWithTheirTriangleCounts) {
         {"NegativeScaleTest/glTF/NegativeScaleTest.gltf", 7724, 0, false},
     };
     for (const Sample& sample : samples) {
-        const std::string file = std::string(UMBRA_SOURCE_DIR) + "/scenes/models/gltf/" + sample.path;
+        const std::string file =
+            std::string(UMBRA_SOURCE_DIR) + "/scenes/models/gltf/" + sample.path;
         GltfModel model;
         ASSERT_NO_THROW(model = loadGltf(file, [](const std::string&) {})) << sample.path;
         EXPECT_EQ(model.mesh.triangles.size(), sample.triangles) << sample.path;
@@ -615,22 +636,25 @@ TEST(GltfSamples, LoadWithTheirTriangleCounts) {
         EXPECT_EQ(model.camera.has_value(), sample.camera) << sample.path;
         for (const Triangle& t : model.mesh.triangles) {
             ASSERT_GE(t.material, 0) << sample.path;
-            ASSERT_LT(static_cast<std::size_t>(t.material), model.mesh.materials.size()) << sample.path;
+            ASSERT_LT(static_cast<std::size_t>(t.material), model.mesh.materials.size())
+                << sample.path;
         }
         EXPECT_NO_THROW(loadScene(file, [](const std::string&) {})) << sample.path;
     }
 }
 
 TEST(GltfModels, IridescenceSuzanneGlbIsRefusedForItsRequiredExtension) {
-    const std::string file = std::string(UMBRA_SOURCE_DIR) +
-                             "/scenes/models/gltf/IridescenceSuzanne/glTF-Binary/IridescenceSuzanne.glb";
+    const std::string file =
+        std::string(UMBRA_SOURCE_DIR) +
+        "/scenes/models/gltf/IridescenceSuzanne/glTF-Binary/IridescenceSuzanne.glb";
     try {
         loadGltf(file, [](const std::string&) {});
         ADD_FAILURE() << "loaded";
     } catch (const InputError& error) {
         EXPECT_EQ(std::string(error.what()),
-                  file + ": requires the glTF extension \"KHR_materials_iridescence\", which umbra "
-                         "does not implement");
+                  file +
+                      ": requires the glTF extension \"KHR_materials_iridescence\", which umbra "
+                      "does not implement");
     }
 }
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "errors.h"
+#include "base/errors.h"
 #include "image/agreement.h"
 #include "image/image.h"
 #include "image/write.h"

@@ -15,14 +15,14 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
+#include "base/errors.h"
 #include "encode_image.h"
-#include "errors.h"
-#include "scene_builders.h"
 #include "scene/framing.h"
 #include "scene/mesh.h"
 #include "scene/obj.h"
 #include "scene/scene.h"
 #include "scene/scene_json.h"
+#include "support/scene_builders.h"
 
 namespace umbra {
 namespace {
@@ -360,7 +360,8 @@ TEST_F(Obj, MissingTextureFilesAreOneWarningEachAndKeepTheColour) {
     const Mesh mesh =
         load(std::string("mtllib model.mtl\n") + std::string(kTriangle) + "usemtl a\nf 1 2 3\n");
     ASSERT_EQ(warnings.size(), 2u);  // a.png and e.png; b is not used
-    EXPECT_TRUE(warnings[0].starts_with((folder / "a.png").string() + ": cannot read: ")) << warnings[0];
+    EXPECT_TRUE(warnings[0].starts_with((folder / "a.png").string() + ": cannot read: "))
+        << warnings[0];
     EXPECT_NE(warnings[1].find("e.png"), std::string::npos) << warnings[1];
     EXPECT_TRUE(same(mesh.materials[0].diffuse, vec3(1.0f, 0.0f, 0.0f)));
     EXPECT_EQ(mesh.materials[0].diffuseTexture, -1);
@@ -388,7 +389,7 @@ TEST_F(Obj, MapKdAndMapKeAreDecodedOnceEachRelativeToTheMtlFile) {
     EXPECT_EQ(mesh.textures[b.diffuseTexture].wrapS, Wrap::Repeat);
     EXPECT_EQ(b.emissiveTexture, b.diffuseTexture);
     EXPECT_TRUE(same(a.diffuse, vec3(0.5f)));  // Kd multiplies the texture
-    ASSERT_EQ(warnings.size(), 1u);  // -s is ignored
+    ASSERT_EQ(warnings.size(), 1u);            // -s is ignored
     EXPECT_NE(warnings[0].find("ignoring texture map options other than -clamp"), std::string::npos)
         << warnings[0];
 }
@@ -413,7 +414,8 @@ TEST_F(Obj, TextureThatDoesNotDecodeIsAnErrorNamingIt) {
         ADD_FAILURE() << "loaded";
     } catch (const InputError& error) {
         const std::string message = error.what();
-        EXPECT_TRUE(message.starts_with((folder / "bad.png").string() + ": cannot decode the texture"))
+        EXPECT_TRUE(
+            message.starts_with((folder / "bad.png").string() + ": cannot decode the texture"))
             << message;
     }
 }

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "pack/pack.h"
-#include "scene_builders.h"
+#include "support/scene_builders.h"
 
 namespace umbra {
 namespace {

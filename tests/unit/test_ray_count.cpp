@@ -5,27 +5,19 @@
 #include <gtest/gtest.h>
 
 #include "scene/procedural_mesh.h"
-#include "scene_builders.h"
+#include "support/both_backends.h"
 
 namespace umbra {
 namespace {
 
-using test::Backend;
+using test::BackendKind;
 
 class RayCount : public test::BothBackends {
 protected:
     std::uint64_t raysOf(const Scene& scene, Aov aov = Aov::None) const {
-        RenderSettings settings;
-        settings.aov = aov;
-        const PackedScene packed = pack(scene);
-        if (GetParam() == Backend::Gpu) {
-            VulkanRenderer& renderer = test::sharedRenderer();
-            renderer.render(packed, settings);
-            return renderer.lastRaysCast();
-        }
-        std::uint64_t rays = 0;
-        renderReference(packed, settings, &rays);
-        return rays;
+        RenderStats stats;
+        test::render(pack(scene), aov, GetParam(), 0, &stats);
+        return stats.rays;
     }
 };
 
@@ -105,9 +97,9 @@ TEST(RayCountWorkgroups, OverhangingWorkgroupsCountThePixelsInside) {
         options.validation = true;
         options.workgroupWidth = width;
         options.workgroupHeight = height;
-        VulkanRenderer renderer(options);
-        renderer.render(packed, {});
-        EXPECT_EQ(renderer.lastRaysCast(), 37u * 23u * 2u) << width << "x" << height;
+        RenderStats stats;
+        VulkanRenderer(options).render(packed, {}, &stats);
+        EXPECT_EQ(stats.rays, 37u * 23u * 2u) << width << "x" << height;
     }
 }
 
@@ -124,13 +116,13 @@ TEST(RayCountParity, BothBackendsCountTheSameRays) {
         scene.camera.width = 64;
         scene.camera.height = 48;
         const PackedScene packed = pack(scene);
-        std::uint64_t cpu = 0;
-        renderReference(packed, {}, &cpu);
-        VulkanRenderer& gpu = test::sharedRenderer();
-        gpu.render(packed, {});
-        EXPECT_EQ(gpu.lastRaysCast(), cpu);
+        RenderStats cpu;
+        RenderStats gpu;
+        test::render(packed, Aov::None, BackendKind::Cpu, 0, &cpu);
+        test::render(packed, Aov::None, BackendKind::Gpu, 0, &gpu);
+        EXPECT_EQ(gpu.rays, cpu.rays);
         // More than the primary rays: shadow rays were cast and counted.
-        EXPECT_GT(cpu, std::uint64_t(64 * 48 * scene.samples));
+        EXPECT_GT(cpu.rays, std::uint64_t(64 * 48 * scene.samples));
     }
 }
 

@@ -1,16 +1,16 @@
 // The shader side of the Vulkan backend: run-time compilation, --shader-dir and --define,
 // the workgroup size, and the one GPU data layout that host and shader share.
+#include <unistd.h>
 #include <cstddef>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 
-#include "embedded.h"
-#include "errors.h"
-#include "scene_builders.h"
+#include "base/embedded.h"
+#include "base/errors.h"
+#include "support/both_backends.h"
 #include "vulkan/shader_compiler.h"
 
 namespace umbra {
@@ -23,9 +23,8 @@ class ShaderFolder : public ::testing::Test {
 protected:
     void SetUp() override {
         folder_ = fs::temp_directory_path() /
-                  ("umbra-shaders-" + std::string(::testing::UnitTest::GetInstance()
-                                                      ->current_test_info()
-                                                      ->name()) +
+                  ("umbra-shaders-" +
+                   std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
                    "-" + std::to_string(::getpid()));
         fs::remove_all(folder_);
         fs::create_directories(folder_);
@@ -54,13 +53,15 @@ GpuOptions validatedOptions() {
 }
 
 TEST(ShaderCompiler, BuiltInShaderCompilesToSpirv) {
-    const std::vector<std::uint32_t> spirv = compileComputeShader(ShaderSources(), "raytrace.comp", {});
+    const std::vector<std::uint32_t> spirv =
+        compileComputeShader(ShaderSources(), "raytrace.comp", {});
     ASSERT_GT(spirv.size(), 5u);
     EXPECT_EQ(spirv[0], 0x07230203u);  // the SPIR-V magic number
 }
 
 TEST(ShaderCompiler, EveryShaderFileIsBuiltIn) {
-    for (const char* name : {"raytrace.comp", "layout.h", "camera.glsl", "intersect.glsl", "shade.glsl"}) {
+    for (const char* name :
+         {"raytrace.comp", "layout.h", "camera.glsl", "intersect.glsl", "shade.glsl"}) {
         EXPECT_TRUE(ShaderSources().read(name).has_value()) << name;
     }
     EXPECT_FALSE(ShaderSources().read("../CMakeLists.txt").has_value());

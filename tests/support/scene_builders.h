@@ -1,36 +1,18 @@
 #pragma once
 // Small scenes for known-answer tests, built in code so each test shows every number.
-#include <string>
-
-#include <glm/geometric.hpp>
+// (both_backends.h renders them.)
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
-#include "image/image.h"
-#include "pack/pack.h"
-#include "reference/raytrace.h"
 #include "scene/scene.h"
-#include "vulkan/vulkan_renderer.h"
 
 namespace umbra::test {
-
-enum class Backend { Cpu, Gpu };
 
 // Each component within `eps` (known answers are computed in float by hand).
 inline void expectVec(vec3 actual, vec3 expected, float eps = 1e-6f) {
     EXPECT_NEAR(actual.x, expected.x, eps);
     EXPECT_NEAR(actual.y, expected.y, eps);
     EXPECT_NEAR(actual.z, expected.z, eps);
-}
-
-// One Vulkan renderer per test process (creating one compiles the shader), with the
-// validation layer always on: any message fails the render, so the test (DESIGN.md).
-inline VulkanRenderer& sharedRenderer() {
-    static VulkanRenderer renderer([] {
-        GpuOptions options;
-        options.validation = true;
-        return options;
-    }());
-    return renderer;
 }
 
 // A 1x1 image whose one ray starts at (0, 0, 5) and goes along -z through the origin.
@@ -54,7 +36,9 @@ inline Material material(vec3 diffuse, vec3 specular = vec3(0.0f), float shinine
 }
 
 // The plane z = 0 facing the camera of onePixelScene(), with material 0.
-inline Plane facingPlane() { return Plane{vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 0}; }
+inline Plane facingPlane() {
+    return Plane{vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 0};
+}
 
 // Whether two points are within `tolerance` of each other, saying both when not.
 inline ::testing::AssertionResult near(vec3 actual, vec3 expected, float tolerance = 1e-5f) {
@@ -87,38 +71,5 @@ inline Light pointLight(vec3 position, vec3 diffuse = vec3(1.0f), vec3 specular 
     light.specular = specular;
     return light;
 }
-
-inline Image render(const PackedScene& packed, Aov aov = Aov::None, Backend backend = Backend::Cpu,
-                    unsigned threads = 0) {
-    RenderSettings settings;
-    settings.aov = aov;
-    settings.threads = threads;
-    if (backend == Backend::Gpu) return sharedRenderer().render(packed, settings);
-    return renderReference(packed, settings);
-}
-
-inline Image render(const Scene& scene, Aov aov = Aov::None, Backend backend = Backend::Cpu,
-                    unsigned threads = 0) {
-    return render(pack(scene), aov, backend, threads);
-}
-
-// A test body that runs once per backend (DESIGN.md "One test body runs for both backends").
-class BothBackends : public ::testing::TestWithParam<Backend> {
-protected:
-    Image render(const Scene& scene, Aov aov = Aov::None) const {
-        return test::render(scene, aov, GetParam());
-    }
-    vec3 renderOnePixel(const Scene& scene) const { return render(scene).at(0, 0); }
-};
-
-inline std::string backendName(const ::testing::TestParamInfo<Backend>& info) {
-    return info.param == Backend::Gpu ? "Gpu" : "Cpu";
-}
-
-#define UMBRA_ON_BOTH_BACKENDS(suite)                                                   \
-    INSTANTIATE_TEST_SUITE_P(, suite,                                                  \
-                             ::testing::Values(::umbra::test::Backend::Cpu,             \
-                                               ::umbra::test::Backend::Gpu),            \
-                             ::umbra::test::backendName)
 
 }  // namespace umbra::test

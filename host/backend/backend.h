@@ -1,0 +1,75 @@
+#pragma once
+// One interface for both backends (DESIGN.md "Backends"): what a backend is asked to render
+// besides the scene, what it reports, and the call itself, so that no caller forks on
+// which backend it holds.
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "image/image.h"
+#include "pack/pack.h"
+#include "shaders/layout.h"
+
+namespace umbra {
+
+// Debug outputs of cli.md `--aov`, or the lit colour.
+enum class Aov { None, Depth, Normal, Primitive, Shadow };
+
+struct RenderSettings {
+    Aov aov = Aov::None;
+    unsigned threads = 0;  // CPU reference: 0 = every core
+    // Called now and then from the calling thread with the share of the image done, 0..1.
+    std::function<void(double)> progress;
+};
+
+// The gpu::kAov* constant of the shaders.
+int aovConstant(Aov aov);
+
+// What the pixels of that output mean.
+ImageKind imageKindOf(Aov aov);
+
+// Which clock measured a time: the device's timestamp queries, the host's wall clock
+// (std::chrono::steady_clock), or none, for a step that the backend does not have.
+enum class Clock { None, Device, Host };
+
+struct Timing {
+    double seconds = 0.0;
+    Clock clock = Clock::None;
+};
+
+// "GPU timestamps", "host wall clock", "none".
+std::string clockName(Clock clock);
+
+// What one render did and how long its steps took.
+struct RenderStats {
+    std::uint64_t rays = 0;  // rays traced: camera and shadow rays (umbra bench)
+    Timing upload;           // the scene to the device
+    Timing shader;           // the tracing: the shader's dispatches, or the CPU's pixel loop
+    Timing readback;         // the image back to the host
+    Timing total;            // the whole render() call, host wall clock
+};
+
+class Backend {
+public:
+    virtual ~Backend() = default;
+
+    // "gpu" or "cpu", as --backend names it.
+    virtual std::string name() const = 0;
+    // The device that renders: the Vulkan device's name, or "cpu reference, N threads".
+    virtual std::string device() const = 0;
+    // The device's driver, where the backend has one ("" otherwise).
+    virtual std::string driver() const { return ""; }
+
+    // The image of shading.md for `scene`; `stats` (when given) gets what it did, with the
+    // total time measured here, the same way for every backend. Throws InputError or
+    // DeviceError.
+    Image render(const PackedScene& scene, const RenderSettings& settings,
+                 RenderStats* stats = nullptr);
+
+protected:
+    // The backend's own work: every field of `stats` but `total`.
+    virtual Image renderImage(const PackedScene& scene, const RenderSettings& settings,
+                              RenderStats& stats) = 0;
+};
+
+}  // namespace umbra
