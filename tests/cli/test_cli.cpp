@@ -480,7 +480,9 @@ TEST_F(Cli, BenchPrintsATableOnBothBackends) {
             << result.out;
     }
     const Result gpu = run(benchArgs(scene, {}));
-    for (const char* field : {"upload", "shader", "read-back", "baseline", "ratio"}) {
+    for (const char* field : {"upload", "shader", "read-back", "baseline", "ratio",
+                              "clocks: frame, upload and read-back host wall clock; shader GPU "
+                              "timestamps"}) {
         EXPECT_NE(gpu.out.find(field), std::string::npos) << field << " in\n" << gpu.out;
     }
 }
@@ -514,6 +516,11 @@ TEST_F(Cli, BenchJsonCountsTheSameRaysOnBothBackends) {
     }
     EXPECT_EQ(cpu["backend"], "cpu");
     EXPECT_FALSE(cpu["variants"][0].contains("shaderMs"));
+    // Which clock measured each time: lavapipe's queue has timestamps.
+    EXPECT_EQ(gpu["variants"][0]["clocks"],
+              nlohmann::json({{"frame", "host"}, {"upload", "host"}, {"shader", "device"},
+                              {"readback", "host"}}));
+    EXPECT_EQ(cpu["variants"][0]["clocks"], nlohmann::json({{"frame", "host"}}));
 }
 
 TEST_F(Cli, BenchRunsVariantsSideBySide) {
