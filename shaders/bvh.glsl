@@ -12,10 +12,6 @@
 // closestHit and each occluded query is one, so the count is of rays actually cast.
 uint raysCast = 0u;
 
-// 1 + 2 gamma(3) (PBRT): the slab test's rounding can only make the exit this much too
-// early, so a box that a ray touches is never missed.
-const float kBoxSlack = 1.00000036;
-
 // A BVH primitive: a sphere id, or a triangle's (layout.h primitive ids).
 bool intersectPrimitive(int primitive, Ray ray, float tMin, out float t, out vec2 barycentrics) {
     ivec4 counts = scene.counts;
@@ -43,23 +39,23 @@ precise float boxEntry(vec3 lower, vec3 upper, vec3 origin, vec3 inverseDirectio
     return enter <= exit * kBoxSlack ? enter : kInfinity;
 }
 
-// 1 / direction, with components too small to invert replaced by ±1e-30, so that the slab
-// test never multiplies 0 by infinity.
+// 1 / direction, with components too small to invert replaced by ±kSmallestDirection (layout.h).
 precise vec3 inverseOf(vec3 direction) {
     precise vec3 safe = direction;
     for (int axis = 0; axis < 3; ++axis) {
-        if (abs(safe[axis]) < 1e-30) safe[axis] = safe[axis] < 0.0 ? -1e-30 : 1e-30;
+        if (abs(safe[axis]) < kSmallestDirection) {
+            safe[axis] = safe[axis] < 0.0 ? -kSmallestDirection : kSmallestDirection;
+        }
     }
     return vec3(1.0) / safe;
 }
 
-// A traversal stack entry: an inner node's index (>= 0), or a leaf, negative, with its
-// first entry in the BVH primitive list and its count (< 16, layout.h kBvhMaxLeafSize).
+// A traversal stack entry (layout.h kBvhLeafCountBits): an inner node's index, or a leaf.
 int childReference(int link, int count) {
-    return count == kBvhInnerChild ? link : ~((link << 4) | count);
+    return count == kBvhInnerChild ? link : ~((link << kBvhLeafCountBits) | count);
 }
-int leafFirstOf(int reference) { return ~reference >> 4; }
-int leafCountOf(int reference) { return ~reference & 15; }
+int leafFirstOf(int reference) { return ~reference >> kBvhLeafCountBits; }
+int leafCountOf(int reference) { return ~reference & kBvhLeafCountMask; }
 
 // --- shading.md §2: closest hit — planes one by one, then the BVH, nearer child first ---
 bool closestHit(Ray ray, float tMin, out Hit hit) {

@@ -4,10 +4,6 @@
 
 #include "layout.h"
 
-// IEEE +infinity, for INFINITY: GLSL has no such literal, and glslang does not fold
-// uintBitsToFloat into a const initializer, so a macro.
-#define kInfinity uintBitsToFloat(0x7f800000u)
-
 // Reads the scene through what raytrace.comp declares: `scene`, sphereAt, planeAt,
 // triangleAt and triangleAttributesAt.
 
@@ -60,7 +56,7 @@ bool intersectSphere(Sphere sphere, Ray ray, float tMin, out float t) {
 bool intersectPlane(Plane plane, Ray ray, float tMin, out float t) {
     precise vec3 normal = vec3(plane.normal);
     precise float denominator = dot(ray.direction, normal);
-    if (abs(denominator) < 1e-8) return false;
+    if (abs(denominator) < kPlaneParallelLimit) return false;
     precise float candidate = dot(vec3(plane.point) - ray.origin, normal) / denominator;
     if (candidate > tMin) {
         t = candidate;
@@ -77,7 +73,7 @@ bool intersectTriangle(Triangle triangle, Ray ray, float tMin, out float t,
     precise vec3 edge2 = vec3(triangle.vertex2) - v0;
     precise vec3 p = cross(ray.direction, edge2);
     precise float determinant = dot(edge1, p);
-    if (abs(determinant) < 1e-12) return false;
+    if (abs(determinant) < kTriangleParallelLimit) return false;
     precise float inverse = 1.0 / determinant;
     precise vec3 s = ray.origin - v0;
     precise float b1 = dot(s, p) * inverse;

@@ -1,12 +1,18 @@
 // The GPU data layout, defined once (DESIGN.md): included by the shaders (GLSL) and by
-// host/pack (C++). Only vec4 / ivec4 / uvec4 members, so std140 and std430 agree and C++
-// needs no padding rules; host/pack/pack.cpp pins every size and offset with static_assert.
+// host/pack and host/reference (C++). Only vec4 / ivec4 / uvec4 members, so std140 and
+// std430 agree and C++ needs no padding rules; a static_assert beside each struct pins every
+// size and offset. Constants that both backends use are defined here, once.
 #ifndef UMBRA_LAYOUT_H
 #define UMBRA_LAYOUT_H
 
 #ifdef __cplusplus
+#include <bit>
+#include <cstddef>
+#include <cstdint>
+
 #include <glm/vec4.hpp>
 namespace umbra::gpu {
+using uint = std::uint32_t;
 using vec4 = glm::vec4;
 using ivec4 = glm::ivec4;
 using uvec4 = glm::uvec4;
@@ -67,6 +73,34 @@ UMBRA_CONST int kAovShadow = 4;
 // PackedScene order; -1 is no hit.
 UMBRA_CONST int kNoPrimitive = -1;
 
+// IEEE +infinity: no hit yet, a directional light's shadow ray, a box the ray misses. GLSL
+// has no such literal, so it is given by its bits; glslang does not fold uintBitsToFloat
+// into a const initializer, hence the macro on that side.
+UMBRA_CONST uint kInfinityBits = 0x7f800000u;
+#ifdef __cplusplus
+UMBRA_CONST float kInfinity = std::bit_cast<float>(kInfinityBits);
+#else
+#define kInfinity uintBitsToFloat(kInfinityBits)
+#endif
+
+// Floats carry the suffix f, valid in GLSL too, so that both compilers round the same
+// literal to the same float.
+
+// shading.md §2: no hit when |D · n| is below this (plane), or |det| (triangle).
+UMBRA_CONST float kPlaneParallelLimit = 1e-8f;
+UMBRA_CONST float kTriangleParallelLimit = 1e-12f;
+
+// shading.md §3a: a texture coordinate beyond this (or NaN) reads as 0, as floor() would
+// give no index.
+UMBRA_CONST float kLargestTextureCoordinate = 1e30f;
+
+// The slab test (bvh.glsl boxEntry): 1 + 2 gamma(3) (PBRT), the most its rounding can make
+// the exit too early, so a box that a ray touches is never missed.
+UMBRA_CONST float kBoxSlack = 1.00000036f;
+// Ray direction components smaller than this are replaced by ±this before inverting, so the
+// slab test never multiplies 0 by infinity.
+UMBRA_CONST float kSmallestDirection = 1e-30f;
+
 // Camera, image and scene-wide settings. The camera basis is shading.md §1's forward,
 // right, up' (computed once on the host).
 struct SceneUniforms {
@@ -84,6 +118,20 @@ struct SceneUniforms {
     // table that both backends read, so their texels decode identically.
     vec4 srgbToLinear[64];
 };
+#ifdef __cplusplus
+static_assert(sizeof(SceneUniforms) == 160 + 64 * 16);
+static_assert(offsetof(SceneUniforms, cameraPosition) == 0);
+static_assert(offsetof(SceneUniforms, cameraRight) == 16);
+static_assert(offsetof(SceneUniforms, cameraUp) == 32);
+static_assert(offsetof(SceneUniforms, cameraForward) == 48);
+static_assert(offsetof(SceneUniforms, background) == 64);
+static_assert(offsetof(SceneUniforms, ambient) == 80);
+static_assert(offsetof(SceneUniforms, image) == 96);
+static_assert(offsetof(SceneUniforms, counts) == 112);
+static_assert(offsetof(SceneUniforms, options) == 128);
+static_assert(offsetof(SceneUniforms, bvh) == 144);
+static_assert(offsetof(SceneUniforms, srgbToLinear) == 160);
+#endif
 
 // Push constants of one dispatch. The image is rendered in tiles (DESIGN.md "Vulkan"), into
 // a buffer that holds a band of rows [z, w) (so that no buffer exceeds
@@ -91,12 +139,21 @@ struct SceneUniforms {
 struct TileConstants {
     ivec4 origin;  // xy = the tile's first pixel, z = the band's first row, w = its end row
 };
+#ifdef __cplusplus
+static_assert(sizeof(TileConstants) == 16);
+#endif
 
 struct Sphere {
     vec4 centerRadius;  // xyz = centre S, w = radius r
     ivec4 info;         // x = material
 };
 UMBRA_CONST int kSphereWords = 2;
+#ifdef __cplusplus
+static_assert(sizeof(Sphere) == 32);
+static_assert(sizeof(Sphere) == 16 * kSphereWords);
+static_assert(offsetof(Sphere, centerRadius) == 0);
+static_assert(offsetof(Sphere, info) == 16);
+#endif
 
 struct Plane {
     vec4 point;   // xyz = Q
@@ -104,6 +161,13 @@ struct Plane {
     ivec4 info;   // x = material
 };
 UMBRA_CONST int kPlaneWords = 3;
+#ifdef __cplusplus
+static_assert(sizeof(Plane) == 48);
+static_assert(sizeof(Plane) == 16 * kPlaneWords);
+static_assert(offsetof(Plane, point) == 0);
+static_assert(offsetof(Plane, normal) == 16);
+static_assert(offsetof(Plane, info) == 32);
+#endif
 
 struct Triangle {
     vec4 vertex0;  // xyz, counter-clockwise seen from the front
@@ -116,6 +180,17 @@ struct Triangle {
                    // (index into the TriangleAttributes, or kNoAttributes)
 };
 UMBRA_CONST int kTriangleWords = 7;
+#ifdef __cplusplus
+static_assert(sizeof(Triangle) == 112);
+static_assert(sizeof(Triangle) == 16 * kTriangleWords);
+static_assert(offsetof(Triangle, vertex0) == 0);
+static_assert(offsetof(Triangle, vertex1) == 16);
+static_assert(offsetof(Triangle, vertex2) == 32);
+static_assert(offsetof(Triangle, normal0) == 48);
+static_assert(offsetof(Triangle, normal1) == 64);
+static_assert(offsetof(Triangle, normal2) == 80);
+static_assert(offsetof(Triangle, info) == 96);
+#endif
 
 // What only some triangles carry (shading.md §3a), kept apart so that plain meshes do not
 // pay for it: per corner the texture coordinates of sets 0 and 1 and the vertex colour.
@@ -128,6 +203,16 @@ struct TriangleAttributes {
     vec4 color2;
 };
 UMBRA_CONST int kTriangleAttributesWords = 6;
+#ifdef __cplusplus
+static_assert(sizeof(TriangleAttributes) == 96);
+static_assert(sizeof(TriangleAttributes) == 16 * kTriangleAttributesWords);
+static_assert(offsetof(TriangleAttributes, texcoords0) == 0);
+static_assert(offsetof(TriangleAttributes, texcoords1) == 16);
+static_assert(offsetof(TriangleAttributes, texcoords2) == 32);
+static_assert(offsetof(TriangleAttributes, color0) == 48);
+static_assert(offsetof(TriangleAttributes, color1) == 64);
+static_assert(offsetof(TriangleAttributes, color2) == 80);
+#endif
 
 struct Material {
     vec4 ambient;   // xyz = A_M
@@ -139,6 +224,16 @@ struct Material {
                     // z = emissive texture, w = its coordinate set
 };
 UMBRA_CONST int kMaterialWords = 6;
+#ifdef __cplusplus
+static_assert(sizeof(Material) == 96);
+static_assert(sizeof(Material) == 16 * kMaterialWords);
+static_assert(offsetof(Material, ambient) == 0);
+static_assert(offsetof(Material, diffuse) == 16);
+static_assert(offsetof(Material, specular) == 32);
+static_assert(offsetof(Material, emissive) == 48);
+static_assert(offsetof(Material, info) == 64);
+static_assert(offsetof(Material, textures) == 80);
+#endif
 
 // A texture: an image in the texel buffer and its wrap modes.
 struct Texture {
@@ -146,6 +241,12 @@ struct Texture {
     ivec4 wrap;   // x = along u (kWrapRepeat, kWrapClamp, kWrapMirror), y = along v
 };
 UMBRA_CONST int kTextureWords = 2;
+#ifdef __cplusplus
+static_assert(sizeof(Texture) == 32);
+static_assert(sizeof(Texture) == 16 * kTextureWords);
+static_assert(offsetof(Texture, image) == 0);
+static_assert(offsetof(Texture, wrap) == 16);
+#endif
 
 struct Light {
     vec4 position;     // xyz = L_P (point, spot)
@@ -157,6 +258,17 @@ struct Light {
     ivec4 info;        // x = type (kLightPoint, kLightSpot, kLightDirectional)
 };
 UMBRA_CONST int kLightWords = 7;
+#ifdef __cplusplus
+static_assert(sizeof(Light) == 112);
+static_assert(sizeof(Light) == 16 * kLightWords);
+static_assert(offsetof(Light, position) == 0);
+static_assert(offsetof(Light, direction) == 16);
+static_assert(offsetof(Light, diffuse) == 32);
+static_assert(offsetof(Light, specular) == 48);
+static_assert(offsetof(Light, attenuation) == 64);
+static_assert(offsetof(Light, cone) == 80);
+static_assert(offsetof(Light, info) == 96);
+#endif
 
 // An inner node of the BVH over the spheres and triangles (planes are unbounded and stay
 // outside), holding the boxes of its two children, so that one fetch tests both; node 0 is
@@ -172,10 +284,28 @@ struct UMBRA_CACHE_LINE BvhNode {
     ivec4 children;  // x = child 0's link, y = its count; z, w = child 1's
 };
 UMBRA_CONST int kBvhNodeWords = 4;
+#ifdef __cplusplus
+static_assert(sizeof(BvhNode) == 64);
+static_assert(sizeof(BvhNode) == 16 * kBvhNodeWords);
+static_assert(offsetof(BvhNode, x) == 0);
+static_assert(offsetof(BvhNode, y) == 16);
+static_assert(offsetof(BvhNode, z) == 32);
+static_assert(offsetof(BvhNode, children) == 48);
+#endif
 UMBRA_CONST int kBvhInnerChild = -1;
-// A leaf holds at most this many primitives: the traversals' stacks keep a leaf's count in
-// 4 bits (bvh.glsl childReference).
+// A traversal stack entry (bvh.glsl childReference) is an inner node's index (>= 0), or a
+// leaf, negative: ~(first << kBvhLeafCountBits | count), its count in the low bits and its
+// first entry in the BVH primitive list above them.
+UMBRA_CONST int kBvhLeafCountBits = 4;
+UMBRA_CONST int kBvhLeafCountMask = (1 << kBvhLeafCountBits) - 1;
+// A leaf holds at most this many primitives, a count that fits in kBvhLeafCountBits.
 UMBRA_CONST int kBvhMaxLeafSize = 8;
+// A BVH holds at most this many primitives (2^27), so that a leaf's first entry fits above
+// its count in a non-negative int.
+UMBRA_CONST int kBvhMaxPrimitives = 1 << (31 - kBvhLeafCountBits);
+#ifdef __cplusplus
+static_assert(kBvhMaxLeafSize <= kBvhLeafCountMask, "a leaf's count must fit in its bits");
+#endif
 
 // The rays a render traced (cli.md `umbra bench`): every closestHit and occluded query is
 // one. A 64-bit count in two words, x = low, y = high, because 64-bit atomics are optional
@@ -183,6 +313,9 @@ UMBRA_CONST int kBvhMaxLeafSize = 8;
 struct RayCounter {
     uvec4 rays;
 };
+#ifdef __cplusplus
+static_assert(sizeof(RayCounter) == 16);
+#endif
 
 // The BVH primitive list (binding kBindingBvhPrimitives) holds primitive ids (above): the
 // leaves' primitives, leaf after leaf. Triangles are stored in the order they appear there.

@@ -9,7 +9,7 @@
 // --- shading.md §3a: a coordinate on the texture's axis, by its wrap mode: in [0, 1]
 // (clamp), in one mirrored period [0, 2] (mirror), in [0, 1] (repeat) ---
 precise float wrapCoordinate(float u, int mode) {
-    if (!(abs(u) <= 1e30)) u = 0.0;  // NaN or infinite: floor() would give no index
+    if (!(abs(u) <= kLargestTextureCoordinate)) u = 0.0;  // NaN or infinite (layout.h)
     if (mode == kWrapClamp) return clamp(u, 0.0, 1.0);
     if (mode == kWrapMirror) return u - 2.0 * floor(u * 0.5);
     return u - floor(u);

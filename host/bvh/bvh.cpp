@@ -19,7 +19,6 @@ namespace {
 using glm::vec3;
 
 constexpr int kBins = 32;
-static_assert(gpu::kBvhMaxLeafSize < 16, "the traversals keep a leaf's count in 4 bits");
 constexpr int kSmallestSplit = 2;       // fewer primitives always make a leaf
 constexpr float kTraversalCost = 1.0f;  // relative to one primitive test
 // Past this depth the builder splits at the object median, so that no tree is deeper than
@@ -342,8 +341,8 @@ Bvh buildBvh(std::span<const Box> boxes, unsigned threads) {
     const auto start = std::chrono::steady_clock::now();
     Bvh bvh;
     if (boxes.empty()) return bvh;
-    // The traversals' stacks keep a leaf's first entry above 4 bits of its count.
-    if (boxes.size() > (std::size_t{1} << 27)) {
+    // The traversals' stacks keep a leaf's first entry above the bits of its count.
+    if (boxes.size() > static_cast<std::size_t>(gpu::kBvhMaxPrimitives)) {
         throw InputError("too many primitives for one BVH (at most 2^27)");
     }
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());

@@ -1,17 +1,11 @@
 // Mirrors shaders/bvh.glsl
 #include "reference/bvh.h"
 
-
 #include "pack/pack.h"
 
 namespace umbra::reference {
 
 namespace {
-
-// 1 + 2 gamma(3) (PBRT): the slab test's rounding can only make the exit this much too
-// early, so a box that a ray touches is never missed.
-constexpr float kBoxSlack = 1.00000036f;
-constexpr float kInfinity = INFINITY;
 
 // A BVH primitive: a sphere id, or a triangle's (shaders/layout.h primitive ids).
 bool intersectPrimitive(const PackedScene& scene, int primitive, const Ray& ray, float tMin,
@@ -41,29 +35,29 @@ vec3 childUpper(const gpu::BvhNode& node, int c) {
     const vec3 far = max(t0, t1);
     const float enter = max(max(near.x, near.y), max(near.z, tMin));
     const float exit = min(min(far.x, far.y), min(far.z, tMax));
-    return enter <= exit * kBoxSlack ? enter : kInfinity;
+    return enter <= exit * gpu::kBoxSlack ? enter : gpu::kInfinity;
 }
 
-// 1 / direction, with components too small to invert replaced by ±1e-30, so that the slab
-// test never multiplies 0 by infinity.
+// 1 / direction, with components too small to invert replaced by ±kSmallestDirection (layout.h).
 vec3 inverseOf(vec3 direction) {
     vec3 safe = direction;
     for (int axis = 0; axis < 3; ++axis) {
-        if (abs(safe[axis]) < 1e-30f) safe[axis] = safe[axis] < 0.0f ? -1e-30f : 1e-30f;
+        if (abs(safe[axis]) < gpu::kSmallestDirection) {
+            safe[axis] = safe[axis] < 0.0f ? -gpu::kSmallestDirection : gpu::kSmallestDirection;
+        }
     }
     return vec3(1.0f) / safe;
 }
 
-// A traversal stack entry: an inner node's index (>= 0), or a leaf, negative, with its
-// first entry in the BVH primitive list and its count (< 16, layout.h kBvhMaxLeafSize).
+// A traversal stack entry (layout.h kBvhLeafCountBits): an inner node's index, or a leaf.
 int childReference(int link, int count) {
-    return count == gpu::kBvhInnerChild ? link : ~((link << 4) | count);
+    return count == gpu::kBvhInnerChild ? link : ~((link << gpu::kBvhLeafCountBits) | count);
 }
 int leafFirstOf(int reference) {
-    return ~reference >> 4;
+    return ~reference >> gpu::kBvhLeafCountBits;
 }
 int leafCountOf(int reference) {
-    return ~reference & 15;
+    return ~reference & gpu::kBvhLeafCountMask;
 }
 
 }  // namespace
@@ -74,7 +68,7 @@ thread_local std::uint32_t raysCast = 0;
 bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) {
     raysCast = raysCast + 1;
     const ivec4 counts = scene.uniforms.counts;
-    hit.t = kInfinity;
+    hit.t = gpu::kInfinity;
     hit.primitive = gpu::kNoPrimitive;
     float t = 0.0f;
     vec2 barycentrics(0.0f);
@@ -122,16 +116,16 @@ bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) 
             }
             // Popped last in, first out: the nearer child is visited first; a nearer leaf
             // at once.
-            if (farEntry < kInfinity) {
+            if (farEntry < gpu::kInfinity) {
                 stack[size] = farReference;
                 entries[size] = farEntry;
                 size = size + 1;
             }
-            if (nearEntry < kInfinity && nearReference >= 0) {
+            if (nearEntry < gpu::kInfinity && nearReference >= 0) {
                 stack[size] = nearReference;
                 entries[size] = nearEntry;
                 size = size + 1;
-            } else if (nearEntry < kInfinity) {
+            } else if (nearEntry < gpu::kInfinity) {
                 leafFirst = leafFirstOf(nearReference);
                 leafCount = leafCountOf(nearReference);
             }
@@ -175,9 +169,9 @@ bool occluded(const PackedScene& scene, const Ray& ray, float tMax) {
         } else {
             const gpu::BvhNode& node = scene.bvhNodes[reference];
             const bool enters0 = boxEntry(childLower(node, 0), childUpper(node, 0), ray.origin,
-                                          inverseDirection, 0.0f, tMax) < kInfinity;
+                                          inverseDirection, 0.0f, tMax) < gpu::kInfinity;
             const bool enters1 = boxEntry(childLower(node, 1), childUpper(node, 1), ray.origin,
-                                          inverseDirection, 0.0f, tMax) < kInfinity;
+                                          inverseDirection, 0.0f, tMax) < gpu::kInfinity;
             const int reference0 = childReference(node.children.x, node.children.y);
             const int reference1 = childReference(node.children.z, node.children.w);
             // Any occluder will do: no ordering of the children.

@@ -33,7 +33,7 @@ bool intersectSphere(const Sphere& sphere, const Ray& ray, float tMin, float& t)
 bool intersectPlane(const Plane& plane, const Ray& ray, float tMin, float& t) {
     const vec3 normal = vec3(plane.normal);
     const float denominator = dot(ray.direction, normal);
-    if (abs(denominator) < 1e-8f) return false;
+    if (abs(denominator) < gpu::kPlaneParallelLimit) return false;
     const float candidate = dot(vec3(plane.point) - ray.origin, normal) / denominator;
     if (candidate > tMin) {
         t = candidate;
@@ -50,7 +50,7 @@ bool intersectTriangle(const Triangle& triangle, const Ray& ray, float tMin, flo
     const vec3 edge2 = vec3(triangle.vertex2) - v0;
     const vec3 p = cross(ray.direction, edge2);
     const float determinant = dot(edge1, p);
-    if (abs(determinant) < 1e-12f) return false;
+    if (abs(determinant) < gpu::kTriangleParallelLimit) return false;
     const float inverse = 1.0f / determinant;
     const vec3 s = ray.origin - v0;
     const float b1 = dot(s, p) * inverse;
@@ -144,8 +144,7 @@ Surface hitSurface(const PackedScene& scene, const Ray& ray, const Hit& hit) {
             const float b1 = hit.barycentrics.x;
             const float b2 = hit.barycentrics.y;
             surface.normal = normalize((1.0f - b1 - b2) * vec3(triangle.normal0) +
-                                       b1 * vec3(triangle.normal1) +
-                                       b2 * vec3(triangle.normal2));
+                                       b1 * vec3(triangle.normal1) + b2 * vec3(triangle.normal2));
         } else {
             surface.normal = surface.geometricNormal;
         }

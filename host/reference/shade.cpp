@@ -31,8 +31,7 @@ float spotFactor(const Light& light, vec3 L) {
 }
 
 // --- shading.md §3: lit = E_M + A_L ⊗ A_M + Σ vis_i * att_i * spot_i * (diff_i + spec_i) ---
-vec3 shade(const PackedScene& scene, const Ray& ray, const Surface& surface,
-           int& visibleLights) {
+vec3 shade(const PackedScene& scene, const Ray& ray, const Surface& surface, int& visibleLights) {
     const Material material = scene.materials[surface.material];
     const vec3 P = surface.position;
     const vec3 N = surface.normal;
@@ -50,8 +49,9 @@ vec3 shade(const PackedScene& scene, const Ray& ray, const Surface& surface,
     const vec3 diffuseColor = vec3(material.diffuse) * surface.color * texel;
     vec3 emissiveColor = vec3(material.emissive);
     if (material.textures.z != gpu::kNoTexture) {
-        emissiveColor = emissiveColor * sampleTexture(scene, material.textures.z,
-                                                      texcoordSet(surface.texcoords, material.textures.w));
+        emissiveColor =
+            emissiveColor * sampleTexture(scene, material.textures.z,
+                                          texcoordSet(surface.texcoords, material.textures.w));
     }
 
     vec3 lit = emissiveColor + vec3(scene.uniforms.ambient) * ambientColor;
@@ -80,7 +80,7 @@ vec3 shade(const PackedScene& scene, const Ray& ray, const Surface& surface,
         // §4: the shadow ray leaves from P + Ng * bias; point and spot lights only block
         // up to d - bias, directional lights at any distance.
         const Ray shadowRay = {P + surface.geometricNormal * shadowBias, L};
-        const float tMax = type == gpu::kLightDirectional ? INFINITY : d - shadowBias;
+        const float tMax = type == gpu::kLightDirectional ? gpu::kInfinity : d - shadowBias;
         if (occluded(scene, shadowRay, tMax)) continue;
         visibleLights = visibleLights + 1;
 
@@ -94,7 +94,8 @@ vec3 shade(const PackedScene& scene, const Ray& ray, const Surface& surface,
             sStr = dot(V, R);
         }
         vec3 spec = vec3(0.0f);
-        if (sStr > 0.0f) spec = pow(sStr, shininess) * (vec3(light.specular) * vec3(material.specular));
+        if (sStr > 0.0f)
+            spec = pow(sStr, shininess) * (vec3(light.specular) * vec3(material.specular));
 
         lit = lit + factor * (diff + spec);
     }

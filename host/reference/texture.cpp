@@ -8,7 +8,7 @@ namespace umbra::reference {
 // --- shading.md §3a: a coordinate on the texture's axis, by its wrap mode: in [0, 1]
 // (clamp), in one mirrored period [0, 2] (mirror), in [0, 1] (repeat) ---
 float wrapCoordinate(float u, int mode) {
-    if (!(abs(u) <= 1e30f)) u = 0.0f;  // NaN or infinite: floor() would give no index
+    if (!(abs(u) <= gpu::kLargestTextureCoordinate)) u = 0.0f;  // NaN or infinite (layout.h)
     if (mode == gpu::kWrapClamp) return clamp(u, 0.0f, 1.0f);
     if (mode == gpu::kWrapMirror) return u - 2.0f * floor(u * 0.5f);
     return u - floor(u);
@@ -56,7 +56,8 @@ vec3 sampleTexture(const PackedScene& scene, int index, vec2 uv) {
     const int i1 = wrapIndex(int(x0) + 1, width, map.wrap.x);
     const int j0 = wrapIndex(int(y0), height, map.wrap.y);
     const int j1 = wrapIndex(int(y0) + 1, height, map.wrap.y);
-    const vec3 top = fetchTexel(scene, map, i0, j0) * (1.0f - fx) + fetchTexel(scene, map, i1, j0) * fx;
+    const vec3 top =
+        fetchTexel(scene, map, i0, j0) * (1.0f - fx) + fetchTexel(scene, map, i1, j0) * fx;
     const vec3 bottom =
         fetchTexel(scene, map, i0, j1) * (1.0f - fx) + fetchTexel(scene, map, i1, j1) * fx;
     return top * (1.0f - fy) + bottom * fy;
