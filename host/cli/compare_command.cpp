@@ -53,11 +53,12 @@ int runCompare(const CompareOptions& options) {
                                                         cpu.primitive, gpu.shadow, cpu.shadow);
     std::cout << std::fixed << std::setprecision(4) << "gpu: " << gpuBackend->device()
               << "\ncpu: reference\n"
-              << "pixels over 2 levels: " << agreement.pixelsOverTwo << " of " << agreement.pixels
-              << " (" << 100.0 * agreement.shareOverTwo << "%, at most 0.1000%)\n"
+              << "pixels over " << kAgreementLevels << " levels: " << agreement.pixelsOverTwo
+              << " of " << agreement.pixels << " (" << 100.0 * agreement.shareOverTwo
+              << "%, at most " << kAgreementSharePercent << "%)\n"
               << "largest difference: " << agreement.largestDifference << " levels\n"
               << "mean absolute difference: " << agreement.meanAbsoluteDifference
-              << " levels (below 0.0500)\n"
+              << " levels (below " << kAgreementMeanLevels << ")\n"
               << "PSNR: "
               << (std::isinf(agreement.psnr) ? std::string("inf") : std::to_string(agreement.psnr))
               << " dB\n"

@@ -73,7 +73,7 @@ Agreement compareImages(const Image& a, const Image& b) {
         result.largestDifference = std::max(result.largestDifference, d);
     }
     for (std::size_t pixel = 0; pixel < result.pixels; ++pixel)
-        if (bytes.largestInPixel(pixel) > 2) ++result.pixelsOverTwo;
+        if (bytes.largestInPixel(pixel) > kAgreementLevels) ++result.pixelsOverTwo;
 
     const double channels = 3.0 * static_cast<double>(result.pixels);
     result.shareOverTwo =
@@ -83,10 +83,9 @@ Agreement compareImages(const Image& a, const Image& b) {
     result.psnr = sumSquared == 0 ? std::numeric_limits<double>::infinity()
                                   : 10.0 * std::log10(255.0 * 255.0 / meanSquared);
 
-    // shading.md §6. The share is tested on the counts, so exactly 0.1% passes without
-    // depending on how 0.001 rounds.
-    result.agree =
-        result.pixelsOverTwo * 1000 <= result.pixels && result.meanAbsoluteDifference < 0.05;
+    // shading.md §6.
+    result.agree = withinAgreementShare(result.pixelsOverTwo, result.pixels) &&
+                   result.meanAbsoluteDifference < kAgreementMeanLevels;
     return result;
 }
 

@@ -6,14 +6,29 @@
 
 namespace umbra {
 
+// shading.md §6's thresholds, here alone: used by compareImages, `umbra compare`'s report
+// and the parity tests. A pixel differs when some channel is more than kAgreementLevels
+// apart; at most one pixel in kAgreementShareDenominator (0.1%) may differ, and the mean
+// absolute difference must be below kAgreementMeanLevels.
+inline constexpr int kAgreementLevels = 2;
+inline constexpr std::size_t kAgreementShareDenominator = 1000;
+inline constexpr double kAgreementSharePercent = 100.0 / kAgreementShareDenominator;
+inline constexpr double kAgreementMeanLevels = 0.05;
+
+// Whether `count` of `pixels` is within the 0.1%. Tested on the counts, so that exactly
+// 0.1% passes without depending on how 0.001 rounds.
+constexpr bool withinAgreementShare(std::size_t count, std::size_t pixels) {
+    return count * kAgreementShareDenominator <= pixels;
+}
+
 struct Agreement {
-    std::size_t pixels = 0;           // pixels compared
-    std::size_t pixelsOverTwo = 0;    // pixels with some channel more than 2 levels apart
-    double shareOverTwo = 0.0;        // pixelsOverTwo / pixels
-    int largestDifference = 0;        // in levels, over all channels
+    std::size_t pixels = 0;         // pixels compared
+    std::size_t pixelsOverTwo = 0;  // pixels with some channel more than kAgreementLevels apart
+    double shareOverTwo = 0.0;      // pixelsOverTwo / pixels
+    int largestDifference = 0;      // in levels, over all channels
     double meanAbsoluteDifference = 0.0;  // in levels, over all channels of all pixels
-    double psnr = 0.0;                // dB; +infinity for identical images
-    bool agree = false;               // share <= 0.1% and mean < 0.05 levels
+    double psnr = 0.0;                    // dB; +infinity for identical images
+    bool agree = false;                   // within the share and below the mean above
 };
 
 // Compares two images of the same size and kind (throws InputError otherwise).

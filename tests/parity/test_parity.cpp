@@ -63,7 +63,7 @@ void expectParity(const Scene& scene, const std::string& name) {
     // one ulp flips a hit.
     const std::size_t pixels = cpu.colour.pixels.size();
     const std::size_t mismatches = primitiveMismatches(cpu.primitive, gpu.primitive);
-    const bool primitivesAgree = mismatches * 1000 <= pixels;
+    const bool primitivesAgree = withinAgreementShare(mismatches, pixels);
     const Agreement agreement = compareImages(cpu.colour, gpu.colour);
 
     ::testing::Test::RecordProperty("primitiveMismatches", std::to_string(mismatches));
