@@ -38,6 +38,7 @@ add_executable(umbra_unit_tests
   unit/test_shade.cpp
   unit/test_raytrace.cpp
   unit/test_shader.cpp
+  unit/test_mirror.cpp
   unit/test_validation.cpp
   unit/test_bvh.cpp
   unit/test_texture.cpp
