@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -59,11 +61,41 @@ TEST(ShaderCompiler, BuiltInShaderCompilesToSpirv) {
     EXPECT_EQ(spirv[0], 0x07230203u);  // the SPIR-V magic number
 }
 
+// The built-in shaders are the shaders/ folder as it is: every file of it (its .comp, .glsl
+// and .h), no other, with the same text.
 TEST(ShaderCompiler, EveryShaderFileIsBuiltIn) {
-    for (const char* name :
-         {"raytrace.comp", "layout.h", "camera.glsl", "intersect.glsl", "shade.glsl"}) {
-        EXPECT_TRUE(ShaderSources().read(name).has_value()) << name;
+    std::map<std::string, std::string> folder;
+    for (const fs::directory_entry& entry :
+         fs::directory_iterator(fs::path(UMBRA_SOURCE_DIR) / "shaders")) {
+        const std::string extension = entry.path().extension().string();
+        if (!entry.is_regular_file() ||
+            (extension != ".comp" && extension != ".glsl" && extension != ".h")) {
+            continue;
+        }
+        std::ifstream in(entry.path(), std::ios::binary);
+        std::ostringstream text;
+        text << in.rdbuf();
+        folder[entry.path().filename().string()] = text.str();
     }
+    std::map<std::string, std::string> builtIn;
+    for (const embedded::File& file : embedded::shaderFiles()) {
+        EXPECT_TRUE(builtIn.emplace(std::string(file.name), std::string(file.text)).second)
+            << file.name << " is built in twice";
+    }
+    for (const auto& [name, text] : folder) {
+        const auto file = builtIn.find(name);
+        if (file == builtIn.end()) {
+            ADD_FAILURE() << "shaders/" << name << " is not built in";
+            continue;
+        }
+        EXPECT_EQ(file->second, text) << "the built-in " << name << " differs from shaders/";
+        EXPECT_EQ(ShaderSources().read(name), text) << name;
+    }
+    for (const auto& [name, text] : builtIn) {
+        EXPECT_TRUE(folder.count(name)) << "the built-in " << name << " is not in shaders/";
+    }
+    EXPECT_TRUE(folder.count("raytrace.comp"));
+    EXPECT_TRUE(folder.count("layout.h"));
     EXPECT_FALSE(ShaderSources().read("../CMakeLists.txt").has_value());
 }
 
@@ -143,7 +175,7 @@ TEST(Workgroup, LargerThanTheDeviceAllowsIsAnInputError) {
 // DESIGN.md: layout.h is the one definition; glslang must lay out every member of the
 // shader's blocks where the C++ static_asserts put it, or the shader would read the wrong
 // numbers. (The scene's arrays are texel buffers that raytrace.comp reads slot by slot in
-// layout.h's member order; pack.cpp pins each struct's size to its k...Words slots.)
+// layout.h's member order; layout.h pins each struct's size to its k...Words slots.)
 TEST(Layout, ShaderAndHostAgreeOnEveryOffsetAndSize) {
     const auto members = reflectShaderMembers(ShaderSources(), "raytrace.comp", {});
     const auto expect = [&](const std::string& name, std::size_t offset, std::size_t stride) {
