@@ -300,10 +300,10 @@ UMBRA_CONST int kBvhLeafCountBits = 4;
 UMBRA_CONST int kBvhLeafCountMask = (1 << kBvhLeafCountBits) - 1;
 // A leaf holds at most this many primitives, a count that fits in kBvhLeafCountBits.
 UMBRA_CONST int kBvhMaxLeafSize = 8;
-// A BVH holds at most this many primitives (2^27), so that a leaf's first entry fits above
-// its count in a non-negative int.
-UMBRA_CONST int kBvhMaxPrimitives = 1 << (31 - kBvhLeafCountBits);
 #ifdef __cplusplus
+// The builder's limit (2^27 primitives), so that a leaf's first entry fits above its count
+// in a non-negative int.
+UMBRA_CONST int kBvhMaxPrimitives = 1 << (31 - kBvhLeafCountBits);
 static_assert(kBvhMaxLeafSize <= kBvhLeafCountMask, "a leaf's count must fit in its bits");
 #endif
 
