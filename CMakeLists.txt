@@ -63,6 +63,11 @@ add_library(umbra_scene STATIC
   host/scene/mesh.cpp
   host/scene/obj.cpp
   host/scene/gltf.cpp
+  host/scene/gltf_accessors.cpp
+  host/scene/gltf_primitives.cpp
+  host/scene/gltf_materials.cpp
+  host/scene/gltf_scene.cpp
+  host/scene/scene_files.cpp
   host/scene/image_decode.cpp
   host/scene/framing.cpp
   host/scene/procedural_mesh.cpp

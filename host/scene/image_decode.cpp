@@ -1,6 +1,7 @@
 #include "scene/image_decode.h"
 
 #include <csetjmp>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -15,7 +16,7 @@ namespace umbra {
 namespace {
 
 [[noreturn]] void refuse(const std::string& name, const std::string& why) {
-    throw InputError(withoutControlCharacters(name + ": cannot decode the texture: " + why));
+    failInput(name, "cannot decode the texture: " + why);
 }
 
 void checkSize(std::uint64_t width, std::uint64_t height, const std::string& name) {

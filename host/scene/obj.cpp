@@ -4,15 +4,12 @@
 #include "scene/obj.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
 #include <set>
-#include <system_error>
 #include <utility>
 
 #include <glm/geometric.hpp>
@@ -28,56 +25,8 @@ constexpr auto npos = std::string_view::npos;
 
 // ---- One-line messages --------------------------------------------------------------------
 
-// Text from the file, for a message: quoted, ASCII, short.
-std::string shownText(std::string_view text) {
-    constexpr std::size_t kMaxShown = 40;
-    constexpr char kHex[] = "0123456789abcdef";
-    std::string shown = "\"";
-    for (std::size_t i = 0; i < text.size() && i < kMaxShown; ++i) {
-        const auto byte = static_cast<unsigned char>(text[i]);
-        if (byte < 0x20 || byte >= 0x7f || byte == '"' || byte == '\\') {
-            shown += "\\x";
-            shown += kHex[byte >> 4];
-            shown += kHex[byte & 0xf];
-        } else {
-            shown += static_cast<char>(byte);
-        }
-    }
-    return shown + (text.size() > kMaxShown ? "...\"" : "\"");
-}
-
 std::string plural(std::size_t count, std::string_view one, std::string_view many) {
     return std::to_string(count) + " " + std::string(count == 1 ? one : many);
-}
-
-// ---- Reading files ------------------------------------------------------------------------
-
-std::string readModelFile(const std::filesystem::path& file) {
-    const std::string fileName = file.string();
-    const auto fail = [&](const std::string& reason) -> void {
-        throw InputError(withoutControlCharacters(fileName + ": cannot read: " + reason));
-    };
-    const std::string tooLarge = "larger than 1 GiB, the limit for a model file";
-    std::error_code error;
-    if (std::filesystem::is_directory(file, error)) fail("is a directory");
-    const std::uintmax_t size = std::filesystem::file_size(file, error);
-    if (!error && size > kMaxModelBytes) fail(tooLarge);
-
-    errno = 0;
-    std::ifstream in(file, std::ios::binary);
-    if (!in) {
-        fail(errno != 0 ? std::generic_category().message(errno) : std::string("cannot open"));
-    }
-    // In chunks rather than trusting file_size: a pipe or /dev/zero has none.
-    std::string text;
-    std::vector<char> chunk(std::size_t{1} << 16);
-    while (in) {
-        in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
-        text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
-        if (text.size() > kMaxModelBytes) fail(tooLarge);
-    }
-    if (in.bad()) fail("read error");
-    return text;
 }
 
 // ---- Lines and tokens ---------------------------------------------------------------------
@@ -134,7 +83,7 @@ public:
             arguments = line;
             keyword = nextToken(arguments);
             if (keyword.empty()) continue;
-            if (!isKeyword(keyword)) fail("not an OBJ/MTL statement: " + shownText(keyword));
+            if (!isKeyword(keyword)) fail("not an OBJ/MTL statement: " + quotedText(keyword));
             return true;
         }
         return false;
@@ -142,10 +91,7 @@ public:
 
     std::size_t line() const { return number; }
 
-    [[noreturn]] void fail(const std::string& what) const {
-        throw InputError(
-            withoutControlCharacters(fileName + ":" + std::to_string(number) + ": " + what));
-    }
+    [[noreturn]] void fail(const std::string& what) const { failInput(where(), what); }
     std::string where() const { return fileName + ":" + std::to_string(number); }
 
 private:
@@ -167,7 +113,7 @@ public:
         if (kinds.size() > kMaxKinds) {
             warn(lines.where() + ": ignoring this and any further unknown statements");
         } else {
-            warn(lines.where() + ": ignoring " + shownText(keyword) + " statements");
+            warn(lines.where() + ": ignoring " + quotedText(keyword) + " statements");
         }
     }
 
@@ -187,7 +133,7 @@ float number(std::string_view token, const LineReader& lines) {
     const bool signTwice = digits.size() < token.size() && digits.starts_with('-');
     if (digits.empty() || signTwice || stop != end || error == std::errc::invalid_argument ||
         std::isnan(value)) {
-        lines.fail(shownText(token) + " is not a number");
+        lines.fail(quotedText(token) + " is not a number");
     }
     // Out of double's range: too small (1e-400, which is 0 in float) or too large.
     const bool underflow = error == std::errc::result_out_of_range &&
@@ -195,7 +141,7 @@ float number(std::string_view token, const LineReader& lines) {
     if (underflow) return 0.0f;
     if (error == std::errc::result_out_of_range ||
         !(std::fabs(value) <= std::numeric_limits<float>::max())) {
-        lines.fail(shownText(token) + " is out of float range (magnitude above 3.4e38)");
+        lines.fail(quotedText(token) + " is out of float range (magnitude above 3.4e38)");
     }
     return static_cast<float>(value);
 }
@@ -236,7 +182,7 @@ std::string textureMap(std::string_view arguments, std::string_view keyword,
         const std::string_view option = nextToken(peek);
         const auto known = kValues.find(option);
         if (known == kValues.end()) {
-            lines.fail(std::string(keyword) + ": unknown option " + shownText(option));
+            lines.fail(std::string(keyword) + ": unknown option " + quotedText(option));
         }
         std::vector<std::string_view> values;
         for (std::size_t i = 0; i < known->second; ++i) {
@@ -251,7 +197,7 @@ std::string textureMap(std::string_view arguments, std::string_view keyword,
             peek = next;
         }
         if (values.empty())
-            lines.fail(std::string(keyword) + ": " + shownText(option) + " needs a value");
+            lines.fail(std::string(keyword) + ": " + quotedText(option) + " needs a value");
         if (option == "-clamp") {
             if (values[0] != "on" && values[0] != "off") {
                 lines.fail(std::string(keyword) + ": -clamp must be on or off");
@@ -354,7 +300,7 @@ private:
     }
 
     [[noreturn]] void badCorner(std::string_view token) const {
-        lines.fail(shownText(token) + " is not a face vertex (v, v/vt, v//vn or v/vt/vn)");
+        lines.fail(quotedText(token) + " is not a face vertex (v, v/vt, v//vn or v/vt/vn)");
     }
 
     // "7", "7/3", "7//2" or "7/3/2", each index 1-based or negative (from the end so far).
@@ -413,8 +359,8 @@ private:
             lines.fail("a face needs at least 3 vertices, this one has " +
                        std::to_string(corners.size()));
         }
-        if (corners.size() - 2 > kMaxObjTriangles - mesh.triangles.size()) {
-            lines.fail("more than " + std::to_string(kMaxObjTriangles) +
+        if (corners.size() - 2 > kMaxModelTriangles - mesh.triangles.size()) {
+            lines.fail("more than " + std::to_string(kMaxModelTriangles) +
                        " triangles, umbra's limit for a model");
         }
         // shading.md §2: vertex normals only where every corner has a usable one.
@@ -468,7 +414,7 @@ private:
             if (!loadedLibraries.insert(file.lexically_normal().string()).second) continue;
             std::string text;
             try {
-                text = readModelFile(file);
+                text = readFileBounded(file, file.string(), kModelFileLimit);
             } catch (const InputError& error) {
                 // The issue: a missing .mtl file is a warning, not an error.
                 warn(lines.where() + ": " + error.what() + "; using the default material");
@@ -480,7 +426,7 @@ private:
                 material.diffuseMap = texturePath(file, material.diffuseMap);
                 material.emissiveMap = texturePath(file, material.emissiveMap);
                 if (!library.emplace(materialName, std::move(material)).second) {
-                    warn(file.string() + ": material " + shownText(materialName) +
+                    warn(file.string() + ": material " + quotedText(materialName) +
                          " is also defined by an earlier .mtl file, which is used");
                 }
             }
@@ -516,7 +462,7 @@ private:
                     // After a missing .mtl file its warning says it all.
                     if (!libraryMissing) {
                         warn(fileName + ":" + std::to_string(line) + ": material " +
-                             shownText(material) + " is not defined by any .mtl file; using the " +
+                             quotedText(material) + " is not defined by any .mtl file; using the " +
                              "default material");
                     }
                     resolved[s] = defaultMaterial();
@@ -551,7 +497,7 @@ private:
         } else {
             std::string bytes;
             try {
-                bytes = readModelFile(file);
+                bytes = readFileBounded(file, file, kModelFileLimit);
             } catch (const InputError& error) {
                 warn(std::string(error.what()) + "; the material keeps its colour");
                 imageSlots.emplace(file, -1);
@@ -561,8 +507,8 @@ private:
             mesh.images.push_back(decodeImage(bytes, file));
             decodedTexels += mesh.images.back().rgba.size() / 4;
             if (decodedTexels > kMaxModelTexels) {
-                throw InputError(withoutControlCharacters(
-                    fileName + ": the model's textures have more than 2^28 texels, umbra's limit"));
+                failInput(fileName,
+                          "the model's textures have more than 2^28 texels, umbra's limit");
             }
             imageSlots.emplace(file, image);
         }
@@ -626,7 +572,7 @@ std::vector<MtlMaterial> parseMtl(std::string_view text, const std::string& file
             skipping = !names.insert(material).second;
             hasAmbient = false;
             if (skipping) {
-                warn(lines.where() + ": material " + shownText(material) +
+                warn(lines.where() + ": material " + quotedText(material) +
                      " is defined twice; the first definition is used");
                 continue;
             }
@@ -696,7 +642,8 @@ Mesh parseObj(std::string_view text, const std::string& fileName,
 }
 
 Mesh loadObj(const std::filesystem::path& file, const Warnings& warn) {
-    return parseObj(readModelFile(file), file.string(), file.parent_path(), warn);
+    return parseObj(readFileBounded(file, file.string(), kModelFileLimit), file.string(),
+                    file.parent_path(), warn);
 }
 
 }  // namespace umbra

@@ -1,7 +1,5 @@
 #pragma once
 // Wavefront OBJ models and their MTL materials, read strictly by hand (README "Meshes").
-#include <cstddef>
-#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -9,13 +7,9 @@
 
 #include "scene/mesh.h"
 #include "scene/scene.h"
+#include "scene/scene_files.h"
 
 namespace umbra {
-
-// Files above this are refused before they are read.
-inline constexpr std::uintmax_t kMaxModelBytes = std::uintmax_t{1} << 30;  // 1 GiB
-// A bound on what a small file of many-cornered faces can ask for (about 6 GB of Scene).
-inline constexpr std::size_t kMaxObjTriangles = std::size_t{1} << 26;
 
 // Reads an .obj file and the .mtl files it names (relative to its folder). The mesh's
 // materials are those its faces use, in the order of first use; faces without a usable
@@ -37,8 +31,8 @@ Mesh parseObj(std::string_view text, const std::string& fileName,
 // reader loads these.
 struct MtlMaterial {
     Material material;
-    std::string diffuseMap;   // map_Kd
-    std::string emissiveMap;  // map_Ke
+    std::string diffuseMap;           // map_Kd
+    std::string emissiveMap;          // map_Ke
     Wrap diffuseWrap = Wrap::Repeat;  // -clamp on: Clamp
     Wrap emissiveWrap = Wrap::Repeat;
 };

@@ -6,11 +6,9 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
@@ -18,7 +16,6 @@
 #include <span>
 #include <string>
 #include <string_view>
-#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -30,6 +27,7 @@
 #include "scene/gltf.h"
 #include "scene/mesh.h"
 #include "scene/obj.h"
+#include "scene/scene_files.h"
 
 namespace umbra {
 namespace {
@@ -37,23 +35,6 @@ namespace {
 using nlohmann::json;
 using Keys = std::span<const std::string_view>;
 using MaterialIndex = std::map<std::string, int, std::less<>>;
-
-// Far beyond any hand-written scene; a bound on what one bad path (/dev/zero) can cost.
-constexpr std::uintmax_t kMaxSceneBytes = std::uintmax_t{256} << 20;
-
-// ---- One-line messages --------------------------------------------------------------------
-
-[[noreturn]] void fail(const std::string& fileName, std::string_view what) {
-    throw InputError(withoutControlCharacters(fileName + ": " + std::string(what)));
-}
-
-// Text from the file, for a message: JSON-quoted (so escaped and ASCII) and kept short.
-std::string jsonQuoted(std::string_view text) {
-    constexpr std::size_t kMaxShown = 64;
-    std::string shown = json(std::string(text)).dump(-1, ' ', /*ensure_ascii=*/true);
-    if (shown.size() > kMaxShown) shown = shown.substr(0, kMaxShown) + "...";
-    return shown;
-}
 
 // ---- JSON paths: objects[3].radius, materials.red.shininess, camera.position[1] -----------
 
@@ -67,7 +48,7 @@ bool isPlainKey(std::string_view key) {
 
 // A key that would make the path ambiguous ("a.b", "", a space) is written ["a.b"].
 std::string keyPath(const std::string& parent, std::string_view key) {
-    if (!isPlainKey(key)) return parent + "[" + jsonQuoted(key) + "]";
+    if (!isPlainKey(key)) return parent + "[" + quotedText(key) + "]";
     return parent.empty() ? std::string(key) : parent + "." + std::string(key);
 }
 
@@ -108,7 +89,7 @@ public:
     }
     bool key(string_t& key) override {
         if (open.back().value->contains(key)) {
-            fail(fileName, keyPath(openPath(), key) + ": duplicate key");
+            failInput(fileName, keyPath(openPath(), key) + ": duplicate key");
         }
         open.back().key = key;
         return true;
@@ -143,7 +124,7 @@ public:
             if (static_cast<unsigned char>(c) >= 0x80) c = '?';
         }
         if (reason.size() > kMaxReason) reason = reason.substr(0, kMaxReason) + "...";
-        fail(fileName, "not valid JSON: " + reason);
+        failInput(fileName, "not valid JSON: " + reason);
     }
 
 private:
@@ -196,11 +177,11 @@ private:
 json parseTree(std::string_view text, const std::string& fileName) {
     // The parser's "unexpected end of input" at line 1, column 1 would not say what happened.
     if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) {
-        fail(fileName, "not valid JSON: the text is empty");
+        failInput(fileName, "not valid JSON: the text is empty");
     }
     TreeBuilder builder(text, fileName);
     // parse_error() throws, so false is not expected; it is still an error, not a scene.
-    if (!json::sax_parse(text.begin(), text.end(), &builder)) fail(fileName, "not valid JSON");
+    if (!json::sax_parse(text.begin(), text.end(), &builder)) failInput(fileName, "not valid JSON");
     return builder.takeRoot();
 }
 
@@ -228,11 +209,11 @@ public:
     const json& value() const { return *data; }
 
     [[noreturn]] void fail(std::string_view what) const {
-        umbra::fail(*fileName, (path.empty() ? "(root)" : path) + ": " + std::string(what));
+        failInput(*fileName, (path.empty() ? "(root)" : path) + ": " + std::string(what));
     }
     // For a field that is absent, or whose error is about its absence (camera.up).
     [[noreturn]] void failAt(std::string_view key, std::string_view what) const {
-        umbra::fail(*fileName, keyPath(path, key) + ": " + std::string(what));
+        failInput(*fileName, keyPath(path, key) + ": " + std::string(what));
     }
 
     Node child(std::string_view key, const json& value) const {
@@ -294,9 +275,9 @@ public:
         std::string expected;
         for (std::size_t i = 0; i < N; ++i) {
             if (names[i].name == given) return names[i].value;
-            expected += (i == 0 ? "" : i + 1 == N ? " or " : ", ") + jsonQuoted(names[i].name);
+            expected += (i == 0 ? "" : i + 1 == N ? " or " : ", ") + quotedText(names[i].name);
         }
-        fail("must be " + expected + ", not " + jsonQuoted(given));
+        fail("must be " + expected + ", not " + quotedText(given));
     }
 
     // Vectors are arrays of 3 numbers (scene-format.md).
@@ -529,7 +510,7 @@ int readMaterialName(const Object& o, const MaterialIndex& materials) {
     const Node node = o.need("material");
     const std::string name = node.text();
     const auto found = materials.find(name);
-    if (found == materials.end()) node.fail("unknown material " + jsonQuoted(name));
+    if (found == materials.end()) node.fail("unknown material " + quotedText(name));
     return found->second;
 }
 
@@ -573,7 +554,7 @@ void readMesh(const Object& o, const MaterialIndex& materials, const MeshFiles& 
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     const bool gltf = extension == ".gltf" || extension == ".glb";
     if (!gltf && extension != ".obj")
-        fileNode.fail("must be a .gltf, .glb or .obj file, not " + jsonQuoted(file));
+        fileNode.fail("must be a .gltf, .glb or .obj file, not " + quotedText(file));
     MeshTransform transform;
     if (auto v = o.get("transform")) transform = readTransform(Object(*v));
     std::optional<int> material;
@@ -589,7 +570,7 @@ void readMesh(const Object& o, const MaterialIndex& materials, const MeshFiles& 
     }
     if (!transformMesh(mesh, transformMatrix(transform))) {
         o.self().failAt("transform",
-                        "moves a vertex of " + jsonQuoted(file) + " out of float range");
+                        "moves a vertex of " + quotedText(file) + " out of float range");
     }
     addMesh(scene, mesh, material);
 }
@@ -663,31 +644,6 @@ Scene readScene(const Object& root, const MeshFiles& files) {
     return scene;
 }
 
-std::string readFile(const std::filesystem::path& file, const std::string& fileName) {
-    std::error_code error;
-    if (std::filesystem::is_directory(file, error)) fail(fileName, "cannot read: is a directory");
-    const std::uintmax_t size = std::filesystem::file_size(file, error);
-    const std::string tooLarge = "cannot read: larger than 256 MiB, the limit for a scene";
-    if (!error && size > kMaxSceneBytes) fail(fileName, tooLarge);
-
-    errno = 0;
-    std::ifstream in(file, std::ios::binary);
-    if (!in) {
-        fail(fileName, "cannot read: " + (errno != 0 ? std::generic_category().message(errno)
-                                                     : std::string("cannot open")));
-    }
-    // Read in chunks rather than trust file_size: a pipe or /dev/zero has none.
-    std::string text;
-    std::vector<char> chunk(std::size_t{1} << 16);
-    while (in) {
-        in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
-        text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
-        if (text.size() > kMaxSceneBytes) fail(fileName, tooLarge);
-    }
-    if (in.bad()) fail(fileName, "cannot read: read error");
-    return text;
-}
-
 }  // namespace
 
 Scene parseSceneJson(std::string_view text, const std::string& fileName,
@@ -698,7 +654,8 @@ Scene parseSceneJson(std::string_view text, const std::string& fileName,
 
 Scene loadSceneJson(const std::filesystem::path& file, const Warnings& warn) {
     const std::string fileName = file.string();
-    return parseSceneJson(readFile(file, fileName), fileName, file.parent_path(), warn);
+    return parseSceneJson(readFileBounded(file, fileName, kSceneFileLimit), fileName,
+                          file.parent_path(), warn);
 }
 
 }  // namespace umbra

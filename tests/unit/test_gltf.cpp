@@ -347,7 +347,8 @@ TEST_F(Gltf, BufferOutsideTheModelsFolderIsAnError) {
 TEST_F(Gltf, FolderUriIsAnError) {
     fs::create_directories(folder / "sub" / "data.bin");
     const std::string message = error(externalBuffer("data.bin"), "sub/model.gltf");
-    EXPECT_NE(message.find("is not a regular file"), std::string::npos) << message;
+    EXPECT_NE(message.find("file \"data.bin\": cannot read: is a directory"), std::string::npos)
+        << message;
 }
 
 TEST_F(Gltf, UnknownRequiredExtensionIsRefusedByName) {
@@ -560,7 +561,9 @@ TEST_F(Gltf, BadImagesAreOneLineErrorsNamingThem) {
         << message;
 
     message = error(texturedModel("missing.png"));
-    EXPECT_NE(message.find("\"missing.png\" does not exist"), std::string::npos) << message;
+    EXPECT_NE(message.find("\"missing.png\": cannot read: No such file or directory"),
+              std::string::npos)
+        << message;
 
     write("../outside.png", test::encodePng(2, 1, 4, kTwoTexels));
     message = error(texturedModel("../outside.png"));
@@ -569,7 +572,8 @@ TEST_F(Gltf, BadImagesAreOneLineErrorsNamingThem) {
 
     fs::create_directories(folder / "folder.png");
     message = error(texturedModel("folder.png"));
-    EXPECT_NE(message.find("is not a regular file"), std::string::npos) << message;
+    EXPECT_NE(message.find("\"folder.png\": cannot read: is a directory"), std::string::npos)
+        << message;
 
     write("tex.png", test::encodePng(2, 1, 4, kTwoTexels));
     message = error(texturedModel("tex.png", R"({"index":7})"));

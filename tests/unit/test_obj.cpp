@@ -823,8 +823,9 @@ TEST_F(MeshObject, FileErrorsNameTheJsonPath) {
     };
     expectFileError(R"("nowhere.obj")",
                     (folder / "nowhere.obj").string() + ": cannot read: No such file");
-    expectFileError(R"("models/Suzanne.gltf")", "Suzanne.gltf: cannot read: does not exist");
-    expectFileError(R"("scan.GLB")", "scan.GLB: cannot read: does not exist");
+    expectFileError(R"("models/Suzanne.gltf")",
+                    "Suzanne.gltf: cannot read: No such file or directory");
+    expectFileError(R"("scan.GLB")", "scan.GLB: cannot read: No such file or directory");
     expectFileError(R"("part.stl")", "must be a .gltf, .glb or .obj file");
     expectFileError("7", "must be a string");
     write("bad.obj", "v 0 0 0\nf 1 2 3\n");

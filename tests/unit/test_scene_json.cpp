@@ -524,7 +524,7 @@ TEST(SceneJson, TriangleNormalsMustBeThreeNonZeroVectors) {
 // glTF mesh objects: test_gltf.cpp.
 TEST(SceneJson, GltfMeshObjectFileMustExist) {
     expectError(withObject(R"({"type": "mesh", "file": "models/Suzanne.gltf", "material": "red"})"),
-                "objects[0].file", "cannot read: does not exist");
+                "objects[0].file", "cannot read: No such file or directory");
 }
 
 // ---- Camera ----------------------------------------------------------------------------------

@@ -1,0 +1,52 @@
+#pragma once
+// glTF 2.0 accessors (§3.6): the bytes of a model's buffers in, numbers out. Every accessor,
+// buffer view and buffer is checked before a byte is read, so any model is either read or
+// refused with one InputError "<file>: <what>". Works on a tinygltf::Model in memory: no
+// file is read here.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "scene/tinygltf.h"
+
+namespace umbra {
+
+// A bound on the elements of one accessor.
+inline constexpr std::size_t kMaxAccessorCount = std::size_t{1} << 26;
+
+class AccessorReader {
+public:
+    // `fileName` names the model in messages; `model` must outlive the reader.
+    AccessorReader(const tinygltf::Model& model, std::string fileName)
+        : model(model), fileName(std::move(fileName)) {}
+
+    [[noreturn]] void fail(const std::string& what) const;
+
+    // Accessor `index`'s elements as `components` numbers each, in order (normalized integers
+    // mapped to [0, 1] or [-1, 1]; byteStride and sparse substitution applied). `what` names
+    // it in messages ("POSITION").
+    std::vector<double> floats(int index, int components, const std::string& what) const;
+
+    // An index accessor: SCALAR of unsigned byte, short or int.
+    std::vector<std::uint32_t> indices(int index) const;
+
+    // The components per element of accessor `index` (SCALAR 1 to VEC4 4; 0 for matrices).
+    int components(int index, const std::string& what) const;
+
+private:
+    const tinygltf::Accessor& checkedAccessor(int index, const std::string& what) const;
+    int componentSize(int type, const std::string& name) const;
+    std::pair<const unsigned char*, std::size_t> elements(int viewIndex, std::size_t offset,
+                                                          std::size_t count, std::size_t element,
+                                                          bool strided,
+                                                          const std::string& name) const;
+    std::vector<std::uint32_t> integers(int viewIndex, std::size_t offset, std::size_t count,
+                                        int type, const std::string& name) const;
+
+    const tinygltf::Model& model;
+    std::string fileName;
+};
+
+}  // namespace umbra
