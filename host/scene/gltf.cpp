@@ -245,9 +245,7 @@ void precheck(const std::string& json, const std::string& fileName) {
 
 GltfModel loadGltf(const std::filesystem::path& file, const Warnings& warn) {
     const std::string fileName = file.string();
-    std::string extension = file.extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const std::string extension = lowercaseExtension(file);
     const bool binary = extension == ".glb";
 
     const std::string bytes = readFileBounded(file, fileName, kModelFileLimit);

@@ -1,7 +1,5 @@
 #include "scene/scene.h"
 
-#include <algorithm>
-#include <cctype>
 #include <iostream>
 #include <string>
 
@@ -11,6 +9,7 @@
 #include "scene/gltf.h"
 #include "scene/mesh.h"
 #include "scene/obj.h"
+#include "scene/scene_files.h"
 #include "scene/scene_json.h"
 
 namespace umbra {
@@ -32,9 +31,7 @@ void printWarning(const std::string& message) {
 }
 
 Scene loadScene(const std::filesystem::path& file, const Warnings& warn) {
-    std::string extension = file.extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const std::string extension = lowercaseExtension(file);
     if (extension == ".json") return loadSceneJson(file, warn);
     if (extension == ".obj") {
         // cli.md: a model on its own, with framing.h's camera and lights.
@@ -47,8 +44,8 @@ Scene loadScene(const std::filesystem::path& file, const Warnings& warn) {
         // Its own camera and KHR_lights_punctual lights where it has them (gltf.h).
         return gltfScene(loadGltf(file, warn), file.string());
     }
-    throw InputError(file.string() + ": unknown scene format \"" + extension +
-                     "\" (use .json, .gltf, .glb or .obj)");
+    failInput(file.string(), "unknown scene format " + quotedText(extension) +
+                                 " (use .json, .gltf, .glb or .obj)");
 }
 
 Scene defaultScene() {

@@ -3,6 +3,8 @@
 // anything but a regular file, and stop a read at the limit whatever the size said.
 #include "scene/scene_files.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <system_error>
 
@@ -58,6 +60,13 @@ std::string readFileBounded(const std::filesystem::path& file, const std::string
         if (got == 0) return bytes;
         if (bytes.size() > limit.maxBytes) refuse(limit.tooLarge);
     }
+}
+
+std::string lowercaseExtension(const std::filesystem::path& file) {
+    std::string extension = file.extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return extension;
 }
 
 void failInput(const std::string& fileName, std::string_view what) {

@@ -40,6 +40,9 @@ inline constexpr ReadLimit kModelFileLimit{kMaxModelBytes,
 std::string readFileBounded(const std::filesystem::path& file, const std::string& name,
                             const ReadLimit& limit);
 
+// The file's extension in lower case ("model.GLB": ".glb"), which picks its format.
+std::string lowercaseExtension(const std::filesystem::path& file);
+
 // Throws an InputError of one line, "<fileName>: <what>", control characters made '?'.
 [[noreturn]] void failInput(const std::string& fileName, std::string_view what);
 

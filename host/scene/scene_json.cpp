@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -549,9 +548,7 @@ void readMesh(const Object& o, const MaterialIndex& materials, const MeshFiles& 
     o.allowOnly(kMeshKeys, "a mesh");
     const Node fileNode = o.need("file");
     const std::string file = fileNode.text();
-    std::string extension = std::filesystem::path(file).extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const std::string extension = lowercaseExtension(file);
     const bool gltf = extension == ".gltf" || extension == ".glb";
     if (!gltf && extension != ".obj")
         fileNode.fail("must be a .gltf, .glb or .obj file, not " + quotedText(file));
