@@ -62,20 +62,21 @@ public:
     // tinygltf's check before a read: whether `name` is inside the folder; if not, the
     // refusal is kept for the message.
     bool allows(const std::string& name) {
-        if (inside(name)) return true;
-        refusal = fileName + ": file " + quotedText(displayName(name)) + " " + whyOutside;
+        std::string why;
+        if (!inside(name, why).empty()) return true;
+        refusal = fileName + ": file " + quotedText(displayName(name)) + " " + why;
         return false;
     }
 
     // The bytes of the file `name` (absolute, or relative to the folder), or an InputError
-    // "<model>: file "<name>": <why>".
+    // "<model>: file "<name>" <why>".
     std::string read(const std::string& name) {
-        if (!inside(name)) {
-            failInput(fileName, "file " + quotedText(displayName(name)) + " " + whyOutside);
-        }
+        std::string why;
+        const fs::path path = inside(name, why);
+        const std::string shown = "file " + quotedText(displayName(name));
+        if (path.empty()) failInput(fileName, shown + " " + why);
         std::string bytes =
-            readFileBounded(canonical, fileName + ": file " + quotedText(displayName(name)),
-                            ReadLimit{budget, kOverModelBudget});
+            readFileBounded(path, fileName + ": " + shown, ReadLimit{budget, kOverModelBudget});
         budget -= bytes.size();
         return bytes;
     }
@@ -116,18 +117,21 @@ private:
         return path.is_absolute() ? path : folder / path;
     }
 
-    // Sets `canonical` to the file `name` means, and whyOutside when it is not inside.
-    bool inside(const std::string& name) {
+    // The file `name` means when it is inside the folder, else an empty path and `why`.
+    fs::path inside(const std::string& name, std::string& why) const {
         std::error_code error;
-        canonical = fs::weakly_canonical(resolve(name), error);
+        const fs::path path = fs::weakly_canonical(resolve(name), error);
         if (error) {
-            whyOutside = error.message();
-            return false;
+            why = error.message();
+            return {};
         }
         const auto [end, rest] =
-            std::mismatch(folder.begin(), folder.end(), canonical.begin(), canonical.end());
-        whyOutside = "is outside the model's folder";
-        return end == folder.end();
+            std::mismatch(folder.begin(), folder.end(), path.begin(), path.end());
+        if (end != folder.end()) {
+            why = "is outside the model's folder";
+            return {};
+        }
+        return path;
     }
 
     std::string displayName(const std::string& name) const {
@@ -139,8 +143,6 @@ private:
     const std::string& fileName;
     fs::path folder;  // canonical
     std::uintmax_t budget;
-    fs::path canonical;
-    std::string whyOutside;
 };
 
 bool folderFileExists(const std::string& name, void* user) {

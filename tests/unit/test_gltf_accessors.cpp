@@ -101,7 +101,7 @@ TEST(GltfAccessors, NormalizedSignedBytesMapToMinusOneToOne) {
     const int index = addAccessor(model, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_TYPE_VEC4, 1, 0,
                                   /*normalized=*/true);
     const AccessorReader reader(model, "m.gltf");
-    // glTF 2.0 §3.11: max(c / 127, -1), so -128 and -127 are both -1.
+    // glTF 2.0: max(c / 127, -1), so -128 and -127 are both -1.
     EXPECT_EQ(reader.floats(index, 4, "NORMAL"), (std::vector<double>{-1.0, -1.0, 1.0, 0.0}));
 }
 
