@@ -38,7 +38,8 @@ umbra_embed_files(
 # The modules, upstream first (cmake/modules.cmake). Each links only what is upstream of
 # it, and sees only the headers of what it links.
 
-# host/base: the error types of the exit codes, the embedded files' declarations.
+# host/base: the error types of the exit codes, the output encoding, the embedded files'
+# declarations.
 add_library(umbra_base INTERFACE)
 umbra_expose(umbra_base INTERFACE host/base)
 
@@ -74,7 +75,7 @@ add_library(umbra_scene STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/embedded/default_scene.cpp)
 umbra_expose(umbra_scene PUBLIC host/scene)
 target_link_libraries(umbra_scene
-  PUBLIC umbra_base umbra_image glm::glm
+  PUBLIC umbra_base glm::glm
   PRIVATE nlohmann_json::nlohmann_json PNG::PNG JPEG::JPEG)
 
 # host/pack + host/bvh: the flat GPU-layout arrays and the BVH they are ordered by.

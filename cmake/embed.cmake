@@ -1,6 +1,6 @@
 # umbra_embed_files(OUTPUT file.cpp FUNCTION name FILES a b ...): generates a C++ source that
 # defines `std::span<const umbra::embedded::File> umbra::embedded::<FUNCTION>()` (see
-# host/embedded.h) with the name and text of every file, regenerated when one changes.
+# host/base/embedded.h) with the name and text of every file, regenerated when one changes.
 set(UMBRA_EMBED_SCRIPT ${CMAKE_CURRENT_LIST_DIR}/embed_files.cmake)
 
 function(umbra_embed_files)

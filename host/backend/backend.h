@@ -17,7 +17,6 @@ enum class Aov { None, Depth, Normal, Primitive, Shadow };
 
 struct RenderSettings {
     Aov aov = Aov::None;
-    unsigned threads = 0;  // CPU reference: 0 = every core
     // Called now and then from the calling thread with the share of the image done, 0..1.
     std::function<void(double)> progress;
 };

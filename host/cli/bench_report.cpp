@@ -173,14 +173,16 @@ void printBenchTable(const BenchReport& report) {
         }
     }
     if (gpu) {
-        std::printf("clocks: frame, upload and read-back %s; shader %s\n",
-                    clockName(Clock::Host).c_str(),
+        std::printf("clocks: frame %s, upload %s, read-back %s, shader %s\n",
+                    clockName(clockOf(first, &RenderStats::total)).c_str(),
+                    clockName(clockOf(first, &RenderStats::upload)).c_str(),
+                    clockName(clockOf(first, &RenderStats::readback)).c_str(),
                     clockName(clockOf(first, &RenderStats::shader)).c_str());
         std::printf(
             "Mrays/s: rays over the shader time; ratio: shader time over the "
             "baseline's\n");
     } else {
-        std::printf("clocks: frame %s\n", clockName(Clock::Host).c_str());
+        std::printf("clocks: frame %s\n", clockName(clockOf(first, &RenderStats::total)).c_str());
     }
 }
 

@@ -10,7 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "reference/raytrace.h"
+#include "backend/backend.h"
 #include "scene/scene.h"
 #include "vulkan/vulkan_renderer.h"
 

@@ -3,6 +3,7 @@
 
 #include "base/errors.h"
 #include "cli/commands.h"
+#include "reference/raytrace.h"
 
 namespace umbra::cli {
 

@@ -11,6 +11,7 @@
 #include "image/agreement.h"
 #include "image/write.h"
 #include "pack/pack.h"
+#include "reference/raytrace.h"
 
 namespace umbra::cli {
 
@@ -44,7 +45,7 @@ int runCompare(const CompareOptions& options) {
     const PackedScene packed = pack(scene);
 
     const std::unique_ptr<Backend> gpuBackend = makeBackend("gpu", options.gpu);
-    const std::unique_ptr<Backend> cpuBackend = makeBackend("cpu", options.gpu);
+    const std::unique_ptr<Backend> cpuBackend = std::make_unique<ReferenceRenderer>();
     const BackendImages gpu = renderAll(*gpuBackend, packed);
     const BackendImages cpu = renderAll(*cpuBackend, packed);
 

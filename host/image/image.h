@@ -5,10 +5,10 @@
 
 #include <glm/vec3.hpp>
 
+#include "base/encoding.h"
+
 namespace umbra {
 
-// How a colour image becomes 8-bit (shading.md §5): a scene's `output.encoding`.
-enum class Encoding { Linear, Srgb };
 
 // What the pixels mean, which decides how they become 8-bit (cli.md `--aov`).
 enum class ImageKind {

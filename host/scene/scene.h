@@ -12,7 +12,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include "image/image.h"  // Encoding: how the output image is written
+#include "base/encoding.h"
 
 namespace umbra {
 

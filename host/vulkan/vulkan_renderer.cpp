@@ -1,6 +1,7 @@
 #include "vulkan/vulkan_renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstring>
 #include <functional>
@@ -194,6 +195,12 @@ struct Descriptors {
     vk::raii::DescriptorSets sets = nullptr;
     const vk::raii::DescriptorSet& set() const { return sets.front(); }
 };
+
+// Adds `part` to `sum`; the sum keeps the clock of its parts.
+void accumulate(Timing& sum, const Timing& part) {
+    sum.seconds += part.seconds;
+    sum.clock = part.clock;
+}
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -420,7 +427,6 @@ RenderBuffers VulkanRenderer::Impl::createBuffers(std::span<const SceneArray> ar
 Timing VulkanRenderer::Impl::upload(const RenderBuffers& buffers,
                                     const gpu::SceneUniforms& uniforms,
                                     std::span<const SceneArray> arrays) {
-    const auto start = std::chrono::steady_clock::now();
     vk::DeviceSize stagingBytes = sizeof(uniforms);
     for (const SceneArray& array : arrays) stagingBytes += array.bufferBytes;
     const Buffer staging = createBuffer(
@@ -440,6 +446,7 @@ Timing VulkanRenderer::Impl::upload(const RenderBuffers& buffers,
             offset += arrays[i].bufferBytes;
         }
     }
+    const auto start = std::chrono::steady_clock::now();  // the copies, as umbra bench times them
     submitAndWait(
         [&](const vk::raii::CommandBuffer& commands) {
             for (std::size_t i = 0; i < kBindingCount; ++i) {
@@ -473,23 +480,21 @@ Descriptors VulkanRenderer::Impl::bindDescriptors(const RenderBuffers& buffers) 
         context.device, vk::DescriptorSetAllocateInfo(*descriptors.pool, *setLayout));
     context.name(descriptors.set(), "umbra scene descriptor set");
 
-    // Reserved, so that the writes' pointers into them stay valid.
-    std::vector<vk::DescriptorBufferInfo> bufferInfos;
-    std::vector<vk::BufferView> viewHandles;
-    bufferInfos.reserve(kBindingCount);
-    viewHandles.reserve(kBindingCount);
+    // One slot per binding, filled in place: the writes point into these arrays.
+    std::array<vk::DescriptorBufferInfo, kBindingCount> bufferInfos;
+    std::array<vk::BufferView, kBindingCount> viewHandles;
     std::vector<vk::WriteDescriptorSet> writes;
     std::size_t view = 0;
     for (std::size_t i = 0; i < kBindingCount; ++i) {
         const Binding& binding = kBindings[i];
         if (binding.contents == Contents::SceneArray) {
-            viewHandles.push_back(*buffers.views[view++]);
+            viewHandles[i] = *buffers.views[view++];
             writes.emplace_back(*descriptors.set(), binding.binding, 0, binding.type(), nullptr,
-                                nullptr, viewHandles.back());
+                                nullptr, viewHandles[i]);
         } else {
-            bufferInfos.emplace_back(*buffers.bound[i].buffer, 0, VK_WHOLE_SIZE);
+            bufferInfos[i] = vk::DescriptorBufferInfo(*buffers.bound[i].buffer, 0, VK_WHOLE_SIZE);
             writes.emplace_back(*descriptors.set(), binding.binding, 0, binding.type(), nullptr,
-                                bufferInfos.back());
+                                bufferInfos[i]);
         }
     }
     context.device.updateDescriptorSets(writes, {});
@@ -585,12 +590,6 @@ double VulkanRenderer::Impl::elapsedSeconds() const {
         vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
     if (result != vk::Result::eSuccess || ticks[1] < ticks[0]) return 0.0;
     return static_cast<double>(ticks[1] - ticks[0]) * limits.timestampPeriod * 1e-9;
-}
-
-// Adds `part` to `sum`; the sum keeps the clock of its parts.
-void accumulate(Timing& sum, const Timing& part) {
-    sum.seconds += part.seconds;
-    sum.clock = part.clock;
 }
 
 Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSettings& settings,

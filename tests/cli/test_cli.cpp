@@ -481,8 +481,8 @@ TEST_F(Cli, BenchPrintsATableOnBothBackends) {
     }
     const Result gpu = run(benchArgs(scene, {}));
     for (const char* field : {"upload", "shader", "read-back", "baseline", "ratio",
-                              "clocks: frame, upload and read-back host wall clock; shader GPU "
-                              "timestamps"}) {
+                              "clocks: frame host wall clock, upload host wall clock, read-back "
+                              "host wall clock, shader GPU timestamps"}) {
         EXPECT_NE(gpu.out.find(field), std::string::npos) << field << " in\n" << gpu.out;
     }
 }

@@ -27,8 +27,7 @@ inline VulkanRenderer& sharedRenderer() {
     return renderer;
 }
 
-// The backend of that kind: the shared Vulkan renderer, or a CPU reference of `threads`
-// threads (0: every core).
+// A CPU reference of `threads` threads (0: every core).
 inline std::unique_ptr<Backend> cpuReference(unsigned threads = 0) {
     return std::make_unique<ReferenceRenderer>(threads);
 }

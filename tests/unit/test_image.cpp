@@ -19,7 +19,7 @@
 #include "image/image.h"
 #include "image/write.h"
 
-// Static, so that it cannot clash with a copy inside umbra_core.
+// Static, so that it cannot clash with a copy inside umbra_image.
 #define STB_IMAGE_STATIC
 #define STB_IMAGE_IMPLEMENTATION
 #pragma GCC diagnostic push
