@@ -1,8 +1,8 @@
 // `umbra devices` (cli.md): every Vulkan device, numbered as --device counts them.
 #include <iostream>
 
-#include "base/errors.h"
 #include "cli/commands.h"
+#include "base/errors.h"
 
 namespace umbra::cli {
 
@@ -12,8 +12,9 @@ Command addDevicesCommand(CLI::App& app) {
         const std::vector<DeviceInfo> devices = listDevices(validationRequestedByEnvironment());
         if (devices.empty()) throw DeviceError("no Vulkan device found");
         for (const DeviceInfo& device : devices) {
-            std::cout << device.index << ": " << device.name << " (" << device.type << "), driver "
-                      << device.driver << ", Vulkan " << device.apiVersion << "\n";
+            std::cout << device.index << ": " << device.name << " (" << device.type
+                      << "), driver " << device.driver << ", Vulkan " << device.apiVersion
+                      << "\n";
         }
         return kExitOk;
     };

@@ -4,8 +4,8 @@
 #include <new>
 #include <string>
 
-#include "base/errors.h"
 #include "cli/commands.h"
+#include "base/errors.h"
 
 namespace {
 

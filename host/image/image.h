@@ -9,7 +9,6 @@
 
 namespace umbra {
 
-
 // What the pixels mean, which decides how they become 8-bit (cli.md `--aov`).
 enum class ImageKind {
     Color,      // clamped linear colour

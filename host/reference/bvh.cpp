@@ -49,7 +49,9 @@ vec3 inverseOf(vec3 direction) {
     return vec3(1.0f) / safe;
 }
 
-// A traversal stack entry (layout.h kBvhLeafCountBits): an inner node's index, or a leaf.
+// A traversal stack entry: an inner node's index (>= 0), or a leaf, negative: the
+// complement of its first entry in the BVH primitive list, shifted by kBvhLeafCountBits,
+// and its count (layout.h).
 int childReference(int link, int count) {
     return count == gpu::kBvhInnerChild ? link : ~((link << gpu::kBvhLeafCountBits) | count);
 }

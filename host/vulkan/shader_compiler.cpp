@@ -24,8 +24,7 @@ ShaderSources::ShaderSources(std::filesystem::path folder) : folder_(std::move(f
 
 std::optional<std::string> ShaderSources::read(const std::string& name) const {
     // Includes name files beside the shader, never a path elsewhere.
-    if (name.empty() || name.find('/') != std::string::npos ||
-        name.find('\\') != std::string::npos) {
+    if (name.empty() || name.find('/') != std::string::npos || name.find('\\') != std::string::npos) {
         return std::nullopt;
     }
     if (!folder_) {
@@ -49,15 +48,13 @@ std::string ShaderSources::describe(const std::string& name) const {
 
 ShaderDefine ShaderDefine::parse(const std::string& text) {
     const std::size_t equals = text.find('=');
-    ShaderDefine define{text.substr(0, equals),
-                        equals == std::string::npos ? "1" : text.substr(equals + 1)};
+    ShaderDefine define{text.substr(0, equals), equals == std::string::npos ? "1" : text.substr(equals + 1)};
     const bool identifier =
         !define.name.empty() && !std::isdigit(static_cast<unsigned char>(define.name[0])) &&
         std::all_of(define.name.begin(), define.name.end(),
                     [](unsigned char c) { return std::isalnum(c) || c == '_'; });
     if (!identifier) {
-        throw InputError("--define " + text +
-                         ": the name must be a C identifier (NAME or NAME=VALUE)");
+        throw InputError("--define " + text + ": the name must be a C identifier (NAME or NAME=VALUE)");
     }
     if (define.value.find('\n') != std::string::npos) {
         throw InputError("--define " + define.name + ": the value must be one line");
@@ -145,13 +142,13 @@ std::unique_ptr<LinkedProgram> linkComputeShader(const ShaderSources& sources,
     const auto messages = static_cast<EShMessages>(EShMsgSpvRules | EShMsgVulkanRules);
     Includer includer(sources);
     if (!shader.parse(GetDefaultResources(), 450, false, messages, includer)) {
-        throw InputError("shader " + sources.describe(entry) +
-                         " does not compile: " + firstError(shader.getInfoLog()));
+        throw InputError("shader " + sources.describe(entry) + " does not compile: " +
+                         firstError(shader.getInfoLog()));
     }
     linked->program.addShader(&shader);
     if (!linked->program.link(messages)) {
-        throw InputError("shader " + sources.describe(entry) +
-                         " does not link: " + firstError(linked->program.getInfoLog()));
+        throw InputError("shader " + sources.describe(entry) + " does not link: " +
+                         firstError(linked->program.getInfoLog()));
     }
     return linked;
 }

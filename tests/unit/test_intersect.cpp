@@ -18,9 +18,7 @@ using reference::vec2;
 
 using test::expectVec;
 
-gpu::Sphere unitSphere() {
-    return {glm::vec4(0.0f, 0.0f, 0.0f, 1.0f), glm::ivec4(0)};
-}
+gpu::Sphere unitSphere() { return {glm::vec4(0.0f, 0.0f, 0.0f, 1.0f), glm::ivec4(0)}; }
 
 // The triangle (0,0,0), (1,0,0), (0,1,0): counter-clockwise seen from +z.
 gpu::Triangle unitTriangle() {
@@ -70,7 +68,8 @@ TEST(IntersectSphere, GrazingRayTouchesOnce) {
 
 TEST(IntersectSphere, PassingRayMisses) {
     float t = 0.0f;
-    EXPECT_FALSE(reference::intersectSphere(unitSphere(), {{1.001f, 0, 5}, {0, 0, -1}}, 0.0f, t));
+    EXPECT_FALSE(
+        reference::intersectSphere(unitSphere(), {{1.001f, 0, 5}, {0, 0, -1}}, 0.0f, t));
 }
 
 TEST(IntersectSphere, NormalPointsOutAtTheFront) {
@@ -128,8 +127,8 @@ TEST(IntersectPlane, BackSideIsLitFromBelow) {
 TEST(IntersectTriangle, FrontHitGivesTAndBarycentrics) {
     float t = 0.0f;
     vec2 barycentrics(0.0f);
-    ASSERT_TRUE(reference::intersectTriangle(unitTriangle(), {{0.25f, 0.5f, 1}, {0, 0, -1}}, 0.0f,
-                                             t, barycentrics));
+    ASSERT_TRUE(reference::intersectTriangle(unitTriangle(), {{0.25f, 0.5f, 1}, {0, 0, -1}},
+                                             0.0f, t, barycentrics));
     EXPECT_FLOAT_EQ(t, 1.0f);
     EXPECT_FLOAT_EQ(barycentrics.x, 0.25f);
     EXPECT_FLOAT_EQ(barycentrics.y, 0.5f);
@@ -138,33 +137,33 @@ TEST(IntersectTriangle, FrontHitGivesTAndBarycentrics) {
 TEST(IntersectTriangle, EdgeCountsAsInside) {
     float t = 0.0f;
     vec2 barycentrics(0.0f);
-    EXPECT_TRUE(reference::intersectTriangle(unitTriangle(), {{0.5f, 0.5f, 1}, {0, 0, -1}}, 0.0f, t,
-                                             barycentrics));
-    EXPECT_TRUE(reference::intersectTriangle(unitTriangle(), {{0.0f, 0.0f, 1}, {0, 0, -1}}, 0.0f, t,
-                                             barycentrics));
+    EXPECT_TRUE(reference::intersectTriangle(unitTriangle(), {{0.5f, 0.5f, 1}, {0, 0, -1}},
+                                             0.0f, t, barycentrics));
+    EXPECT_TRUE(reference::intersectTriangle(unitTriangle(), {{0.0f, 0.0f, 1}, {0, 0, -1}},
+                                             0.0f, t, barycentrics));
 }
 
 TEST(IntersectTriangle, OutsideMisses) {
     float t = 0.0f;
     vec2 barycentrics(0.0f);
-    EXPECT_FALSE(reference::intersectTriangle(unitTriangle(), {{0.6f, 0.6f, 1}, {0, 0, -1}}, 0.0f,
-                                              t, barycentrics));
-    EXPECT_FALSE(reference::intersectTriangle(unitTriangle(), {{-0.1f, 0.5f, 1}, {0, 0, -1}}, 0.0f,
-                                              t, barycentrics));
+    EXPECT_FALSE(reference::intersectTriangle(unitTriangle(), {{0.6f, 0.6f, 1}, {0, 0, -1}},
+                                              0.0f, t, barycentrics));
+    EXPECT_FALSE(reference::intersectTriangle(unitTriangle(), {{-0.1f, 0.5f, 1}, {0, 0, -1}},
+                                              0.0f, t, barycentrics));
 }
 
 TEST(IntersectTriangle, ParallelRayMisses) {
     float t = 0.0f;
     vec2 barycentrics(0.0f);
-    EXPECT_FALSE(reference::intersectTriangle(unitTriangle(), {{-1, 0.2f, 0}, {1, 0, 0}}, 0.0f, t,
-                                              barycentrics));
+    EXPECT_FALSE(reference::intersectTriangle(unitTriangle(), {{-1, 0.2f, 0}, {1, 0, 0}}, 0.0f,
+                                              t, barycentrics));
 }
 
 TEST(IntersectTriangle, BehindTheRayMisses) {
     float t = 0.0f;
     vec2 barycentrics(0.0f);
-    EXPECT_FALSE(reference::intersectTriangle(unitTriangle(), {{0.2f, 0.2f, 1}, {0, 0, 1}}, 0.0f, t,
-                                              barycentrics));
+    EXPECT_FALSE(reference::intersectTriangle(unitTriangle(), {{0.2f, 0.2f, 1}, {0, 0, 1}},
+                                              0.0f, t, barycentrics));
 }
 
 TEST(IntersectTriangle, BackFaceIsHitAndItsNormalFlips) {
@@ -188,7 +187,7 @@ TEST(IntersectTriangle, VertexNormalsAreInterpolated) {
 
 TEST(ClosestHit, NearestSurfaceWinsAndIdsCountSpheresPlanesTriangles) {
     Scene scene;
-    scene.spheres.push_back({vec3(0, 0, -10), 1.0f, 0});          // id 0, t = 9
+    scene.spheres.push_back({vec3(0, 0, -10), 1.0f, 0});   // id 0, t = 9
     scene.planes.push_back({vec3(0, 0, -20), vec3(0, 0, 1), 0});  // id 1, t = 20
     scene.triangles.push_back({{vec3(-1, -1, -5), vec3(1, -1, -5), vec3(0, 1, -5)}, {}, 0});
     const PackedScene packed = pack(scene);
@@ -212,8 +211,8 @@ TEST(ClosestHit, BruteForceFindsTheSameHits) {
     scene.planes.push_back({vec3(0, 0, -20), vec3(0, 0, 1), 0});
     scene.triangles.push_back({{vec3(-1, -1, -5), vec3(1, -1, -5), vec3(0, 1, -5)}, {}, 0});
     const PackedScene packed = pack(scene);
-    for (const Ray& ray :
-         {Ray{{0, 0, 0}, {0, 0, -1}}, Ray{{5, 0, 0}, {0, 0, -1}}, Ray{{0, 0, 0}, {0, 0, 1}}}) {
+    for (const Ray& ray : {Ray{{0, 0, 0}, {0, 0, -1}}, Ray{{5, 0, 0}, {0, 0, -1}},
+                           Ray{{0, 0, 0}, {0, 0, 1}}}) {
         Hit bvh;
         Hit brute;
         EXPECT_EQ(reference::closestHit(packed, ray, 0.0f, bvh),

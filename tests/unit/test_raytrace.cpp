@@ -86,8 +86,9 @@ Scene halfCoveredPixelScene(int samples) {
     Material glow = material(vec3(0.0f));
     glow.emissive = vec3(4.0f);
     scene.materials.push_back(glow);
-    scene.triangles.push_back(
-        {{vec3(0.001f, -10, 0), vec3(20, -10, 0), vec3(0.001f, 10, 0)}, {}, 0});
+    scene.triangles.push_back({{vec3(0.001f, -10, 0), vec3(20, -10, 0), vec3(0.001f, 10, 0)},
+                               {},
+                               0});
     return scene;
 }
 
@@ -108,8 +109,8 @@ TEST(Threads, OneThreadAndManyGiveTheSameImage) {
     const Image one = test::render(scene, Aov::None, test::BackendKind::Cpu, 1);
     const Image many = test::render(scene, Aov::None, test::BackendKind::Cpu, 7);
     ASSERT_EQ(one.pixels.size(), many.pixels.size());
-    EXPECT_EQ(0,
-              std::memcmp(one.pixels.data(), many.pixels.data(), one.pixels.size() * sizeof(vec3)));
+    EXPECT_EQ(0, std::memcmp(one.pixels.data(), many.pixels.data(),
+                             one.pixels.size() * sizeof(vec3)));
     // And the picture is not trivially empty.
     EXPECT_NE(one.at(48, 32), scene.background);
 }
@@ -127,7 +128,9 @@ Scene aovScene() {
     scene.spheres.push_back({vec3(-1, 0, -5), 0.4f, 0});
     // The plane z = -8 behind both, seen by the right pixel only.
     scene.planes.push_back({vec3(0, 0, -8), glm::normalize(vec3(0, 0, 1)), 0});
-    scene.triangles.push_back({{vec3(-0.5f, -1, -3), vec3(0.5f, -1, -3), vec3(0, 1, -3)}, {}, 0});
+    scene.triangles.push_back({{vec3(-0.5f, -1, -3), vec3(0.5f, -1, -3), vec3(0, 1, -3)},
+                               {},
+                               0});
     return scene;
 }
 
@@ -162,7 +165,7 @@ TEST_P(DebugOutput, ShadowIsTheFractionOfLightsThatReachTheSurface) {
     scene.lights.push_back(test::directionalLight({0, 0, -1}));  // reaches P
     scene.lights.push_back(test::pointLight({4, 0, 4}));         // blocked by the sphere
     scene.spheres.push_back({vec3(2, 0, 2), 0.5f, 0});
-    scene.lights.push_back(test::directionalLight({0, 0, 1}));  // behind the plane
+    scene.lights.push_back(test::directionalLight({0, 0, 1}));   // behind the plane
     EXPECT_FLOAT_EQ(render(scene, Aov::Shadow).at(0, 0).x, 1.0f / 3.0f);
     scene.lights.clear();
     EXPECT_FLOAT_EQ(render(scene, Aov::Shadow).at(0, 0).x, 0.0f);

@@ -224,8 +224,8 @@ TEST_P(Shadow, DirectionalLightIsBlockedAtAnyDistance) {
     m.ambient = vec3(1.0f);
     Scene scene = planeScene(m);
     scene.ambient = vec3(0.1f);
-    scene.lights.push_back(
-        directionalLight(-glm::normalize(vec3(1, 0, 1)), vec3(1.0f), vec3(0.0f)));
+    scene.lights.push_back(directionalLight(-glm::normalize(vec3(1, 0, 1)), vec3(1.0f),
+                                            vec3(0.0f)));
     scene.spheres.push_back({vec3(400, 0, 400), 5.0f, 0});
     expectVec(renderOnePixel(scene), vec3(0.1f));
 }
@@ -233,8 +233,8 @@ TEST_P(Shadow, DirectionalLightIsBlockedAtAnyDistance) {
 TEST_P(Shadow, TheSurfaceItselfDoesNotShadowItsLitSide) {
     // The shadow ray starts bias above the plane and leaves it: the pixel is fully lit.
     Scene scene = planeScene(material(vec3(1.0f)));
-    scene.lights.push_back(
-        directionalLight(-glm::normalize(vec3(1, 0, 1)), vec3(1.0f), vec3(0.0f)));
+    scene.lights.push_back(directionalLight(-glm::normalize(vec3(1, 0, 1)), vec3(1.0f),
+                                            vec3(0.0f)));
     expectVec(renderOnePixel(scene), vec3(std::sqrt(0.5f)));
 }
 

@@ -21,8 +21,8 @@ using test::expectVec;
 // ---- Decoding ------------------------------------------------------------------------------
 
 TEST(DecodeImage, PngKeepsEveryByteOfRgba) {
-    const std::vector<std::uint8_t> rgba = {255, 0, 0,   255, 0,  255, 0,  128,
-                                            0,   0, 255, 0,   10, 20,  30, 40};
+    const std::vector<std::uint8_t> rgba = {255, 0, 0, 255, 0, 255, 0, 128,
+                                            0, 0, 255, 0, 10, 20, 30, 40};
     const TextureImage image = decodeImage(test::encodePng(2, 2, 4, rgba), "a.png");
     EXPECT_EQ(image.name, "a.png");
     EXPECT_EQ(image.width, 2);
@@ -83,11 +83,9 @@ TEST(DecodeImage, TexturesAboveTheLimitAreRefused) {
 
 TEST(DecodeImage, TruncatedJpegIsRefusedNotPaddedWithGrey) {
     std::vector<std::uint8_t> rgb;
-    for (int i = 0; i < 64 * 64; ++i)
-        rgb.insert(rgb.end(), {std::uint8_t(i), std::uint8_t(i / 64), 7});
+    for (int i = 0; i < 64 * 64; ++i) rgb.insert(rgb.end(), {std::uint8_t(i), std::uint8_t(i / 64), 7});
     const std::string jpeg = test::encodeJpeg(64, 64, 3, rgb);
-    expectRefused(jpeg.substr(0, jpeg.size() / 2), "cut.jpg",
-                  "the data ends before the last pixel");
+    expectRefused(jpeg.substr(0, jpeg.size() / 2), "cut.jpg", "the data ends before the last pixel");
 }
 
 // ---- Sampling ------------------------------------------------------------------------------
@@ -161,9 +159,9 @@ TEST_P(Sampling, ClampHoldsTheEdgeTexel) {
 }
 
 TEST_P(Sampling, MirrorReflectsEveryOtherPeriod) {
-    expectVec(sample({1.25f, 0.25f}, Wrap::Mirror), kGreen, kEps);  // 1.25 mirrors to 0.75
-    expectVec(sample({-0.25f, 0.25f}, Wrap::Mirror), kRed, kEps);   // -0.25 mirrors to 0.25
-    expectVec(sample({2.25f, 0.25f}, Wrap::Mirror), kRed, kEps);    // a whole period on
+    expectVec(sample({1.25f, 0.25f}, Wrap::Mirror), kGreen, kEps);   // 1.25 mirrors to 0.75
+    expectVec(sample({-0.25f, 0.25f}, Wrap::Mirror), kRed, kEps);    // -0.25 mirrors to 0.25
+    expectVec(sample({2.25f, 0.25f}, Wrap::Mirror), kRed, kEps);     // a whole period on
     expectVec(sample({0.25f, 1.25f}, Wrap::Repeat, Wrap::Mirror), kBlue, kEps);
     // At u = 1 the mirror meets itself: the edge texel, unblended.
     expectVec(sample({1.0f, 0.25f}, Wrap::Mirror), kGreen, kEps);

@@ -13,7 +13,8 @@ TEST(Validation, AMessageFromTheLayerIsADeviceError) {
     // VUID-VkBufferCreateInfo-size-00912: a buffer of size 0 is invalid usage.
     try {
         const vk::raii::Buffer buffer(
-            context.device, vk::BufferCreateInfo({}, 0, vk::BufferUsageFlagBits::eStorageBuffer));
+            context.device,
+            vk::BufferCreateInfo({}, 0, vk::BufferUsageFlagBits::eStorageBuffer));
     } catch (const vk::SystemError&) {
         // The driver may refuse it too; the layer has spoken either way.
     }
@@ -21,7 +22,8 @@ TEST(Validation, AMessageFromTheLayerIsADeviceError) {
         context.checkValidation();
         FAIL() << "the layer's message was not counted";
     } catch (const DeviceError& error) {
-        EXPECT_NE(std::string(error.what()).find("VUID-VkBufferCreateInfo-size"), std::string::npos)
+        EXPECT_NE(std::string(error.what()).find("VUID-VkBufferCreateInfo-size"),
+                  std::string::npos)
             << error.what();
     }
 }
