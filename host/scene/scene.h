@@ -23,6 +23,8 @@ enum class Projection { Perspective, Orthographic };
 enum class ShadingModel { Phong, Blinn };
 enum class LightType { Point, Spot, Directional };
 enum class Wrap { Repeat, Clamp, Mirror };  // shading.md §3a, per texture axis
+enum class AlphaMode { Opaque, Mask, Blend };  // shading.md §2a
+enum class ToneMap { Clamp, None, Reinhard, Aces, PbrNeutral };  // shading.md §5
 
 struct Camera {
     vec3 position{0.0f, 0.0f, 0.0f};
@@ -49,6 +51,20 @@ struct Material {
     int diffuseTexCoord = 0;
     int emissiveTexture = -1;
     int emissiveTexCoord = 0;
+    // shading.md §7: mirror reflection k_r (absent with fresnel: F0 comes from ior, so
+    // "given" is kept apart from the value), transmission k_t, and how they are weighted.
+    std::optional<vec3> reflective;
+    vec3 transmissive{0.0f, 0.0f, 0.0f};
+    float ior = 1.5f;
+    bool thin = false;
+    bool fresnel = false;
+    float f90 = 1.0f;  // Schlick's reflectance at grazing angles; below 1 only for glTF (§8)
+    // shading.md §2a: coverage and sides.
+    AlphaMode alphaMode = AlphaMode::Opaque;
+    float alpha = 1.0f;
+    float alphaCutoff = 0.5f;
+    bool doubleSided = true;
+    bool unlit = false;  // shading.md §3: lit = D_M
 };
 
 // An 8-bit sRGB-encoded RGBA picture, row 0 at the top (v = 0, shading.md §3a).
@@ -101,6 +117,7 @@ struct Triangle {
     // Per corner, v = 0 at the top of the image (shading.md §3a); absent: (0, 0).
     std::optional<std::array<vec2, 3>> texcoords[kTexCoordSets] = {};
     std::optional<std::array<vec3, 3>> colors = {};  // linear vertex colours; absent: white
+    std::optional<std::array<float, 3>> alphas = {};  // their alpha (shading.md §2a); absent: 1
 };
 
 struct Scene {
@@ -110,6 +127,9 @@ struct Scene {
     int samples = 1;  // a perfect square
     float shadowBias = 1e-4f;
     Encoding encoding = Encoding::Linear;
+    float exposure = 0.0f;  // stops (shading.md §5)
+    ToneMap toneMap = ToneMap::Clamp;
+    int maxDepth = 4;  // secondary-ray depth (shading.md §7), 0..kMaxDepth
     std::vector<Material> materials;
     std::vector<TextureImage> images;
     std::vector<Texture> textures;
@@ -121,6 +141,8 @@ struct Scene {
 
 inline constexpr int kMaxImageSize = 16384;  // scene-format.md: width, height in 1..16384
 inline constexpr int kMaxSamples = 1024;     // umbra's own cap (32x32): the spec gives none
+inline constexpr int kMaxDepth = 8;          // scene-format.md: maxDepth in 0..8
+inline constexpr float kMaxExposure = 20.0f;  // scene-format.md: exposure in [-20, 20] stops
 
 // n for samples = n*n (shading.md §1), or 0 when samples is not a perfect square in
 // 1..kMaxSamples.
