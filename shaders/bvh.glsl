@@ -9,15 +9,22 @@
 // bvhPrimitiveAt. With UMBRA_BRUTE_FORCE defined, both queries test every primitive in turn.
 
 // The rays this invocation has traced, for umbra bench (layout.h RayCounter): each
-// closestHit and each occluded query is one, so the count is of rays actually cast.
+// closestHit and each transmittance query is one, so the count is of rays actually cast.
 uint raysCast = 0u;
 
-// A BVH primitive: a sphere id, or a triangle's (layout.h primitive ids).
-bool intersectPrimitive(int primitive, Ray ray, float tMin, out float t, out vec2 barycentrics) {
+// A BVH primitive: a sphere id, or a triangle's (layout.h primitive ids). `tests` are its
+// kSurface* bits.
+bool intersectPrimitive(int primitive, Ray ray, float tMin, out float t, out vec2 barycentrics,
+                        out int tests) {
     ivec4 counts = scene.counts;
-    if (primitive < counts.x) return intersectSphere(sphereAt(primitive), ray, tMin, t);
-    return intersectTriangle(triangleAt(primitive - counts.x - counts.y), ray, tMin, t,
-                             barycentrics);
+    if (primitive < counts.x) {
+        Sphere sphere = sphereAt(primitive);
+        tests = sphere.info.y;
+        return intersectSphere(sphere, ray, tMin, t);
+    }
+    Triangle triangle = triangleAt(primitive - counts.x - counts.y);
+    tests = triangle.info.w;
+    return intersectTriangle(triangle, ray, tMin, t, barycentrics);
 }
 
 // Child c's box (layout.h BvhNode: axis by axis).
@@ -59,7 +66,7 @@ int childReference(int link, int count) {
 int leafFirstOf(int reference) { return ~reference >> kBvhLeafCountBits; }
 int leafCountOf(int reference) { return ~reference & kBvhLeafCountMask; }
 
-// --- shading.md §2: closest hit — planes one by one, then the BVH, nearer child first ---
+// --- shading.md §2, §2a: closest hit — planes one by one, then the BVH, nearer child first ---
 bool closestHit(Ray ray, float tMin, out Hit hit) {
     raysCast = raysCast + 1u;
 #ifdef UMBRA_BRUTE_FORCE
@@ -70,8 +77,11 @@ bool closestHit(Ray ray, float tMin, out Hit hit) {
     hit.primitive = kNoPrimitive;
     precise float t = 0.0;
     precise vec2 barycentrics = vec2(0.0);
+    int tests = 0;
     for (int i = 0; i < counts.y; ++i) {
-        if (intersectPlane(planeAt(i), ray, tMin, t) && t < hit.t) {
+        Plane plane = planeAt(i);
+        if (intersectPlane(plane, ray, tMin, t) && t < hit.t &&
+            surfaceCounts(counts.x + i, plane.info.y, ray, barycentrics)) {
             hit.t = t;
             hit.primitive = counts.x + i;
         }
@@ -130,7 +140,8 @@ bool closestHit(Ray ray, float tMin, out Hit hit) {
         }
         for (int i = leafFirst; i < leafFirst + leafCount; ++i) {
             int primitive = bvhPrimitiveAt(i);
-            if (intersectPrimitive(primitive, ray, tMin, t, barycentrics) && t < hit.t) {
+            if (intersectPrimitive(primitive, ray, tMin, t, barycentrics, tests) && t < hit.t &&
+                surfaceCounts(primitive, tests, ray, barycentrics)) {
                 hit.t = t;
                 hit.primitive = primitive;
                 hit.barycentrics = barycentrics;
@@ -141,19 +152,26 @@ bool closestHit(Ray ray, float tMin, out Hit hit) {
 #endif
 }
 
-// --- shading.md §4: any hit in (0, tMax) blocks the light; stop at the first ---
-bool occluded(Ray ray, float tMax) {
+// --- shading.md §4: the product of τ over every surface in (0, tMax), a sphere at both
+// roots; 0 at the first opaque one ---
+precise vec3 transmittance(Ray ray, float tMax) {
     raysCast = raysCast + 1u;
 #ifdef UMBRA_BRUTE_FORCE
-    return occludedBruteForce(ray, tMax);
+    return transmittanceBruteForce(ray, tMax);
 #else
     ivec4 counts = scene.counts;
+    precise vec3 through = vec3(1.0);
     precise float t = 0.0;
     precise vec2 barycentrics = vec2(0.0);
+    int tests = 0;
     for (int i = 0; i < counts.y; ++i) {
-        if (intersectPlane(planeAt(i), ray, 0.0, t) && t < tMax) return true;
+        Plane plane = planeAt(i);
+        if (intersectPlane(plane, ray, 0.0, t) && t < tMax &&
+            !shadowPasses(through, counts.x + i, plane.info.y, ray, barycentrics)) {
+            return vec3(0.0);
+        }
     }
-    if (scene.bvh.x == 0) return false;
+    if (scene.bvh.x == 0) return through;
 
     precise vec3 inverseDirection = inverseOf(ray.direction);
     int stack[kBvhStackSize];
@@ -176,7 +194,7 @@ bool occluded(Ray ray, float tMax) {
                                     inverseDirection, 0.0, tMax) < kInfinity;
             int reference0 = childReference(node.children.x, node.children.y);
             int reference1 = childReference(node.children.z, node.children.w);
-            // Any occluder will do: no ordering of the children.
+            // Every surface in range is met, in any order: no ordering of the children.
             if (enters1) {
                 stack[size] = reference1;
                 size = size + 1;
@@ -190,12 +208,19 @@ bool occluded(Ray ray, float tMax) {
             }
         }
         for (int i = leafFirst; i < leafFirst + leafCount; ++i) {
-            if (intersectPrimitive(bvhPrimitiveAt(i), ray, 0.0, t, barycentrics) && t < tMax) {
-                return true;
+            int primitive = bvhPrimitiveAt(i);
+            if (intersectPrimitive(primitive, ray, 0.0, t, barycentrics, tests) && t < tMax) {
+                if (!shadowPasses(through, primitive, tests, ray, barycentrics)) return vec3(0.0);
+                // The farther root of a sphere that lets light through (tMin = the nearer).
+                if (primitive < counts.x && (surfaceTestsNeeded(tests) & kSurfaceTranslucent) != 0 &&
+                    intersectSphere(sphereAt(primitive), ray, t, t) && t < tMax &&
+                    !shadowPasses(through, primitive, tests, ray, barycentrics)) {
+                    return vec3(0.0);
+                }
             }
         }
     }
-    return false;
+    return through;
 #endif
 }
 

@@ -3,9 +3,10 @@
 #define UMBRA_INTERSECT_GLSL
 
 #include "layout.h"
+#include "texture.glsl"
 
-// Reads the scene through what raytrace.comp declares: `scene`, sphereAt, planeAt,
-// triangleAt and triangleAttributesAt.
+// Reads the scene through what raytrace.comp declares: `scene`, sceneSurfaceTests, sphereAt,
+// planeAt, triangleAt, triangleAttributesAt and materialAt.
 
 struct Ray {
     vec3 origin;
@@ -23,9 +24,10 @@ struct Surface {
     vec3 position;
     vec3 geometricNormal;
     vec3 normal;
+    bool front;  // the ray met the front of the surface (no flip; shading.md §7 step 2)
     int material;
     vec4 texcoords;  // shading.md §3a: xy = set 0, zw = set 1
-    vec3 color;      // Cv
+    vec4 color;      // Cv and its alpha
 };
 
 // --- shading.md §2: sphere — the smaller root > tMin, else the larger ---
@@ -90,29 +92,118 @@ bool intersectTriangle(Triangle triangle, Ray ray, float tMin, out float t,
     return false;
 }
 
-// --- shading.md §2: closest hit; primitive ids: spheres, then planes, then triangles ---
+// --- shading.md §3a: the texture coordinates and vertex colour at barycentrics (b1, b2) of
+// a triangle, from its attributes (an index into the TriangleAttributes) ---
+void interpolateAttributes(int attributes, vec2 barycentrics, out vec4 texcoords,
+                           out vec4 color) {
+    TriangleAttributes corners = triangleAttributesAt(attributes);
+    precise float b1 = barycentrics.x;
+    precise float b2 = barycentrics.y;
+    precise float b0 = 1.0 - b1 - b2;
+    precise vec4 interpolatedTexcoords =
+        b0 * corners.texcoords0 + b1 * corners.texcoords1 + b2 * corners.texcoords2;
+    precise vec4 interpolatedColor = b0 * corners.color0 + b1 * corners.color1 + b2 * corners.color2;
+    texcoords = interpolatedTexcoords;
+    color = interpolatedColor;
+}
+
+// A primitive's material, and its attributes (kNoAttributes but for some triangles).
+int materialOf(int primitive, out int attributes) {
+    ivec4 counts = scene.counts;
+    attributes = kNoAttributes;
+    if (primitive < counts.x) return sphereAt(primitive).info.x;
+    if (primitive < counts.x + counts.y) return planeAt(primitive - counts.x).info.x;
+    Triangle triangle = triangleAt(primitive - counts.x - counts.y);
+    attributes = triangle.info.z;
+    return triangle.info.x;
+}
+
+// The tests of a primitive's kSurface* bits that this scene's shader performs (layout.h):
+// sceneSurfaceTests is a specialization constant, so the others compile to nothing.
+int surfaceTestsNeeded(int tests) { return tests & sceneSurfaceTests; }
+
+// --- shading.md §2a: the coverage α at a point of a surface, before its alphaMode: the
+// material's alpha, the vertex colour's and the base colour texture's ---
+precise float coverage(Material material, int attributes, vec2 barycentrics) {
+    precise vec4 texcoords = vec4(0.0);
+    precise vec4 color = vec4(1.0);
+    if (attributes != kNoAttributes) interpolateAttributes(attributes, barycentrics, texcoords, color);
+    precise float alpha = material.diffuse.w * color.w;
+    if (material.textures.x != kNoTexture) {
+        alpha = alpha *
+                sampleTexture(material.textures.x, texcoordSet(texcoords, material.textures.y)).w;
+    }
+    return alpha;
+}
+
+// --- shading.md §2a: whether a candidate intersection counts as a hit: not the back of a
+// single-sided triangle, nor where a masked surface's α is below its cutoff. `tests` are the
+// primitive's kSurface* bits ---
+bool surfaceCounts(int primitive, int tests, Ray ray, vec2 barycentrics) {
+    tests = surfaceTestsNeeded(tests);
+    if ((tests & kSurfaceSingleSided) != 0) {
+        Triangle triangle = triangleAt(primitive - scene.counts.x - scene.counts.y);
+        precise vec3 v0 = vec3(triangle.vertex0);
+        precise vec3 front = cross(vec3(triangle.vertex1) - v0, vec3(triangle.vertex2) - v0);
+        if (dot(front, ray.direction) > 0.0) return false;
+    }
+    if ((tests & kSurfaceMasked) != 0) {
+        int attributes;
+        Material material = materialAt(materialOf(primitive, attributes));
+        if (coverage(material, attributes, barycentrics) < material.emissive.w) return false;
+    }
+    return true;
+}
+
+// --- shading.md §4: the light a surface met by a shadow ray lets through,
+// τ = (1 - α) + α k_t: nothing unless it is translucent ---
+precise vec3 lightThrough(int primitive, int tests, vec2 barycentrics) {
+    if ((surfaceTestsNeeded(tests) & kSurfaceTranslucent) == 0) return vec3(0.0);
+    int attributes;
+    Material material = materialAt(materialOf(primitive, attributes));
+    precise float alpha = 1.0;
+    if (material.info.y == kAlphaBlend) alpha = coverage(material, attributes, barycentrics);
+    return vec3(1.0 - alpha) + alpha * vec3(material.transmissive);
+}
+
+// --- shading.md §4: a shadow ray meets a candidate surface; its τ multiplies `through`
+// unless §2a says it is not there. False once no light gets through (at once for an
+// opaque surface, as in v1) ---
+bool shadowPasses(inout vec3 through, int primitive, int tests, Ray ray, vec2 barycentrics) {
+    if (surfaceTestsNeeded(tests) == 0) return false;
+    if (!surfaceCounts(primitive, tests, ray, barycentrics)) return true;
+    through = through * lightThrough(primitive, tests, barycentrics);
+    return any(greaterThan(through, vec3(0.0)));
+}
+
+// --- shading.md §2, §2a: closest hit; primitive ids: spheres, then planes, then triangles ---
 bool closestHitBruteForce(Ray ray, float tMin, out Hit hit) {
     ivec4 counts = scene.counts;
     hit.primitive = kNoPrimitive;
     precise float t = 0.0;
+    precise vec2 none = vec2(0.0);
     for (int i = 0; i < counts.x; ++i) {
-        if (intersectSphere(sphereAt(i), ray, tMin, t) &&
-            (hit.primitive == kNoPrimitive || t < hit.t)) {
+        Sphere sphere = sphereAt(i);
+        if (intersectSphere(sphere, ray, tMin, t) && (hit.primitive == kNoPrimitive || t < hit.t) &&
+            surfaceCounts(i, sphere.info.y, ray, none)) {
             hit.t = t;
             hit.primitive = i;
         }
     }
     for (int i = 0; i < counts.y; ++i) {
-        if (intersectPlane(planeAt(i), ray, tMin, t) &&
-            (hit.primitive == kNoPrimitive || t < hit.t)) {
+        Plane plane = planeAt(i);
+        if (intersectPlane(plane, ray, tMin, t) && (hit.primitive == kNoPrimitive || t < hit.t) &&
+            surfaceCounts(counts.x + i, plane.info.y, ray, none)) {
             hit.t = t;
             hit.primitive = counts.x + i;
         }
     }
     precise vec2 barycentrics = vec2(0.0);
     for (int i = 0; i < counts.z; ++i) {
-        if (intersectTriangle(triangleAt(i), ray, tMin, t, barycentrics) &&
-            (hit.primitive == kNoPrimitive || t < hit.t)) {
+        Triangle triangle = triangleAt(i);
+        if (intersectTriangle(triangle, ray, tMin, t, barycentrics) &&
+            (hit.primitive == kNoPrimitive || t < hit.t) &&
+            surfaceCounts(counts.x + counts.y + i, triangle.info.w, ray, barycentrics)) {
             hit.t = t;
             hit.primitive = counts.x + counts.y + i;
             hit.barycentrics = barycentrics;
@@ -121,23 +212,39 @@ bool closestHitBruteForce(Ray ray, float tMin, out Hit hit) {
     return hit.primitive != kNoPrimitive;
 }
 
-// --- shading.md §4: any hit in (0, tMax) blocks the light; stop at the first ---
-bool occludedBruteForce(Ray ray, float tMax) {
+// --- shading.md §4: the product of τ over every surface in (0, tMax), a sphere at both
+// roots; 0 at the first opaque one ---
+precise vec3 transmittanceBruteForce(Ray ray, float tMax) {
     ivec4 counts = scene.counts;
+    precise vec3 through = vec3(1.0);
     precise float t = 0.0;
+    precise vec2 none = vec2(0.0);
     for (int i = 0; i < counts.x; ++i) {
-        if (intersectSphere(sphereAt(i), ray, 0.0, t) && t < tMax) return true;
+        Sphere sphere = sphereAt(i);
+        if (intersectSphere(sphere, ray, 0.0, t) && t < tMax) {
+            if (!shadowPasses(through, i, sphere.info.y, ray, none)) return vec3(0.0);
+            if (intersectSphere(sphere, ray, t, t) && t < tMax &&
+                !shadowPasses(through, i, sphere.info.y, ray, none)) {
+                return vec3(0.0);
+            }
+        }
     }
     for (int i = 0; i < counts.y; ++i) {
-        if (intersectPlane(planeAt(i), ray, 0.0, t) && t < tMax) return true;
+        Plane plane = planeAt(i);
+        if (intersectPlane(plane, ray, 0.0, t) && t < tMax &&
+            !shadowPasses(through, counts.x + i, plane.info.y, ray, none)) {
+            return vec3(0.0);
+        }
     }
     precise vec2 barycentrics = vec2(0.0);
     for (int i = 0; i < counts.z; ++i) {
-        if (intersectTriangle(triangleAt(i), ray, 0.0, t, barycentrics) && t < tMax) {
-            return true;
+        Triangle triangle = triangleAt(i);
+        if (intersectTriangle(triangle, ray, 0.0, t, barycentrics) && t < tMax &&
+            !shadowPasses(through, counts.x + counts.y + i, triangle.info.w, ray, barycentrics)) {
+            return vec3(0.0);
         }
     }
-    return false;
+    return through;
 }
 
 // --- shading.md §2: normals; two-sided — flip both when Ng · D > 0 ---
@@ -146,7 +253,7 @@ Surface hitSurface(Ray ray, Hit hit) {
     precise Surface surface;
     surface.position = ray.origin + hit.t * ray.direction;
     surface.texcoords = vec4(0.0);
-    surface.color = vec3(1.0);
+    surface.color = vec4(1.0);
     if (hit.primitive < counts.x) {
         Sphere sphere = sphereAt(hit.primitive);
         surface.geometricNormal =
@@ -174,18 +281,12 @@ Surface hitSurface(Ray ray, Hit hit) {
         }
         surface.material = triangle.info.x;
         if (triangle.info.z != kNoAttributes) {
-            // shading.md §3a: interpolated with the barycentrics, like the normals.
-            TriangleAttributes attributes = triangleAttributesAt(triangle.info.z);
-            precise float b1 = hit.barycentrics.x;
-            precise float b2 = hit.barycentrics.y;
-            precise float b0 = 1.0 - b1 - b2;
-            surface.texcoords = b0 * attributes.texcoords0 + b1 * attributes.texcoords1 +
-                                b2 * attributes.texcoords2;
-            surface.color = b0 * vec3(attributes.color0) + b1 * vec3(attributes.color1) +
-                            b2 * vec3(attributes.color2);
+            interpolateAttributes(triangle.info.z, hit.barycentrics, surface.texcoords,
+                                  surface.color);
         }
     }
-    if (dot(surface.geometricNormal, ray.direction) > 0.0) {
+    surface.front = !(dot(surface.geometricNormal, ray.direction) > 0.0);
+    if (!surface.front) {
         surface.geometricNormal = -surface.geometricNormal;
         surface.normal = -surface.normal;
     }

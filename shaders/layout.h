@@ -54,6 +54,41 @@ UMBRA_CONST int kLightDirectional = 2;
 UMBRA_CONST int kModelPhong = 0;
 UMBRA_CONST int kModelBlinn = 1;
 
+// shading.md §2a: Material.info.y.
+UMBRA_CONST int kAlphaOpaque = 0;
+UMBRA_CONST int kAlphaMask = 1;
+UMBRA_CONST int kAlphaBlend = 2;
+
+// Material.info.z, bits.
+UMBRA_CONST int kMaterialThin = 1;     // §7: transmits without bending
+UMBRA_CONST int kMaterialFresnel = 2;  // §7: Schlick-weighted reflection and transmission
+UMBRA_CONST int kMaterialUnlit = 4;    // §3: lit = D_M
+
+// What a candidate intersection with a primitive must be tested for before it counts (§2a,
+// §4), from its material: Sphere.info.y, Plane.info.y, Triangle.info.w, bits. A primitive
+// with none counts wherever it is hit and blocks every shadow ray, as in v1; the scene's
+// union of them (SceneUniforms.tracing.z) lets the shader leave out the tests no primitive
+// needs.
+UMBRA_CONST int kSurfaceSingleSided = 1;  // a triangle not hit from the back
+UMBRA_CONST int kSurfaceMasked = 2;       // alphaMode mask: not hit where α < alphaCutoff
+UMBRA_CONST int kSurfaceTranslucent = 4;  // blend or transmissive: lets light through (§4)
+UMBRA_CONST int kSurfaceTestsAll = 7;
+
+// shading.md §5: SceneUniforms.tracing.x.
+UMBRA_CONST int kToneMapClamp = 0;
+UMBRA_CONST int kToneMapNone = 1;
+UMBRA_CONST int kToneMapReinhard = 2;
+UMBRA_CONST int kToneMapAces = 3;
+UMBRA_CONST int kToneMapPbrNeutral = 4;
+
+// shading.md §7: the deepest ray tree (scene maxDepth), the pending rays its depth-first
+// walk can hold (two per level, and one blending ray), the secondary rays a sample may trace,
+// and the weight below which a ray is not traced.
+UMBRA_CONST int kMaxRayDepth = 8;
+UMBRA_CONST int kRayStackSize = 2 * kMaxRayDepth + 1;
+UMBRA_CONST int kSecondaryRayBudget = 64;
+UMBRA_CONST float kSmallestRayWeight = 1.0f / 256.0f;
+
 // shading.md §3a: how a texture axis treats coordinates outside [0, 1].
 UMBRA_CONST int kWrapRepeat = 0;
 UMBRA_CONST int kWrapClamp = 1;
@@ -114,12 +149,15 @@ struct SceneUniforms {
     ivec4 counts;         // x = spheres, y = planes, z = triangles, w = lights
     ivec4 options;        // x = aov (set by the backend from its RenderSettings)
     ivec4 bvh;            // x = BVH node count (0: no spheres or triangles)
+    vec4 exposure;        // x = 2^exposure (shading.md §5)
+    ivec4 tracing;        // x = tone map (kToneMap*), y = maxDepth, z = the kSurface* bits
+                          // of any primitive
     // shading.md §3a: the linear value of each 8-bit sRGB code c, at [c / 4][c % 4]. One
     // table that both backends read, so their texels decode identically.
     vec4 srgbToLinear[64];
 };
 #ifdef __cplusplus
-static_assert(sizeof(SceneUniforms) == 160 + 64 * 16);
+static_assert(sizeof(SceneUniforms) == 192 + 64 * 16);
 static_assert(offsetof(SceneUniforms, cameraPosition) == 0);
 static_assert(offsetof(SceneUniforms, cameraRight) == 16);
 static_assert(offsetof(SceneUniforms, cameraUp) == 32);
@@ -130,7 +168,9 @@ static_assert(offsetof(SceneUniforms, image) == 96);
 static_assert(offsetof(SceneUniforms, counts) == 112);
 static_assert(offsetof(SceneUniforms, options) == 128);
 static_assert(offsetof(SceneUniforms, bvh) == 144);
-static_assert(offsetof(SceneUniforms, srgbToLinear) == 160);
+static_assert(offsetof(SceneUniforms, exposure) == 160);
+static_assert(offsetof(SceneUniforms, tracing) == 176);
+static_assert(offsetof(SceneUniforms, srgbToLinear) == 192);
 #endif
 
 // Push constants of one dispatch. The image is rendered in tiles (DESIGN.md "Vulkan"), into
@@ -145,7 +185,7 @@ static_assert(sizeof(TileConstants) == 16);
 
 struct Sphere {
     vec4 centerRadius;  // xyz = centre S, w = radius r
-    ivec4 info;         // x = material
+    ivec4 info;         // x = material, y = kSurface* bits
 };
 UMBRA_CONST int kSphereWords = 2;
 #ifdef __cplusplus
@@ -158,7 +198,7 @@ static_assert(offsetof(Sphere, info) == 16);
 struct Plane {
     vec4 point;   // xyz = Q
     vec4 normal;  // xyz = n, as given (any non-zero length)
-    ivec4 info;   // x = material
+    ivec4 info;   // x = material, y = kSurface* bits
 };
 UMBRA_CONST int kPlaneWords = 3;
 #ifdef __cplusplus
@@ -177,7 +217,7 @@ struct Triangle {
     vec4 normal1;
     vec4 normal2;
     ivec4 info;    // x = material, y = 1 if it has vertex normals, z = its attributes
-                   // (index into the TriangleAttributes, or kNoAttributes)
+                   // (index into the TriangleAttributes, or kNoAttributes), w = kSurface* bits
 };
 UMBRA_CONST int kTriangleWords = 7;
 #ifdef __cplusplus
@@ -198,7 +238,7 @@ struct TriangleAttributes {
     vec4 texcoords0;  // corner 0: xy = set 0, zw = set 1 ((0, 0) where absent)
     vec4 texcoords1;
     vec4 texcoords2;
-    vec4 color0;      // corner 0: xyz = linear RGB (white where absent)
+    vec4 color0;      // corner 0: linear RGB and alpha (opaque white where absent)
     vec4 color1;
     vec4 color2;
 };
@@ -215,24 +255,29 @@ static_assert(offsetof(TriangleAttributes, color2) == 80);
 #endif
 
 struct Material {
-    vec4 ambient;   // xyz = A_M
-    vec4 diffuse;   // xyz = D_M
-    vec4 specular;  // xyz = S_M, w = shininess
-    vec4 emissive;  // xyz = E_M
-    ivec4 info;     // x = model (kModelPhong, kModelBlinn)
-    ivec4 textures; // x = diffuse texture (index, or kNoTexture), y = its coordinate set,
-                    // z = emissive texture, w = its coordinate set
+    vec4 ambient;       // xyz = A_M
+    vec4 diffuse;       // xyz = D_M, w = alpha (shading.md §2a)
+    vec4 specular;      // xyz = S_M, w = shininess
+    vec4 emissive;      // xyz = E_M, w = alphaCutoff
+    vec4 reflective;    // xyz = k_r, or F0 with kMaterialFresnel (§7); w = f90
+    vec4 transmissive;  // xyz = k_t, w = ior
+    ivec4 info;         // x = model (kModelPhong, kModelBlinn), y = alphaMode (kAlpha*),
+                        // z = kMaterial* bits
+    ivec4 textures;     // x = diffuse texture (index, or kNoTexture), y = its coordinate set,
+                        // z = emissive texture, w = its coordinate set
 };
-UMBRA_CONST int kMaterialWords = 6;
+UMBRA_CONST int kMaterialWords = 8;
 #ifdef __cplusplus
-static_assert(sizeof(Material) == 96);
+static_assert(sizeof(Material) == 128);
 static_assert(sizeof(Material) == 16 * kMaterialWords);
 static_assert(offsetof(Material, ambient) == 0);
 static_assert(offsetof(Material, diffuse) == 16);
 static_assert(offsetof(Material, specular) == 32);
 static_assert(offsetof(Material, emissive) == 48);
-static_assert(offsetof(Material, info) == 64);
-static_assert(offsetof(Material, textures) == 80);
+static_assert(offsetof(Material, reflective) == 64);
+static_assert(offsetof(Material, transmissive) == 80);
+static_assert(offsetof(Material, info) == 96);
+static_assert(offsetof(Material, textures) == 112);
 #endif
 
 // A texture: an image in the texel buffer and its wrap modes.
@@ -307,7 +352,7 @@ UMBRA_CONST int kBvhMaxPrimitives = 1 << (31 - kBvhLeafCountBits);
 static_assert(kBvhMaxLeafSize <= kBvhLeafCountMask, "a leaf's count must fit in its bits");
 #endif
 
-// The rays a render traced (cli.md `umbra bench`): every closestHit and occluded query is
+// The rays a render traced (cli.md `umbra bench`): every closestHit and transmittance query is
 // one. A 64-bit count in two words, x = low, y = high, because 64-bit atomics are optional
 // in Vulkan; the backend zeroes it before the first tile.
 struct RayCounter {

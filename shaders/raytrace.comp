@@ -6,6 +6,11 @@ layout(local_size_x_id = 0, local_size_y_id = 1) in;  // workgroup size: special
 
 #include "layout.h"
 
+// The kSurface* tests that some primitive of the scene needs (SceneUniforms.tracing.z, which
+// the C++ reads instead): the backend sets it per scene, so a scene without single-sided,
+// masked or translucent surfaces pays nothing for them. The default is correct for any scene.
+layout(constant_id = 2) const int sceneSurfaceTests = kSurfaceTestsAll;
+
 // The buffers, before the includes that read them (camera, intersect, bvh, shade). The
 // scene's arrays are texel buffers of words (layout.h), read back into their structs here.
 layout(std140, set = 0, binding = kBindingScene) uniform SceneBlock { SceneUniforms scene; };
@@ -61,8 +66,10 @@ Material materialAt(int i) {
                     floatSlot(materialWords, i, kMaterialWords, 1),
                     floatSlot(materialWords, i, kMaterialWords, 2),
                     floatSlot(materialWords, i, kMaterialWords, 3),
-                    intSlot(materialWords, i, kMaterialWords, 4),
-                    intSlot(materialWords, i, kMaterialWords, 5));
+                    floatSlot(materialWords, i, kMaterialWords, 4),
+                    floatSlot(materialWords, i, kMaterialWords, 5),
+                    intSlot(materialWords, i, kMaterialWords, 6),
+                    intSlot(materialWords, i, kMaterialWords, 7));
 }
 Texture textureAt(int i) {
     return Texture(intSlot(textureWords, i, kTextureWords, 0),
@@ -88,42 +95,187 @@ uint texelAt(int i) { return texelFetch(texelWords, i).x; }
 #include "bvh.glsl"
 #include "shade.glsl"
 
-// --- shading.md §2, §5 and cli.md --aov: one sample ---
-precise vec3 traceSample(Ray ray, int aov) {
-    precise Hit hit;
-    if (!closestHit(ray, 0.0, hit)) {
-        if (aov == kAovNone) return clamp(vec3(scene.background), 0.0, 1.0);
-        if (aov == kAovPrimitive) return vec3(float(kNoPrimitive));
-        return vec3(0.0);
+// A ray of a sample's tree (shading.md §7), traced or waiting to be: its weight W and depth.
+struct TreeRay {
+    Ray ray;
+    vec3 weight;
+    int depth;
+};
+
+// --- shading.md §7 steps 1 and 2: the weights w_r and w_t of a hit, and the direction of
+// its transmitted ray ---
+void splitWeights(Ray ray, Surface surface, Material material, out vec3 reflected,
+                  out vec3 transmitted, out vec3 transmittedDirection) {
+    precise vec3 D = ray.direction;
+    precise vec3 N = surface.normal;
+    precise float cosTheta = clamp(-dot(D, N), 0.0, 1.0);
+    precise vec3 kr = vec3(material.reflective);
+    precise vec3 kt = vec3(material.transmissive);
+    precise float f90 = material.reflective.w;
+    precise float ior = material.transmissive.w;
+    bool thin = (material.info.z & kMaterialThin) != 0;
+
+    // Step 2's geometry, when the surface refracts: η, q and total internal reflection.
+    bool refracts = !thin && kt != vec3(0.0);
+    precise float eta = surface.front ? 1.0 / ior : ior;
+    precise float q = 1.0 - eta * eta * (1.0 - cosTheta * cosTheta);
+    bool totalInternalReflection = refracts && q < 0.0;
+
+    precise vec3 wr = kr;
+    precise vec3 wt = kt;
+    if ((material.info.z & kMaterialFresnel) != 0) {
+        // Schlick, with the cosine of the less dense side: F reaches f90 at the critical angle.
+        precise float c = refracts && eta > 1.0 && q >= 0.0 ? sqrt(q) : cosTheta;
+        precise float m = 1.0 - c;
+        precise float m2 = m * m;
+        precise vec3 F = totalInternalReflection ? vec3(f90) : kr + (f90 - kr) * (m2 * m2 * m);
+        wr = F;
+        wt = kt * (1.0 - F);
     }
+    transmittedDirection = D;
+    if (totalInternalReflection) {
+        wr = wr + wt;
+        wt = vec3(0.0);
+    } else if (refracts) {
+        transmittedDirection = normalize(eta * D + (eta * cosTheta - sqrt(q)) * N);
+    }
+    reflected = wr;
+    transmitted = wt;
+}
+
+// shading.md §7: a child is traced only if the largest channel of its weight is >= 1/256.
+bool worthTracing(vec3 weight) {
+    return max(weight.x, max(weight.y, weight.z)) >= kSmallestRayWeight;
+}
+
+// --- shading.md §7 step 3: the children of a hit (coverage `alpha`), in the order they are
+// traced: reflection, transmission, blending ---
+int childRays(TreeRay parent, Surface surface, Material material, float alpha,
+              out TreeRay children[3]) {
+    precise vec3 D = parent.ray.direction;
+    precise vec3 N = surface.normal;
+    precise vec3 P = surface.position;
+    precise vec3 offset = surface.geometricNormal * rayOffset(P);
+    int count = 0;
+    if ((material.info.z & kMaterialUnlit) == 0 && parent.depth < scene.tracing.y) {
+        precise vec3 reflected;
+        precise vec3 transmitted;
+        precise vec3 transmittedDirection;
+        splitWeights(parent.ray, surface, material, reflected, transmitted, transmittedDirection);
+        precise vec3 weight = parent.weight * (alpha * reflected);
+        if (worthTracing(weight)) {
+            children[count] = TreeRay(Ray(P + offset, normalize(D - 2.0 * dot(D, N) * N)), weight,
+                                      parent.depth + 1);
+            count = count + 1;
+        }
+        weight = parent.weight * (alpha * transmitted);
+        if (worthTracing(weight)) {
+            children[count] = TreeRay(Ray(P - offset, transmittedDirection), weight,
+                                      parent.depth + 1);
+            count = count + 1;
+        }
+    }
+    if (alpha < 1.0) {
+        precise vec3 weight = parent.weight * (1.0 - alpha);
+        if (worthTracing(weight)) {
+            children[count] = TreeRay(Ray(P - offset, D), weight, parent.depth);
+            count = count + 1;
+        }
+    }
+    return count;
+}
+
+// --- shading.md §5: a sample's colour after exposure, by the scene's tone map ---
+precise vec3 toneMap(vec3 c, int mode) {
+    if (mode == kToneMapNone) return c;
+    if (mode == kToneMapReinhard) return c / (1.0 + c);
+    if (mode == kToneMapAces) {
+        return clamp(c * (2.51 * c + 0.03) / (c * (2.43 * c + 0.59) + 0.14), 0.0, 1.0);
+    }
+    if (mode == kToneMapPbrNeutral) {
+        // Khronos PBR Neutral: 0.0576 = 0.24², 0.52 = 0.76 - 0.24.
+        precise float m = min(c.x, min(c.y, c.z));
+        precise float offset = m < 0.08 ? m - 6.25 * m * m : 0.04;
+        precise vec3 shifted = c - offset;
+        precise float peak = max(shifted.x, max(shifted.y, shifted.z));
+        if (peak < 0.76) return shifted;
+        precise float newPeak = 1.0 - 0.0576 / (peak - 0.52);
+        shifted = shifted * (newPeak / peak);
+        precise float s = 1.0 - 1.0 / (0.15 * (peak - newPeak) + 1.0);
+        return (1.0 - s) * shifted + s * vec3(newPeak);
+    }
+    return clamp(c, 0.0, 1.0);
+}
+
+// --- shading.md §7 and §5: one sample: the sum over its ray tree of W ⊗ α lit (or the
+// background), traced depth first from an explicit stack, then exposed and tone-mapped ---
+precise vec3 traceSample(Ray cameraRay) {
+    TreeRay pending[kRayStackSize];
+    pending[0] = TreeRay(cameraRay, vec3(1.0), 0);
+    int size = 1;
+    precise vec3 color = vec3(0.0);
+    // The camera ray, then at most kSecondaryRayBudget secondary rays in depth-first order.
+    for (int traced = 0; size > 0 && traced <= kSecondaryRayBudget; ++traced) {
+        size = size - 1;
+        TreeRay tree = pending[size];
+        precise Hit hit;
+        if (!closestHit(tree.ray, 0.0, hit)) {
+            color = color + tree.weight * vec3(scene.background);
+            continue;
+        }
+        precise Surface surface = hitSurface(tree.ray, hit);
+        Material material = materialAt(surface.material);
+        precise float alpha = 1.0;
+        if (material.info.y == kAlphaBlend) {
+            int attributes;
+            materialOf(hit.primitive, attributes);
+            alpha = coverage(material, attributes, hit.barycentrics);
+        }
+        float shadow;
+        precise vec3 lit = shade(tree.ray, surface, material, shadow);
+        color = color + tree.weight * (alpha * lit);
+
+        // Pushed last first, so that they are traced in their order.
+        TreeRay children[3];
+        int count = childRays(tree, surface, material, alpha, children);
+        for (int i = count - 1; i >= 0; --i) {
+            pending[size] = children[i];
+            size = size + 1;
+        }
+    }
+    return toneMap(color * scene.exposure.x, scene.tracing.x);
+}
+
+// --- cli.md --aov: the debug output of the camera ray's own hit ---
+precise vec3 sampleAov(Ray ray, int aov) {
+    precise Hit hit;
+    if (!closestHit(ray, 0.0, hit)) return vec3(aov == kAovPrimitive ? float(kNoPrimitive) : 0.0);
     if (aov == kAovDepth) return vec3(hit.t);
     if (aov == kAovPrimitive) return vec3(float(hit.primitive));
 
     precise Surface surface = hitSurface(ray, hit);
     if (aov == kAovNormal) return 0.5 * surface.normal + 0.5;
 
-    int visibleLights = 0;
-    precise vec3 lit = shade(ray, surface, visibleLights);
-    if (aov == kAovShadow) {
-        int lights = scene.counts.w;
-        return vec3(lights == 0 ? 0.0 : float(visibleLights) / float(lights));
-    }
-    return clamp(lit, 0.0, 1.0);
+    // kAovShadow
+    float shadow;
+    shade(ray, surface, materialAt(surface.material), shadow);
+    int lights = scene.counts.w;
+    return vec3(lights == 0 ? 0.0 : shadow / float(lights));
 }
 
-// --- shading.md §1 and §5: n x n samples, each clamped, then averaged ---
+// --- shading.md §1 and §5: n x n samples, each tone-mapped, then averaged ---
 precise vec3 renderPixel(int x, int y, int aov) {
     int n = scene.image.z;
     if (aov != kAovNone) {
         // cli.md: debug outputs use the first sample only.
         precise vec2 s = samplePosition(0, 0, n);
-        return traceSample(cameraRay(float(x) + s.x, float(y) + s.y), aov);
+        return sampleAov(cameraRay(float(x) + s.x, float(y) + s.y), aov);
     }
     precise vec3 sum = vec3(0.0);
     for (int j = 0; j < n; ++j) {
         for (int i = 0; i < n; ++i) {
             precise vec2 s = samplePosition(i, j, n);
-            sum = sum + traceSample(cameraRay(float(x) + s.x, float(y) + s.y), kAovNone);
+            sum = sum + traceSample(cameraRay(float(x) + s.x, float(y) + s.y));
         }
     }
     return sum / float(n * n);

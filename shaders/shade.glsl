@@ -7,8 +7,14 @@
 #include "intersect.glsl"
 #include "texture.glsl"
 
-// Reads the scene through what raytrace.comp declares: `scene`, materialAt and lightAt.
+// Reads the scene through what raytrace.comp declares: `scene` and lightAt.
 
+// --- shading.md §4, §7: how far shadow and secondary rays start off the surface, growing
+// with |P| so that it stays above float32's error in P ---
+precise float rayOffset(vec3 P) {
+    precise vec3 magnitude = abs(P);
+    return scene.ambient.w * max(1.0, max(magnitude.x, max(magnitude.y, magnitude.z)));
+}
 
 // --- shading.md §3: attenuation with the range window ---
 precise float attenuation(Light light, float d) {
@@ -33,30 +39,34 @@ precise float spotFactor(Light light, vec3 L) {
     return s * s;
 }
 
-// --- shading.md §3: lit = E_M + A_L ⊗ A_M + Σ vis_i * att_i * spot_i * (diff_i + spec_i) ---
-precise vec3 shade(Ray ray, Surface surface, out int visibleLights) {
-    Material material = materialAt(surface.material);
+// --- shading.md §3: lit = E_M + A_L ⊗ A_M + Σ T_i ⊗ (att_i * spot_i * (diff_i + spec_i)),
+// or D_M for an unlit material. `shadow` is the sum over the lights of the mean of T_i's
+// channels, a light behind the surface counting 0 (cli.md --aov shadow) ---
+precise vec3 shade(Ray ray, Surface surface, Material material, out float shadow) {
     precise vec3 P = surface.position;
     precise vec3 N = surface.normal;
     precise vec3 V = -ray.direction;
     precise float shininess = material.specular.w;
-    precise float shadowBias = scene.ambient.w;
+    precise float offset = rayOffset(P);
 
     // shading.md §3a: D_M, A_M and E_M with the vertex colour and the textures.
     precise vec3 texel = vec3(1.0);
     if (material.textures.x != kNoTexture) {
-        texel = sampleTexture(material.textures.x, texcoordSet(surface.texcoords, material.textures.y));
+        texel = vec3(sampleTexture(material.textures.x,
+                                   texcoordSet(surface.texcoords, material.textures.y)));
     }
-    precise vec3 ambientColor = vec3(material.ambient) * surface.color * texel;
-    precise vec3 diffuseColor = vec3(material.diffuse) * surface.color * texel;
+    precise vec3 ambientColor = vec3(material.ambient) * vec3(surface.color) * texel;
+    precise vec3 diffuseColor = vec3(material.diffuse) * vec3(surface.color) * texel;
+    shadow = 0.0;
+    if ((material.info.z & kMaterialUnlit) != 0) return diffuseColor;
     precise vec3 emissiveColor = vec3(material.emissive);
     if (material.textures.z != kNoTexture) {
-        emissiveColor = emissiveColor *
-                        sampleTexture(material.textures.z, texcoordSet(surface.texcoords, material.textures.w));
+        emissiveColor = emissiveColor * vec3(sampleTexture(material.textures.z,
+                                                           texcoordSet(surface.texcoords,
+                                                                       material.textures.w)));
     }
 
     precise vec3 lit = emissiveColor + vec3(scene.ambient) * ambientColor;
-    visibleLights = 0;
     for (int i = 0; i < scene.counts.w; ++i) {
         Light light = lightAt(i);
         int type = light.info.x;
@@ -78,12 +88,13 @@ precise vec3 shade(Ray ray, Surface surface, out int visibleLights) {
         precise float dStr = dot(L, N);
         if (!(dStr > 0.0)) continue;  // written so that NaN (a light at P) counts as behind
 
-        // §4: the shadow ray leaves from P + Ng * bias; point and spot lights only block
-        // up to d - bias, directional lights at any distance.
-        precise Ray shadowRay = {P + surface.geometricNormal * shadowBias, L};
-        precise float tMax = type == kLightDirectional ? kInfinity : d - shadowBias;
-        if (occluded(shadowRay, tMax)) continue;
-        visibleLights = visibleLights + 1;
+        // §4: the shadow ray leaves from P + Ng * o; point and spot lights are met up to
+        // d - o, directional lights at any distance.
+        precise Ray shadowRay = {P + surface.geometricNormal * offset, L};
+        precise float tMax = type == kLightDirectional ? kInfinity : d - offset;
+        precise vec3 through = transmittance(shadowRay, tMax);
+        shadow = shadow + (through.x + through.y + through.z) / 3.0;
+        if (through == vec3(0.0)) continue;
 
         precise vec3 diff = dStr * (vec3(light.diffuse) * diffuseColor);
         precise float sStr;
@@ -97,7 +108,7 @@ precise vec3 shade(Ray ray, Surface surface, out int visibleLights) {
         precise vec3 spec = vec3(0.0);
         if (sStr > 0.0) spec = pow(sStr, shininess) * (vec3(light.specular) * vec3(material.specular));
 
-        lit = lit + factor * (diff + spec);
+        lit = lit + through * (factor * (diff + spec));
     }
     return lit;
 }

@@ -29,18 +29,19 @@ int wrapIndex(int i, int size, int mode) {
     return i;
 }
 
-// --- shading.md §3a: one texel, decoded from 8-bit sRGB to linear by the shared table ---
+// --- shading.md §3a: one texel, its colour decoded from 8-bit sRGB to linear by the shared
+// table, its alpha linear ---
 float decodeSrgb(uint code) { return scene.srgbToLinear[code >> 2u][code & 3u]; }
 
-vec3 fetchTexel(Texture map, int i, int j) {
+vec4 fetchTexel(Texture map, int i, int j) {
     uint texel = texelAt(map.image.z + j * map.image.x + i);
-    return vec3(decodeSrgb(texel & 0xffu), decodeSrgb((texel >> 8u) & 0xffu),
-                decodeSrgb((texel >> 16u) & 0xffu));
+    return vec4(decodeSrgb(texel & 0xffu), decodeSrgb((texel >> 8u) & 0xffu),
+                decodeSrgb((texel >> 16u) & 0xffu), float(texel >> 24u) / 255.0);
 }
 
 // --- shading.md §3a: bilinear filtering of linear texels, texel centres at (i + 0.5) / w,
 // no mipmaps ---
-precise vec3 sampleTexture(int index, vec2 uv) {
+precise vec4 sampleTexture(int index, vec2 uv) {
     Texture map = textureAt(index);
     int width = map.image.x;
     int height = map.image.y;
@@ -54,8 +55,8 @@ precise vec3 sampleTexture(int index, vec2 uv) {
     int i1 = wrapIndex(int(x0) + 1, width, map.wrap.x);
     int j0 = wrapIndex(int(y0), height, map.wrap.y);
     int j1 = wrapIndex(int(y0) + 1, height, map.wrap.y);
-    precise vec3 top = fetchTexel(map, i0, j0) * (1.0 - fx) + fetchTexel(map, i1, j0) * fx;
-    precise vec3 bottom = fetchTexel(map, i0, j1) * (1.0 - fx) + fetchTexel(map, i1, j1) * fx;
+    precise vec4 top = fetchTexel(map, i0, j0) * (1.0 - fx) + fetchTexel(map, i1, j0) * fx;
+    precise vec4 bottom = fetchTexel(map, i0, j1) * (1.0 - fx) + fetchTexel(map, i1, j1) * fx;
     return top * (1.0 - fy) + bottom * fy;
 }
 

@@ -39,6 +39,8 @@ add_executable(umbra_unit_tests
   unit/test_intersect.cpp
   unit/test_shade.cpp
   unit/test_raytrace.cpp
+  unit/test_secondary_rays.cpp
+  unit/test_coverage.cpp
   unit/test_shader.cpp
   unit/test_mirror.cpp
   unit/test_validation.cpp

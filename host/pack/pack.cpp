@@ -16,6 +16,24 @@ using glm::vec4;
 
 namespace {
 
+static_assert(kMaxDepth == gpu::kMaxRayDepth, "scene.h and layout.h must agree on maxDepth");
+
+int packToneMap(ToneMap toneMap) {
+    switch (toneMap) {
+        case ToneMap::Clamp:
+            return gpu::kToneMapClamp;
+        case ToneMap::None:
+            return gpu::kToneMapNone;
+        case ToneMap::Reinhard:
+            return gpu::kToneMapReinhard;
+        case ToneMap::Aces:
+            return gpu::kToneMapAces;
+        case ToneMap::PbrNeutral:
+            return gpu::kToneMapPbrNeutral;
+    }
+    return gpu::kToneMapClamp;
+}
+
 gpu::SceneUniforms packUniforms(const Scene& scene) {
     const Camera& camera = scene.camera;
     // shading.md §1: the camera basis.
@@ -40,6 +58,9 @@ gpu::SceneUniforms packUniforms(const Scene& scene) {
         ivec4(static_cast<int>(scene.spheres.size()), static_cast<int>(scene.planes.size()),
               static_cast<int>(scene.triangles.size()), static_cast<int>(scene.lights.size()));
     uniforms.options = ivec4(gpu::kAovNone, 0, 0, 0);
+    // shading.md §5: c * 2^exposure; exp2 is exact for whole stops.
+    uniforms.exposure = vec4(std::exp2(scene.exposure), 0.0f, 0.0f, 0.0f);
+    uniforms.tracing = ivec4(packToneMap(scene.toneMap), scene.maxDepth, 0, 0);  // z: pack()
     for (int code = 0; code < 256; ++code) {
         // The sRGB transfer function (IEC 61966-2-1), in double, rounded once to float.
         const double c = code / 255.0;
@@ -50,7 +71,7 @@ gpu::SceneUniforms packUniforms(const Scene& scene) {
 }
 
 bool hasAttributes(const Triangle& triangle) {
-    return triangle.colors || triangle.texcoords[0] || triangle.texcoords[1];
+    return triangle.colors || triangle.alphas || triangle.texcoords[0] || triangle.texcoords[1];
 }
 
 gpu::TriangleAttributes packAttributes(const Triangle& triangle) {
@@ -63,12 +84,25 @@ gpu::TriangleAttributes packAttributes(const Triangle& triangle) {
         const glm::vec2 set1 =
             triangle.texcoords[1] ? (*triangle.texcoords[1])[k] : glm::vec2(0.0f);
         *texcoords[k] = vec4(set0, set1);
-        *colors[k] = vec4(triangle.colors ? (*triangle.colors)[k] : vec3(1.0f), 0.0f);
+        *colors[k] = vec4(triangle.colors ? (*triangle.colors)[k] : vec3(1.0f),
+                          triangle.alphas ? (*triangle.alphas)[k] : 1.0f);
     }
     return packed;
 }
 
-gpu::Triangle packTriangle(const Triangle& triangle, int attributes) {
+// shading.md §2a, §4: what a candidate intersection with a primitive of this material must
+// be tested for (layout.h kSurface*).
+int surfaceTests(const Material& material, bool triangle) {
+    int tests = 0;
+    if (triangle && !material.doubleSided) tests |= gpu::kSurfaceSingleSided;
+    if (material.alphaMode == AlphaMode::Mask) tests |= gpu::kSurfaceMasked;
+    if (material.alphaMode == AlphaMode::Blend || material.transmissive != vec3(0.0f)) {
+        tests |= gpu::kSurfaceTranslucent;
+    }
+    return tests;
+}
+
+gpu::Triangle packTriangle(const Triangle& triangle, int attributes, int tests) {
     gpu::Triangle packed{};
     packed.vertex0 = vec4(triangle.vertices[0], 0.0f);
     packed.vertex1 = vec4(triangle.vertices[1], 0.0f);
@@ -79,7 +113,7 @@ gpu::Triangle packTriangle(const Triangle& triangle, int attributes) {
         packed.normal1 = vec4((*triangle.normals)[1], 0.0f);
         packed.normal2 = vec4((*triangle.normals)[2], 0.0f);
     }
-    packed.info = ivec4(triangle.material, triangle.normals ? 1 : 0, attributes, 0);
+    packed.info = ivec4(triangle.material, triangle.normals ? 1 : 0, attributes, tests);
     return packed;
 }
 
@@ -123,14 +157,40 @@ void packTextures(const Scene& scene, PackedScene& packed) {
     }
 }
 
+int packAlphaMode(AlphaMode mode) {
+    switch (mode) {
+        case AlphaMode::Opaque:
+            return gpu::kAlphaOpaque;
+        case AlphaMode::Mask:
+            return gpu::kAlphaMask;
+        case AlphaMode::Blend:
+            return gpu::kAlphaBlend;
+    }
+    return gpu::kAlphaOpaque;
+}
+
+// shading.md §7 step 1: with fresnel, F0 is k_r when the material gives it, else
+// ((ior - 1) / (ior + 1))^2; the shader reads whichever applies from one slot.
+vec3 reflectance(const Material& material) {
+    if (material.reflective || !material.fresnel) return material.reflective.value_or(vec3(0.0f));
+    const float r = (material.ior - 1.0f) / (material.ior + 1.0f);
+    return vec3(r * r);
+}
+
 gpu::Material packMaterial(const Material& material) {
     gpu::Material packed{};
     packed.ambient = vec4(material.ambient, 0.0f);
-    packed.diffuse = vec4(material.diffuse, 0.0f);
+    packed.diffuse = vec4(material.diffuse, material.alpha);
     packed.specular = vec4(material.specular, material.shininess);
-    packed.emissive = vec4(material.emissive, 0.0f);
+    packed.emissive = vec4(material.emissive, material.alphaCutoff);
+    packed.reflective = vec4(reflectance(material), material.f90);
+    packed.transmissive = vec4(material.transmissive, material.ior);
+    const int flags = (material.thin ? gpu::kMaterialThin : 0) |
+                      (material.fresnel ? gpu::kMaterialFresnel : 0) |
+                      (material.unlit ? gpu::kMaterialUnlit : 0);
     packed.info =
-        ivec4(material.model == ShadingModel::Blinn ? gpu::kModelBlinn : gpu::kModelPhong, 0, 0, 0);
+        ivec4(material.model == ShadingModel::Blinn ? gpu::kModelBlinn : gpu::kModelPhong,
+              packAlphaMode(material.alphaMode), flags, 0);
     packed.textures =
         ivec4(material.diffuseTexture < 0 ? gpu::kNoTexture : material.diffuseTexture,
               material.diffuseTexCoord,
@@ -200,7 +260,10 @@ void packBvh(const Scene& scene, PackedScene& packed) {
                 attributes = static_cast<int>(packed.triangleAttributes.size());
                 packed.triangleAttributes.push_back(packAttributes(triangle));
             }
-            packed.triangles.push_back(packTriangle(triangle, attributes));
+            const int tests =
+                surfaceTests(scene.materials[static_cast<std::size_t>(triangle.material)], true);
+            packed.uniforms.tracing.z |= tests;
+            packed.triangles.push_back(packTriangle(triangle, attributes, tests));
         }
     }
     packed.bvhNodes = std::move(bvh.nodes);
@@ -221,14 +284,19 @@ PackedScene pack(const Scene& scene) {
     }
     PackedScene packed;
     packed.uniforms = packUniforms(scene);
+    auto testsOf = [&](int material) {
+        const int tests = surfaceTests(scene.materials[static_cast<std::size_t>(material)], false);
+        packed.uniforms.tracing.z |= tests;
+        return tests;
+    };
     for (const Sphere& sphere : scene.spheres) {
-        packed.spheres.push_back(
-            {vec4(sphere.center, sphere.radius), ivec4(sphere.material, 0, 0, 0)});
+        packed.spheres.push_back({vec4(sphere.center, sphere.radius),
+                                  ivec4(sphere.material, testsOf(sphere.material), 0, 0)});
     }
     for (const Plane& plane : scene.planes) {
         // shading.md §2 uses n as given for t and the parallel test; Ng = normalize(n).
-        packed.planes.push_back(
-            {vec4(plane.point, 0.0f), vec4(plane.normal, 0.0f), ivec4(plane.material, 0, 0, 0)});
+        packed.planes.push_back({vec4(plane.point, 0.0f), vec4(plane.normal, 0.0f),
+                                 ivec4(plane.material, testsOf(plane.material), 0, 0)});
     }
     for (const Material& material : scene.materials) {
         packed.materials.push_back(packMaterial(material));

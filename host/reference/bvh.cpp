@@ -7,13 +7,19 @@ namespace umbra::reference {
 
 namespace {
 
-// A BVH primitive: a sphere id, or a triangle's (shaders/layout.h primitive ids).
+// A BVH primitive: a sphere id, or a triangle's (shaders/layout.h primitive ids). `tests`
+// are its kSurface* bits.
 bool intersectPrimitive(const PackedScene& scene, int primitive, const Ray& ray, float tMin,
-                        float& t, vec2& barycentrics) {
+                        float& t, vec2& barycentrics, int& tests) {
     const ivec4 counts = scene.uniforms.counts;
-    if (primitive < counts.x) return intersectSphere(scene.spheres[primitive], ray, tMin, t);
-    return intersectTriangle(scene.triangles[primitive - counts.x - counts.y], ray, tMin, t,
-                             barycentrics);
+    if (primitive < counts.x) {
+        const Sphere& sphere = scene.spheres[primitive];
+        tests = sphere.info.y;
+        return intersectSphere(sphere, ray, tMin, t);
+    }
+    const Triangle& triangle = scene.triangles[primitive - counts.x - counts.y];
+    tests = triangle.info.w;
+    return intersectTriangle(triangle, ray, tMin, t, barycentrics);
 }
 
 // Child c's box (shaders/layout.h BvhNode: axis by axis).
@@ -66,7 +72,7 @@ int leafCountOf(int reference) {
 
 thread_local std::uint32_t raysCast = 0;
 
-// --- shading.md §2: closest hit — planes one by one, then the BVH, nearer child first ---
+// --- shading.md §2, §2a: closest hit — planes one by one, then the BVH, nearer child first ---
 bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) {
     raysCast = raysCast + 1;
     const ivec4 counts = scene.uniforms.counts;
@@ -74,8 +80,11 @@ bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) 
     hit.primitive = gpu::kNoPrimitive;
     float t = 0.0f;
     vec2 barycentrics(0.0f);
+    int tests = 0;
     for (int i = 0; i < counts.y; ++i) {
-        if (intersectPlane(scene.planes[i], ray, tMin, t) && t < hit.t) {
+        const Plane& plane = scene.planes[i];
+        if (intersectPlane(plane, ray, tMin, t) && t < hit.t &&
+            surfaceCounts(scene, counts.x + i, plane.info.y, ray, barycentrics)) {
             hit.t = t;
             hit.primitive = counts.x + i;
         }
@@ -134,7 +143,8 @@ bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) 
         }
         for (int i = leafFirst; i < leafFirst + leafCount; ++i) {
             const int primitive = scene.bvhPrimitives[i];
-            if (intersectPrimitive(scene, primitive, ray, tMin, t, barycentrics) && t < hit.t) {
+            if (intersectPrimitive(scene, primitive, ray, tMin, t, barycentrics, tests) &&
+                t < hit.t && surfaceCounts(scene, primitive, tests, ray, barycentrics)) {
                 hit.t = t;
                 hit.primitive = primitive;
                 hit.barycentrics = barycentrics;
@@ -144,16 +154,23 @@ bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) 
     return hit.primitive != gpu::kNoPrimitive;
 }
 
-// --- shading.md §4: any hit in (0, tMax) blocks the light; stop at the first ---
-bool occluded(const PackedScene& scene, const Ray& ray, float tMax) {
+// --- shading.md §4: the product of τ over every surface in (0, tMax), a sphere at both
+// roots; 0 at the first opaque one ---
+vec3 transmittance(const PackedScene& scene, const Ray& ray, float tMax) {
     raysCast = raysCast + 1;
     const ivec4 counts = scene.uniforms.counts;
+    vec3 through(1.0f);
     float t = 0.0f;
     vec2 barycentrics(0.0f);
+    int tests = 0;
     for (int i = 0; i < counts.y; ++i) {
-        if (intersectPlane(scene.planes[i], ray, 0.0f, t) && t < tMax) return true;
+        const Plane& plane = scene.planes[i];
+        if (intersectPlane(plane, ray, 0.0f, t) && t < tMax &&
+            !shadowPasses(scene, through, counts.x + i, plane.info.y, ray, barycentrics)) {
+            return vec3(0.0f);
+        }
     }
-    if (scene.uniforms.bvh.x == 0) return false;
+    if (scene.uniforms.bvh.x == 0) return through;
 
     const vec3 inverseDirection = inverseOf(ray.direction);
     int stack[gpu::kBvhStackSize];
@@ -176,7 +193,7 @@ bool occluded(const PackedScene& scene, const Ray& ray, float tMax) {
                                           inverseDirection, 0.0f, tMax) < gpu::kInfinity;
             const int reference0 = childReference(node.children.x, node.children.y);
             const int reference1 = childReference(node.children.z, node.children.w);
-            // Any occluder will do: no ordering of the children.
+            // Every surface in range is met, in any order: no ordering of the children.
             if (enters1) {
                 stack[size] = reference1;
                 size = size + 1;
@@ -190,13 +207,23 @@ bool occluded(const PackedScene& scene, const Ray& ray, float tMax) {
             }
         }
         for (int i = leafFirst; i < leafFirst + leafCount; ++i) {
-            if (intersectPrimitive(scene, scene.bvhPrimitives[i], ray, 0.0f, t, barycentrics) &&
+            const int primitive = scene.bvhPrimitives[i];
+            if (intersectPrimitive(scene, primitive, ray, 0.0f, t, barycentrics, tests) &&
                 t < tMax) {
-                return true;
+                if (!shadowPasses(scene, through, primitive, tests, ray, barycentrics)) {
+                    return vec3(0.0f);
+                }
+                // The farther root of a sphere that lets light through (tMin = the nearer).
+                if (primitive < counts.x &&
+                    (surfaceTestsNeeded(scene, tests) & gpu::kSurfaceTranslucent) != 0 &&
+                    intersectSphere(scene.spheres[primitive], ray, t, t) && t < tMax &&
+                    !shadowPasses(scene, through, primitive, tests, ray, barycentrics)) {
+                    return vec3(0.0f);
+                }
             }
         }
     }
-    return false;
+    return through;
 }
 
 }  // namespace umbra::reference

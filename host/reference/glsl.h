@@ -27,6 +27,7 @@ using glm::length;
 using glm::max;
 using glm::min;
 using glm::normalize;
+using glm::abs;
 using std::abs;
 using std::pow;
 using std::sqrt;

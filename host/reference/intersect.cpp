@@ -2,6 +2,7 @@
 #include "reference/intersect.h"
 
 #include "pack/pack.h"
+#include "reference/texture.h"
 
 namespace umbra::reference {
 
@@ -67,29 +68,131 @@ bool intersectTriangle(const Triangle& triangle, const Ray& ray, float tMin, flo
     return false;
 }
 
-// --- shading.md §2: closest hit; primitive ids: spheres, then planes, then triangles ---
+// --- shading.md §3a: the texture coordinates and vertex colour at barycentrics (b1, b2) of
+// a triangle, from its attributes (an index into the TriangleAttributes) ---
+void interpolateAttributes(const PackedScene& scene, int attributes, vec2 barycentrics,
+                           vec4& texcoords, vec4& color) {
+    const TriangleAttributes corners = scene.triangleAttributes[attributes];
+    const float b1 = barycentrics.x;
+    const float b2 = barycentrics.y;
+    const float b0 = 1.0f - b1 - b2;
+    const vec4 interpolatedTexcoords =
+        b0 * corners.texcoords0 + b1 * corners.texcoords1 + b2 * corners.texcoords2;
+    const vec4 interpolatedColor = b0 * corners.color0 + b1 * corners.color1 + b2 * corners.color2;
+    texcoords = interpolatedTexcoords;
+    color = interpolatedColor;
+}
+
+// A primitive's material, and its attributes (kNoAttributes but for some triangles).
+int materialOf(const PackedScene& scene, int primitive, int& attributes) {
+    const ivec4 counts = scene.uniforms.counts;
+    attributes = gpu::kNoAttributes;
+    if (primitive < counts.x) return scene.spheres[primitive].info.x;
+    if (primitive < counts.x + counts.y) return scene.planes[primitive - counts.x].info.x;
+    const Triangle& triangle = scene.triangles[primitive - counts.x - counts.y];
+    attributes = triangle.info.z;
+    return triangle.info.x;
+}
+
+// The tests of a primitive's kSurface* bits that this scene needs (layout.h): the shader
+// has them as a specialization constant, the reference reads the same bits from the uniforms.
+int surfaceTestsNeeded(const PackedScene& scene, int tests) {
+    return tests & scene.uniforms.tracing.z;
+}
+
+// --- shading.md §2a: the coverage α at a point of a surface, before its alphaMode: the
+// material's alpha, the vertex colour's and the base colour texture's ---
+float coverage(const PackedScene& scene, const Material& material, int attributes,
+               vec2 barycentrics) {
+    vec4 texcoords = vec4(0.0f);
+    vec4 color = vec4(1.0f);
+    if (attributes != gpu::kNoAttributes) {
+        interpolateAttributes(scene, attributes, barycentrics, texcoords, color);
+    }
+    float alpha = material.diffuse.w * color.w;
+    if (material.textures.x != gpu::kNoTexture) {
+        alpha = alpha * sampleTexture(scene, material.textures.x,
+                                      texcoordSet(texcoords, material.textures.y))
+                            .w;
+    }
+    return alpha;
+}
+
+// --- shading.md §2a: whether a candidate intersection counts as a hit: not the back of a
+// single-sided triangle, nor where a masked surface's α is below its cutoff. `tests` are the
+// primitive's kSurface* bits ---
+bool surfaceCounts(const PackedScene& scene, int primitive, int tests, const Ray& ray,
+                   vec2 barycentrics) {
+    tests = surfaceTestsNeeded(scene, tests);
+    if ((tests & gpu::kSurfaceSingleSided) != 0) {
+        const Triangle& triangle =
+            scene.triangles[primitive - scene.uniforms.counts.x - scene.uniforms.counts.y];
+        const vec3 v0 = vec3(triangle.vertex0);
+        const vec3 front = cross(vec3(triangle.vertex1) - v0, vec3(triangle.vertex2) - v0);
+        if (dot(front, ray.direction) > 0.0f) return false;
+    }
+    if ((tests & gpu::kSurfaceMasked) != 0) {
+        int attributes;
+        const Material& material = scene.materials[materialOf(scene, primitive, attributes)];
+        if (coverage(scene, material, attributes, barycentrics) < material.emissive.w) return false;
+    }
+    return true;
+}
+
+// --- shading.md §4: the light a surface met by a shadow ray lets through,
+// τ = (1 - α) + α k_t: nothing unless it is translucent ---
+vec3 lightThrough(const PackedScene& scene, int primitive, int tests, vec2 barycentrics) {
+    if ((surfaceTestsNeeded(scene, tests) & gpu::kSurfaceTranslucent) == 0) return vec3(0.0f);
+    int attributes;
+    const Material& material = scene.materials[materialOf(scene, primitive, attributes)];
+    float alpha = 1.0f;
+    if (material.info.y == gpu::kAlphaBlend) {
+        alpha = coverage(scene, material, attributes, barycentrics);
+    }
+    return vec3(1.0f - alpha) + alpha * vec3(material.transmissive);
+}
+
+// --- shading.md §4: a shadow ray meets a candidate surface; its τ multiplies `through`
+// unless §2a says it is not there. False once no light gets through (at once for an
+// opaque surface, as in v1) ---
+bool shadowPasses(const PackedScene& scene, vec3& through, int primitive, int tests,
+                  const Ray& ray, vec2 barycentrics) {
+    if (surfaceTestsNeeded(scene, tests) == 0) return false;
+    if (!surfaceCounts(scene, primitive, tests, ray, barycentrics)) return true;
+    through = through * lightThrough(scene, primitive, tests, barycentrics);
+    return through.x > 0.0f || through.y > 0.0f || through.z > 0.0f;
+}
+
+// --- shading.md §2, §2a: closest hit; primitive ids: spheres, then planes, then triangles ---
 bool closestHitBruteForce(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) {
     const ivec4 counts = scene.uniforms.counts;
     hit.primitive = gpu::kNoPrimitive;
     float t = 0.0f;
+    const vec2 none(0.0f);
     for (int i = 0; i < counts.x; ++i) {
-        if (intersectSphere(scene.spheres[i], ray, tMin, t) &&
-            (hit.primitive == gpu::kNoPrimitive || t < hit.t)) {
+        const Sphere& sphere = scene.spheres[i];
+        if (intersectSphere(sphere, ray, tMin, t) &&
+            (hit.primitive == gpu::kNoPrimitive || t < hit.t) &&
+            surfaceCounts(scene, i, sphere.info.y, ray, none)) {
             hit.t = t;
             hit.primitive = i;
         }
     }
     for (int i = 0; i < counts.y; ++i) {
-        if (intersectPlane(scene.planes[i], ray, tMin, t) &&
-            (hit.primitive == gpu::kNoPrimitive || t < hit.t)) {
+        const Plane& plane = scene.planes[i];
+        if (intersectPlane(plane, ray, tMin, t) &&
+            (hit.primitive == gpu::kNoPrimitive || t < hit.t) &&
+            surfaceCounts(scene, counts.x + i, plane.info.y, ray, none)) {
             hit.t = t;
             hit.primitive = counts.x + i;
         }
     }
     vec2 barycentrics(0.0f);
     for (int i = 0; i < counts.z; ++i) {
-        if (intersectTriangle(scene.triangles[i], ray, tMin, t, barycentrics) &&
-            (hit.primitive == gpu::kNoPrimitive || t < hit.t)) {
+        const Triangle& triangle = scene.triangles[i];
+        if (intersectTriangle(triangle, ray, tMin, t, barycentrics) &&
+            (hit.primitive == gpu::kNoPrimitive || t < hit.t) &&
+            surfaceCounts(scene, counts.x + counts.y + i, triangle.info.w, ray, barycentrics)) {
             hit.t = t;
             hit.primitive = counts.x + counts.y + i;
             hit.barycentrics = barycentrics;
@@ -98,23 +201,40 @@ bool closestHitBruteForce(const PackedScene& scene, const Ray& ray, float tMin, 
     return hit.primitive != gpu::kNoPrimitive;
 }
 
-// --- shading.md §4: any hit in (0, tMax) blocks the light; stop at the first ---
-bool occludedBruteForce(const PackedScene& scene, const Ray& ray, float tMax) {
+// --- shading.md §4: the product of τ over every surface in (0, tMax), a sphere at both
+// roots; 0 at the first opaque one ---
+vec3 transmittanceBruteForce(const PackedScene& scene, const Ray& ray, float tMax) {
     const ivec4 counts = scene.uniforms.counts;
+    vec3 through(1.0f);
     float t = 0.0f;
+    const vec2 none(0.0f);
     for (int i = 0; i < counts.x; ++i) {
-        if (intersectSphere(scene.spheres[i], ray, 0.0f, t) && t < tMax) return true;
+        const Sphere& sphere = scene.spheres[i];
+        if (intersectSphere(sphere, ray, 0.0f, t) && t < tMax) {
+            if (!shadowPasses(scene, through, i, sphere.info.y, ray, none)) return vec3(0.0f);
+            if (intersectSphere(sphere, ray, t, t) && t < tMax &&
+                !shadowPasses(scene, through, i, sphere.info.y, ray, none)) {
+                return vec3(0.0f);
+            }
+        }
     }
     for (int i = 0; i < counts.y; ++i) {
-        if (intersectPlane(scene.planes[i], ray, 0.0f, t) && t < tMax) return true;
+        const Plane& plane = scene.planes[i];
+        if (intersectPlane(plane, ray, 0.0f, t) && t < tMax &&
+            !shadowPasses(scene, through, counts.x + i, plane.info.y, ray, none)) {
+            return vec3(0.0f);
+        }
     }
     vec2 barycentrics(0.0f);
     for (int i = 0; i < counts.z; ++i) {
-        if (intersectTriangle(scene.triangles[i], ray, 0.0f, t, barycentrics) && t < tMax) {
-            return true;
+        const Triangle& triangle = scene.triangles[i];
+        if (intersectTriangle(triangle, ray, 0.0f, t, barycentrics) && t < tMax &&
+            !shadowPasses(scene, through, counts.x + counts.y + i, triangle.info.w, ray,
+                          barycentrics)) {
+            return vec3(0.0f);
         }
     }
-    return false;
+    return through;
 }
 
 // --- shading.md §2: normals; two-sided — flip both when Ng · D > 0 ---
@@ -123,7 +243,7 @@ Surface hitSurface(const PackedScene& scene, const Ray& ray, const Hit& hit) {
     Surface surface;
     surface.position = ray.origin + hit.t * ray.direction;
     surface.texcoords = vec4(0.0f);
-    surface.color = vec3(1.0f);
+    surface.color = vec4(1.0f);
     if (hit.primitive < counts.x) {
         const Sphere sphere = scene.spheres[hit.primitive];
         surface.geometricNormal =
@@ -150,18 +270,12 @@ Surface hitSurface(const PackedScene& scene, const Ray& ray, const Hit& hit) {
         }
         surface.material = triangle.info.x;
         if (triangle.info.z != gpu::kNoAttributes) {
-            // shading.md §3a: interpolated with the barycentrics, like the normals.
-            const TriangleAttributes attributes = scene.triangleAttributes[triangle.info.z];
-            const float b1 = hit.barycentrics.x;
-            const float b2 = hit.barycentrics.y;
-            const float b0 = 1.0f - b1 - b2;
-            surface.texcoords = b0 * attributes.texcoords0 + b1 * attributes.texcoords1 +
-                                b2 * attributes.texcoords2;
-            surface.color = b0 * vec3(attributes.color0) + b1 * vec3(attributes.color1) +
-                            b2 * vec3(attributes.color2);
+            interpolateAttributes(scene, triangle.info.z, hit.barycentrics, surface.texcoords,
+                                  surface.color);
         }
     }
-    if (dot(surface.geometricNormal, ray.direction) > 0.0f) {
+    surface.front = !(dot(surface.geometricNormal, ray.direction) > 0.0f);
+    if (!surface.front) {
         surface.geometricNormal = -surface.geometricNormal;
         surface.normal = -surface.normal;
     }

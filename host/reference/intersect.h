@@ -21,9 +21,10 @@ struct Surface {
     vec3 position;
     vec3 geometricNormal;
     vec3 normal;
+    bool front;  // the ray met the front of the surface (no flip; shading.md §7 step 2)
     int material;
     vec4 texcoords{0.0f};  // shading.md §3a: xy = set 0, zw = set 1
-    vec3 color{1.0f};      // Cv
+    vec4 color{1.0f};      // Cv and its alpha
 };
 
 // Each returns whether the ray hits at some t > tMin, and that t.
@@ -32,12 +33,38 @@ bool intersectPlane(const Plane& plane, const Ray& ray, float tMin, float& t);
 bool intersectTriangle(const Triangle& triangle, const Ray& ray, float tMin, float& t,
                        vec2& barycentrics);
 
+// The texture coordinates and vertex colour at a point of a triangle with attributes.
+void interpolateAttributes(const PackedScene& scene, int attributes, vec2 barycentrics,
+                           vec4& texcoords, vec4& color);
+
+// A primitive's material index; `attributes` is set to its TriangleAttributes index, or
+// gpu::kNoAttributes.
+int materialOf(const PackedScene& scene, int primitive, int& attributes);
+
+// The kSurface* bits of `tests` that some primitive of the scene has.
+int surfaceTestsNeeded(const PackedScene& scene, int tests);
+
+// α of shading.md §2a before the alphaMode, at a point of a surface with that material.
+float coverage(const PackedScene& scene, const Material& material, int attributes,
+               vec2 barycentrics);
+
+// Whether a candidate intersection counts as a hit (shading.md §2a).
+bool surfaceCounts(const PackedScene& scene, int primitive, int tests, const Ray& ray,
+                   vec2 barycentrics);
+
+// τ of shading.md §4 for a surface that a shadow ray meets.
+vec3 lightThrough(const PackedScene& scene, int primitive, int tests, vec2 barycentrics);
+
+// Multiplies `through` by a candidate's τ (shading.md §4); false once it is 0.
+bool shadowPasses(const PackedScene& scene, vec3& through, int primitive, int tests,
+                  const Ray& ray, vec2 barycentrics);
+
 // The closest hit with t > tMin, testing every primitive of the scene in turn (the
 // reference for the BVH's closestHit of bvh.h, and --define UMBRA_BRUTE_FORCE's path).
 bool closestHitBruteForce(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit);
 
-// Whether any surface is hit at t in (0, tMax), testing every primitive in turn.
-bool occludedBruteForce(const PackedScene& scene, const Ray& ray, float tMax);
+// The shadow transmittance T along a ray to tMax (shading.md §4), testing every primitive.
+vec3 transmittanceBruteForce(const PackedScene& scene, const Ray& ray, float tMax);
 
 // The surface at a hit: position, normals (two-sided, shading.md §2), material, and the
 // interpolated texture coordinates and vertex colour (§3a).

@@ -15,13 +15,155 @@
 namespace umbra {
 namespace reference {
 
-// --- shading.md §2, §5 and cli.md --aov: one sample ---
-vec3 traceSample(const PackedScene& scene, const Ray& ray, int aov) {
+// --- shading.md §7 steps 1 and 2: the weights w_r and w_t of a hit, and the direction of
+// its transmitted ray ---
+void splitWeights(const Ray& ray, const Surface& surface, const Material& material,
+                  vec3& reflected, vec3& transmitted, vec3& transmittedDirection) {
+    const vec3 D = ray.direction;
+    const vec3 N = surface.normal;
+    const float cosTheta = clamp(-dot(D, N), 0.0f, 1.0f);
+    const vec3 kr = vec3(material.reflective);
+    const vec3 kt = vec3(material.transmissive);
+    const float f90 = material.reflective.w;
+    const float ior = material.transmissive.w;
+    const bool thin = (material.info.z & gpu::kMaterialThin) != 0;
+
+    // Step 2's geometry, when the surface refracts: η, q and total internal reflection.
+    const bool refracts = !thin && kt != vec3(0.0f);
+    const float eta = surface.front ? 1.0f / ior : ior;
+    const float q = 1.0f - eta * eta * (1.0f - cosTheta * cosTheta);
+    const bool totalInternalReflection = refracts && q < 0.0f;
+
+    vec3 wr = kr;
+    vec3 wt = kt;
+    if ((material.info.z & gpu::kMaterialFresnel) != 0) {
+        // Schlick, with the cosine of the less dense side: F reaches f90 at the critical angle.
+        const float c = refracts && eta > 1.0f && q >= 0.0f ? sqrt(q) : cosTheta;
+        const float m = 1.0f - c;
+        const float m2 = m * m;
+        const vec3 F = totalInternalReflection ? vec3(f90) : kr + (f90 - kr) * (m2 * m2 * m);
+        wr = F;
+        wt = kt * (1.0f - F);
+    }
+    transmittedDirection = D;
+    if (totalInternalReflection) {
+        wr = wr + wt;
+        wt = vec3(0.0f);
+    } else if (refracts) {
+        transmittedDirection = normalize(eta * D + (eta * cosTheta - sqrt(q)) * N);
+    }
+    reflected = wr;
+    transmitted = wt;
+}
+
+// shading.md §7: a child is traced only if the largest channel of its weight is >= 1/256.
+bool worthTracing(vec3 weight) {
+    return max(weight.x, max(weight.y, weight.z)) >= gpu::kSmallestRayWeight;
+}
+
+// --- shading.md §7 step 3: the children of a hit (coverage `alpha`), in the order they are
+// traced: reflection, transmission, blending ---
+int childRays(const PackedScene& scene, const TreeRay& parent, const Surface& surface,
+              const Material& material, float alpha, TreeRay (&children)[3]) {
+    const vec3 D = parent.ray.direction;
+    const vec3 N = surface.normal;
+    const vec3 P = surface.position;
+    const vec3 offset = surface.geometricNormal * rayOffset(scene, P);
+    int count = 0;
+    if ((material.info.z & gpu::kMaterialUnlit) == 0 && parent.depth < scene.uniforms.tracing.y) {
+        vec3 reflected;
+        vec3 transmitted;
+        vec3 transmittedDirection;
+        splitWeights(parent.ray, surface, material, reflected, transmitted, transmittedDirection);
+        vec3 weight = parent.weight * (alpha * reflected);
+        if (worthTracing(weight)) {
+            children[count] = TreeRay{Ray{P + offset, normalize(D - 2.0f * dot(D, N) * N)}, weight,
+                                      parent.depth + 1};
+            count = count + 1;
+        }
+        weight = parent.weight * (alpha * transmitted);
+        if (worthTracing(weight)) {
+            children[count] =
+                TreeRay{Ray{P - offset, transmittedDirection}, weight, parent.depth + 1};
+            count = count + 1;
+        }
+    }
+    if (alpha < 1.0f) {
+        const vec3 weight = parent.weight * (1.0f - alpha);
+        if (worthTracing(weight)) {
+            children[count] = TreeRay{Ray{P - offset, D}, weight, parent.depth};
+            count = count + 1;
+        }
+    }
+    return count;
+}
+
+// --- shading.md §5: a sample's colour after exposure, by the scene's tone map ---
+vec3 toneMap(vec3 c, int mode) {
+    if (mode == gpu::kToneMapNone) return c;
+    if (mode == gpu::kToneMapReinhard) return c / (1.0f + c);
+    if (mode == gpu::kToneMapAces) {
+        return clamp(c * (2.51f * c + 0.03f) / (c * (2.43f * c + 0.59f) + 0.14f), 0.0f, 1.0f);
+    }
+    if (mode == gpu::kToneMapPbrNeutral) {
+        // Khronos PBR Neutral: 0.0576 = 0.24², 0.52 = 0.76 - 0.24.
+        const float m = min(c.x, min(c.y, c.z));
+        const float offset = m < 0.08f ? m - 6.25f * m * m : 0.04f;
+        vec3 shifted = c - offset;
+        const float peak = max(shifted.x, max(shifted.y, shifted.z));
+        if (peak < 0.76f) return shifted;
+        const float newPeak = 1.0f - 0.0576f / (peak - 0.52f);
+        shifted = shifted * (newPeak / peak);
+        const float s = 1.0f - 1.0f / (0.15f * (peak - newPeak) + 1.0f);
+        return (1.0f - s) * shifted + s * vec3(newPeak);
+    }
+    return clamp(c, 0.0f, 1.0f);
+}
+
+// --- shading.md §7 and §5: one sample: the sum over its ray tree of W ⊗ α lit (or the
+// background), traced depth first from an explicit stack, then exposed and tone-mapped ---
+vec3 traceSample(const PackedScene& scene, const Ray& cameraRay) {
+    TreeRay pending[gpu::kRayStackSize];
+    pending[0] = TreeRay{cameraRay, vec3(1.0f), 0};
+    int size = 1;
+    vec3 color = vec3(0.0f);
+    // The camera ray, then at most kSecondaryRayBudget secondary rays in depth-first order.
+    for (int traced = 0; size > 0 && traced <= gpu::kSecondaryRayBudget; ++traced) {
+        size = size - 1;
+        const TreeRay tree = pending[size];
+        Hit hit;
+        if (!closestHit(scene, tree.ray, 0.0f, hit)) {
+            color = color + tree.weight * vec3(scene.uniforms.background);
+            continue;
+        }
+        const Surface surface = hitSurface(scene, tree.ray, hit);
+        const Material& material = scene.materials[surface.material];
+        float alpha = 1.0f;
+        if (material.info.y == gpu::kAlphaBlend) {
+            int attributes;
+            materialOf(scene, hit.primitive, attributes);
+            alpha = coverage(scene, material, attributes, hit.barycentrics);
+        }
+        float shadow;
+        const vec3 lit = shade(scene, tree.ray, surface, material, shadow);
+        color = color + tree.weight * (alpha * lit);
+
+        // Pushed last first, so that they are traced in their order.
+        TreeRay children[3];
+        const int count = childRays(scene, tree, surface, material, alpha, children);
+        for (int i = count - 1; i >= 0; --i) {
+            pending[size] = children[i];
+            size = size + 1;
+        }
+    }
+    return toneMap(color * scene.uniforms.exposure.x, scene.uniforms.tracing.x);
+}
+
+// --- cli.md --aov: the debug output of the camera ray's own hit ---
+vec3 sampleAov(const PackedScene& scene, const Ray& ray, int aov) {
     Hit hit;
     if (!closestHit(scene, ray, 0.0f, hit)) {
-        if (aov == gpu::kAovNone) return clamp(vec3(scene.uniforms.background), 0.0f, 1.0f);
-        if (aov == gpu::kAovPrimitive) return vec3(float(gpu::kNoPrimitive));
-        return vec3(0.0f);
+        return vec3(aov == gpu::kAovPrimitive ? float(gpu::kNoPrimitive) : 0.0f);
     }
     if (aov == gpu::kAovDepth) return vec3(hit.t);
     if (aov == gpu::kAovPrimitive) return vec3(float(hit.primitive));
@@ -29,30 +171,26 @@ vec3 traceSample(const PackedScene& scene, const Ray& ray, int aov) {
     const Surface surface = hitSurface(scene, ray, hit);
     if (aov == gpu::kAovNormal) return 0.5f * surface.normal + 0.5f;
 
-    int visibleLights = 0;
-    const vec3 lit = shade(scene, ray, surface, visibleLights);
-    if (aov == gpu::kAovShadow) {
-        const int lights = scene.uniforms.counts.w;
-        return vec3(lights == 0 ? 0.0f : float(visibleLights) / float(lights));
-    }
-    return clamp(lit, 0.0f, 1.0f);
+    // kAovShadow
+    float shadow;
+    shade(scene, ray, surface, scene.materials[surface.material], shadow);
+    const int lights = scene.uniforms.counts.w;
+    return vec3(lights == 0 ? 0.0f : shadow / float(lights));
 }
 
-// --- shading.md §1 and §5: n x n samples, each clamped, then averaged ---
+// --- shading.md §1 and §5: n x n samples, each tone-mapped, then averaged ---
 vec3 renderPixel(const PackedScene& scene, int x, int y, int aov) {
     const int n = scene.uniforms.image.z;
     if (aov != gpu::kAovNone) {
         // cli.md: debug outputs use the first sample only.
         const vec2 s = samplePosition(0, 0, n);
-        return traceSample(scene, cameraRay(scene.uniforms, float(x) + s.x, float(y) + s.y), aov);
+        return sampleAov(scene, cameraRay(scene.uniforms, float(x) + s.x, float(y) + s.y), aov);
     }
     vec3 sum = vec3(0.0f);
     for (int j = 0; j < n; ++j) {
         for (int i = 0; i < n; ++i) {
             const vec2 s = samplePosition(i, j, n);
-            sum =
-                sum + traceSample(scene, cameraRay(scene.uniforms, float(x) + s.x, float(y) + s.y),
-                                  gpu::kAovNone);
+            sum = sum + traceSample(scene, cameraRay(scene.uniforms, float(x) + s.x, float(y) + s.y));
         }
     }
     return sum / float(n * n);

@@ -7,6 +7,7 @@
 #include "image/image.h"
 #include "pack/pack.h"
 #include "reference/glsl.h"
+#include "reference/intersect.h"
 
 namespace umbra {
 
@@ -31,11 +32,35 @@ private:
 
 namespace reference {
 
-// One camera ray's value: the clamped colour (shading.md §5), or the debug output `aov`
-// (a gpu::kAov* constant).
-vec3 traceSample(const PackedScene& scene, const Ray& ray, int aov);
+// A ray of a sample's tree (shading.md §7), traced or waiting to be: its weight W and depth.
+struct TreeRay {
+    Ray ray;
+    vec3 weight;
+    int depth;
+};
 
-// Pixel (x, y): the mean of its n x n clamped samples, or the first sample's debug output.
+// w_r, w_t and the transmitted direction of a hit (shading.md §7 steps 1 and 2).
+void splitWeights(const Ray& ray, const Surface& surface, const Material& material,
+                  vec3& reflected, vec3& transmitted, vec3& transmittedDirection);
+
+// Whether a ray of that weight is traced (its largest channel >= 1/256).
+bool worthTracing(vec3 weight);
+
+// The children of a hit in the order they are traced (shading.md §7 step 3); returns how
+// many of `children` it filled.
+int childRays(const PackedScene& scene, const TreeRay& parent, const Surface& surface,
+              const Material& material, float alpha, TreeRay (&children)[3]);
+
+// shading.md §5: a gpu::kToneMap* curve applied to an exposed colour.
+vec3 toneMap(vec3 c, int mode);
+
+// One camera ray's sample: its ray tree's colour, exposed and tone-mapped (shading.md §5, §7).
+vec3 traceSample(const PackedScene& scene, const Ray& cameraRay);
+
+// The debug output `aov` (a gpu::kAov* constant other than kAovNone) of a camera ray's hit.
+vec3 sampleAov(const PackedScene& scene, const Ray& ray, int aov);
+
+// Pixel (x, y): the mean of its n x n tone-mapped samples, or the first sample's debug output.
 vec3 renderPixel(const PackedScene& scene, int x, int y, int aov);
 
 }  // namespace reference

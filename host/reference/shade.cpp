@@ -7,6 +7,14 @@
 
 namespace umbra::reference {
 
+// --- shading.md §4, §7: how far shadow and secondary rays start off the surface, growing
+// with |P| so that it stays above float32's error in P ---
+float rayOffset(const PackedScene& scene, vec3 P) {
+    const vec3 magnitude = abs(P);
+    return scene.uniforms.ambient.w *
+           max(1.0f, max(magnitude.x, max(magnitude.y, magnitude.z)));
+}
+
 // --- shading.md §3: attenuation with the range window ---
 float attenuation(const Light& light, float d) {
     const vec3 k = vec3(light.attenuation);
@@ -30,32 +38,35 @@ float spotFactor(const Light& light, vec3 L) {
     return s * s;
 }
 
-// --- shading.md §3: lit = E_M + A_L ⊗ A_M + Σ vis_i * att_i * spot_i * (diff_i + spec_i) ---
-vec3 shade(const PackedScene& scene, const Ray& ray, const Surface& surface, int& visibleLights) {
-    const Material material = scene.materials[surface.material];
+// --- shading.md §3: lit = E_M + A_L ⊗ A_M + Σ T_i ⊗ (att_i * spot_i * (diff_i + spec_i)),
+// or D_M for an unlit material. `shadow` is the sum over the lights of the mean of T_i's
+// channels, a light behind the surface counting 0 (cli.md --aov shadow) ---
+vec3 shade(const PackedScene& scene, const Ray& ray, const Surface& surface,
+           const Material& material, float& shadow) {
     const vec3 P = surface.position;
     const vec3 N = surface.normal;
     const vec3 V = -ray.direction;
     const float shininess = material.specular.w;
-    const float shadowBias = scene.uniforms.ambient.w;
+    const float offset = rayOffset(scene, P);
 
     // shading.md §3a: D_M, A_M and E_M with the vertex colour and the textures.
     vec3 texel = vec3(1.0f);
     if (material.textures.x != gpu::kNoTexture) {
-        texel = sampleTexture(scene, material.textures.x,
-                              texcoordSet(surface.texcoords, material.textures.y));
+        texel = vec3(sampleTexture(scene, material.textures.x,
+                                   texcoordSet(surface.texcoords, material.textures.y)));
     }
-    const vec3 ambientColor = vec3(material.ambient) * surface.color * texel;
-    const vec3 diffuseColor = vec3(material.diffuse) * surface.color * texel;
+    const vec3 ambientColor = vec3(material.ambient) * vec3(surface.color) * texel;
+    const vec3 diffuseColor = vec3(material.diffuse) * vec3(surface.color) * texel;
+    shadow = 0.0f;
+    if ((material.info.z & gpu::kMaterialUnlit) != 0) return diffuseColor;
     vec3 emissiveColor = vec3(material.emissive);
     if (material.textures.z != gpu::kNoTexture) {
-        emissiveColor =
-            emissiveColor * sampleTexture(scene, material.textures.z,
-                                          texcoordSet(surface.texcoords, material.textures.w));
+        emissiveColor = emissiveColor * vec3(sampleTexture(scene, material.textures.z,
+                                                           texcoordSet(surface.texcoords,
+                                                                       material.textures.w)));
     }
 
     vec3 lit = emissiveColor + vec3(scene.uniforms.ambient) * ambientColor;
-    visibleLights = 0;
     for (int i = 0; i < scene.uniforms.counts.w; ++i) {
         const Light light = scene.lights[i];
         const int type = light.info.x;
@@ -77,12 +88,13 @@ vec3 shade(const PackedScene& scene, const Ray& ray, const Surface& surface, int
         const float dStr = dot(L, N);
         if (!(dStr > 0.0f)) continue;  // written so that NaN (a light at P) counts as behind
 
-        // §4: the shadow ray leaves from P + Ng * bias; point and spot lights only block
-        // up to d - bias, directional lights at any distance.
-        const Ray shadowRay = {P + surface.geometricNormal * shadowBias, L};
-        const float tMax = type == gpu::kLightDirectional ? gpu::kInfinity : d - shadowBias;
-        if (occluded(scene, shadowRay, tMax)) continue;
-        visibleLights = visibleLights + 1;
+        // §4: the shadow ray leaves from P + Ng * o; point and spot lights are met up to
+        // d - o, directional lights at any distance.
+        const Ray shadowRay = {P + surface.geometricNormal * offset, L};
+        const float tMax = type == gpu::kLightDirectional ? gpu::kInfinity : d - offset;
+        const vec3 through = transmittance(scene, shadowRay, tMax);
+        shadow = shadow + (through.x + through.y + through.z) / 3.0f;
+        if (through == vec3(0.0f)) continue;
 
         const vec3 diff = dStr * (vec3(light.diffuse) * diffuseColor);
         float sStr;
@@ -97,7 +109,7 @@ vec3 shade(const PackedScene& scene, const Ray& ray, const Surface& surface, int
         if (sStr > 0.0f)
             spec = pow(sStr, shininess) * (vec3(light.specular) * vec3(material.specular));
 
-        lit = lit + factor * (diff + spec);
+        lit = lit + through * (factor * (diff + spec));
     }
     return lit;
 }

@@ -28,21 +28,22 @@ int wrapIndex(int i, int size, int mode) {
     return i;
 }
 
-// --- shading.md §3a: one texel, decoded from 8-bit sRGB to linear by the shared table ---
+// --- shading.md §3a: one texel, its colour decoded from 8-bit sRGB to linear by the shared
+// table, its alpha linear ---
 float decodeSrgb(const PackedScene& scene, std::uint32_t code) {
     return scene.uniforms.srgbToLinear[code >> 2u][static_cast<int>(code & 3u)];
 }
 
-vec3 fetchTexel(const PackedScene& scene, const Texture& map, int i, int j) {
+vec4 fetchTexel(const PackedScene& scene, const Texture& map, int i, int j) {
     const std::uint32_t texel =
         scene.texels[static_cast<std::size_t>(map.image.z + j * map.image.x + i)];
-    return vec3(decodeSrgb(scene, texel & 0xffu), decodeSrgb(scene, (texel >> 8u) & 0xffu),
-                decodeSrgb(scene, (texel >> 16u) & 0xffu));
+    return vec4(decodeSrgb(scene, texel & 0xffu), decodeSrgb(scene, (texel >> 8u) & 0xffu),
+                decodeSrgb(scene, (texel >> 16u) & 0xffu), float(texel >> 24u) / 255.0f);
 }
 
 // --- shading.md §3a: bilinear filtering of linear texels, texel centres at (i + 0.5) / w,
 // no mipmaps ---
-vec3 sampleTexture(const PackedScene& scene, int index, vec2 uv) {
+vec4 sampleTexture(const PackedScene& scene, int index, vec2 uv) {
     const Texture map = scene.textures[static_cast<std::size_t>(index)];
     const int width = map.image.x;
     const int height = map.image.y;
@@ -56,9 +57,9 @@ vec3 sampleTexture(const PackedScene& scene, int index, vec2 uv) {
     const int i1 = wrapIndex(int(x0) + 1, width, map.wrap.x);
     const int j0 = wrapIndex(int(y0), height, map.wrap.y);
     const int j1 = wrapIndex(int(y0) + 1, height, map.wrap.y);
-    const vec3 top =
+    const vec4 top =
         fetchTexel(scene, map, i0, j0) * (1.0f - fx) + fetchTexel(scene, map, i1, j0) * fx;
-    const vec3 bottom =
+    const vec4 bottom =
         fetchTexel(scene, map, i0, j1) * (1.0f - fx) + fetchTexel(scene, map, i1, j1) * fx;
     return top * (1.0f - fy) + bottom * fy;
 }

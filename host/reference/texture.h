@@ -19,11 +19,11 @@ int wrapIndex(int i, int size, int mode);
 // The linear value of an 8-bit sRGB code, from the scene's table.
 float decodeSrgb(const PackedScene& scene, std::uint32_t code);
 
-// Texel (i, j) of a texture, decoded to linear RGB.
-vec3 fetchTexel(const PackedScene& scene, const Texture& map, int i, int j);
+// Texel (i, j) of a texture, decoded to linear RGB and alpha.
+vec4 fetchTexel(const PackedScene& scene, const Texture& map, int i, int j);
 
-// The bilinearly filtered linear colour of texture `index` at uv.
-vec3 sampleTexture(const PackedScene& scene, int index, vec2 uv);
+// The bilinearly filtered linear colour and alpha of texture `index` at uv.
+vec4 sampleTexture(const PackedScene& scene, int index, vec2 uv);
 
 // The texture coordinates of set 0 or 1 (Surface::texcoords).
 vec2 texcoordSet(vec4 texcoords, int set);

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <functional>
+#include <map>
 #include <span>
 #include <stdexcept>
 #include <type_traits>
@@ -23,7 +25,8 @@ using vulkan::Context;
 constexpr std::uint64_t kFenceTimeoutNs = 60ull * 1000 * 1000 * 1000;
 // Pixels per tile side at one sample, rounded to whole workgroups: small enough that no
 // submission runs long, large enough that a CPU device (lavapipe) keeps all its threads
-// busy. With n x n samples the side is divided by n, so every tile casts about as many rays.
+// busy. With n x n samples the side is divided by n, and by the square root of a sample's
+// largest likely ray tree (tilingFor), so every tile casts about as many rays.
 constexpr int kTileSize = 256;
 constexpr std::uint32_t kTimestampQueries = 2;
 
@@ -215,13 +218,15 @@ struct VulkanRenderer::Impl {
     std::vector<SceneArray> sceneArrays(const PackedScene& scene) const;  // kBindings' order
     Banding bandingFor(int width, int height) const;
     Tiling tilingFor(const PackedScene& scene) const;
+    const vk::raii::Pipeline& pipelineFor(const PackedScene& scene);
+    vk::raii::Pipeline makePipeline(int surfaceTests) const;
     void checkMemory(std::span<const SceneArray> arrays, const Banding& banding) const;
     RenderBuffers createBuffers(std::span<const SceneArray> arrays, const Banding& banding) const;
     Timing upload(const RenderBuffers& buffers, const gpu::SceneUniforms& uniforms,
                   std::span<const SceneArray> arrays);
     Descriptors bindDescriptors(const RenderBuffers& buffers) const;
-    Timing dispatchTile(const Descriptors& descriptors, const gpu::TileConstants& tile, int width,
-                        int height);
+    Timing dispatchTile(const vk::raii::Pipeline& pipeline, const Descriptors& descriptors,
+                        const gpu::TileConstants& tile, int width, int height);
     Timing readBand(const RenderBuffers& buffers, int bandStart, int bandEnd, bool last,
                     Image& image);
     std::uint64_t raysCounted(const RenderBuffers& buffers) const;
@@ -238,7 +243,10 @@ struct VulkanRenderer::Impl {
     bool timestamps = false;
     vk::raii::DescriptorSetLayout setLayout = nullptr;
     vk::raii::PipelineLayout pipelineLayout = nullptr;
-    vk::raii::Pipeline pipeline = nullptr;
+    vk::raii::ShaderModule module = nullptr;
+    // One pipeline per set of surface tests that scenes have needed (specialization constant
+    // 2, raytrace.comp sceneSurfaceTests), built when a scene first needs it.
+    std::map<int, vk::raii::Pipeline> pipelines;
     vk::raii::CommandPool commandPool = nullptr;
     vk::raii::QueryPool queryPool = nullptr;
 };
@@ -267,18 +275,11 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
             context.device, vk::PipelineLayoutCreateInfo({}, *setLayout, pushRange));
         context.name(pipelineLayout, "umbra raytrace pipeline layout");
 
-        const vk::raii::ShaderModule module(context.device, vk::ShaderModuleCreateInfo({}, spirv));
+        module = vk::raii::ShaderModule(context.device, vk::ShaderModuleCreateInfo({}, spirv));
         context.name(module, "raytrace.comp");
-        // DESIGN.md: the workgroup size is a specialization constant (ids 0 and 1).
-        const std::uint32_t workgroup[2] = {static_cast<std::uint32_t>(options.workgroupWidth),
-                                            static_cast<std::uint32_t>(options.workgroupHeight)};
-        const vk::SpecializationMapEntry entries[2] = {{0, 0, 4}, {1, 4, 4}};
-        const vk::SpecializationInfo specialization(2, entries, sizeof(workgroup), workgroup);
-        const vk::PipelineShaderStageCreateInfo stage({}, vk::ShaderStageFlagBits::eCompute,
-                                                      *module, "main", &specialization);
-        pipeline = vk::raii::Pipeline(context.device, nullptr,
-                                      vk::ComputePipelineCreateInfo({}, stage, *pipelineLayout));
-        context.name(pipeline, "umbra raytrace pipeline");
+        // The pipeline of v1 scenes (no surface tests), built now so that the first render
+        // of one does not pay for it.
+        pipelines.emplace(0, makePipeline(0));
 
         commandPool = vk::raii::CommandPool(
             context.device,
@@ -300,6 +301,35 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
         vulkan::rethrowAsDeviceError("creating the raytrace pipeline failed");
     }
     context.checkValidation();
+}
+
+// DESIGN.md: the workgroup size is a specialization constant (ids 0 and 1); id 2 is the
+// scene's surface tests (layout.h kSurface*).
+vk::raii::Pipeline VulkanRenderer::Impl::makePipeline(int surfaceTests) const {
+    const std::uint32_t constants[3] = {static_cast<std::uint32_t>(options.workgroupWidth),
+                                        static_cast<std::uint32_t>(options.workgroupHeight),
+                                        static_cast<std::uint32_t>(surfaceTests)};
+    const vk::SpecializationMapEntry entries[3] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}};
+    const vk::SpecializationInfo specialization(3, entries, sizeof(constants), constants);
+    const vk::PipelineShaderStageCreateInfo stage({}, vk::ShaderStageFlagBits::eCompute, *module,
+                                                  "main", &specialization);
+    vk::raii::Pipeline pipeline(context.device, nullptr,
+                                vk::ComputePipelineCreateInfo({}, stage, *pipelineLayout));
+    context.name(pipeline, "umbra raytrace pipeline, surface tests " + std::to_string(surfaceTests));
+    return pipeline;
+}
+
+const vk::raii::Pipeline& VulkanRenderer::Impl::pipelineFor(const PackedScene& scene) {
+    const int surfaceTests = scene.uniforms.tracing.z;
+    auto found = pipelines.find(surfaceTests);
+    if (found == pipelines.end()) {
+        try {
+            found = pipelines.emplace(surfaceTests, makePipeline(surfaceTests)).first;
+        } catch (const vk::SystemError&) {
+            vulkan::rethrowAsDeviceError("creating the raytrace pipeline failed");
+        }
+    }
+    return found->second;
 }
 
 void VulkanRenderer::Impl::checkOptions() const {
@@ -352,8 +382,28 @@ Banding VulkanRenderer::Impl::bandingFor(int width, int height) const {
     return banding;
 }
 
+namespace {
+
+// shading.md §7: a sample whose scene reflects, transmits or blends may trace a ray tree;
+// two rays per level is what mirrors and glass together typically give (the budget of 64
+// is the worst case, far from the typical).
+int likelyRaysPerSample(const PackedScene& scene) {
+    for (const gpu::Material& material : scene.materials) {
+        if (glm::vec3(material.reflective) != glm::vec3(0.0f) ||
+            glm::vec3(material.transmissive) != glm::vec3(0.0f) ||
+            material.info.y == gpu::kAlphaBlend) {
+            return 2 * scene.uniforms.tracing.y + 1;
+        }
+    }
+    return 1;
+}
+
+}  // namespace
+
 Tiling VulkanRenderer::Impl::tilingFor(const PackedScene& scene) const {
-    const int side = std::max(1, kTileSize / scene.uniforms.image.z);
+    const double samplesPerSide =
+        scene.uniforms.image.z * std::sqrt(static_cast<double>(likelyRaysPerSample(scene)));
+    const int side = std::max(1, static_cast<int>(kTileSize / samplesPerSide));
     Tiling tiling;
     tiling.width = std::max(1, side / options.workgroupWidth) * options.workgroupWidth;
     tiling.height = std::max(1, side / options.workgroupHeight) * options.workgroupHeight;
@@ -501,7 +551,8 @@ Descriptors VulkanRenderer::Impl::bindDescriptors(const RenderBuffers& buffers) 
     return descriptors;
 }
 
-Timing VulkanRenderer::Impl::dispatchTile(const Descriptors& descriptors,
+Timing VulkanRenderer::Impl::dispatchTile(const vk::raii::Pipeline& pipeline,
+                                          const Descriptors& descriptors,
                                           const gpu::TileConstants& tile, int width, int height) {
     const auto start = std::chrono::steady_clock::now();
     submitAndWait(
@@ -601,6 +652,7 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
     const Banding banding = bandingFor(width, height);
     checkMemory(arrays, banding);
     const Tiling tiling = tilingFor(scene);
+    const vk::raii::Pipeline& pipeline = pipelineFor(scene);
 
     gpu::SceneUniforms uniforms = scene.uniforms;
     uniforms.options.x = aovConstant(settings.aov);
@@ -617,7 +669,8 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
                 for (int x = 0; x < width; x += tiling.width) {
                     const gpu::TileConstants tile{glm::ivec4(x, y, bandStart, bandEnd)};
                     accumulate(stats.shader,
-                               dispatchTile(descriptors, tile, std::min(tiling.width, width - x),
+                               dispatchTile(pipeline, descriptors, tile,
+                                            std::min(tiling.width, width - x),
                                             std::min(tiling.height, bandEnd - y)));
                     if (settings.progress) {
                         settings.progress(std::min(1.0, double(++tilesDone) / tiling.total));

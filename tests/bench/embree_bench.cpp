@@ -173,7 +173,7 @@ struct ShadowRay {
     float tMax;
 };
 
-// The queries of umbra's bvh.h (closestHit, occluded) answered by Embree, in umbra's
+// The queries of umbra's bvh.h (closestHit, transmittance) answered by Embree, in umbra's
 // primitive ids. The planes are unbounded, so they stay outside Embree's tree as they stay
 // outside umbra's BVH: umbra's own plane test, in plain C++, first; then Embree, whose
 // closest-hit query only looks nearer than the nearest plane.

@@ -111,7 +111,7 @@ void BM_Occluded(benchmark::State& state) {
     }
     for (auto _ : state) {
         for (const ShadowRay& shadow : shadowRays) {
-            benchmark::DoNotOptimize(reference::occluded(packed, shadow.ray, shadow.tMax));
+            benchmark::DoNotOptimize(reference::transmittance(packed, shadow.ray, shadow.tMax));
         }
     }
     state.SetItemsProcessed(state.iterations() * std::int64_t(shadowRays.size()));

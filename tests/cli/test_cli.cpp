@@ -392,9 +392,9 @@ TEST_F(Cli, CompareOfADifferentShaderDisagrees) {
         fs::copy_file(entry.path(), folder_ / "shaders" / entry.path().filename());
     }
     std::string comp = readFile(folder_ / "shaders" / "raytrace.comp");
-    const std::string from = "return clamp(lit, 0.0, 1.0);";
+    const std::string from = "color = color + tree.weight * (alpha * lit);";
     ASSERT_NE(comp.find(from), std::string::npos);
-    comp.replace(comp.find(from), from.size(), "return clamp(lit * 0.5, 0.0, 1.0);");
+    comp.replace(comp.find(from), from.size(), "color = color + tree.weight * (alpha * lit * 0.5);");
     write("shaders/raytrace.comp", comp);
     const Result result = run({"compare", scenePath("sphere-shadow.json"), "--width", "32",
                                "--height", "24", "--shader-dir", "shaders"});

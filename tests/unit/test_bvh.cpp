@@ -1,5 +1,6 @@
 // The BVH (host/bvh, host/reference/bvh.cpp, shaders/bvh.glsl) finds exactly what testing
-// every primitive finds: the same closest primitive at the same t, the same occlusion.
+// every primitive finds: the same closest primitive at the same t, the same shadow
+// transmittance.
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -78,9 +79,12 @@ void expectBvhMatchesBruteForce(const Scene& scene, vec3 lower, vec3 upper, int 
             if (bvh.primitive != brute.primitive) ++ties;
         }
         const float tMax = random.uniform(0.0f, 3.0f * glm::length(size));
-        ASSERT_EQ(reference::occluded(packed, ray, tMax),
-                  reference::occludedBruteForce(packed, ray, tMax))
-            << "ray " << i;
+        // The same surfaces in another order: their product may round differently.
+        const vec3 through = reference::transmittance(packed, ray, tMax);
+        const vec3 bruteThrough = reference::transmittanceBruteForce(packed, ray, tMax);
+        ASSERT_NEAR(through.x, bruteThrough.x, 1e-6f) << "ray " << i;
+        ASSERT_NEAR(through.y, bruteThrough.y, 1e-6f) << "ray " << i;
+        ASSERT_NEAR(through.z, bruteThrough.z, 1e-6f) << "ray " << i;
     }
     EXPECT_GT(hits, hitShare * rays) << "too few rays hit anything to test much";
     EXPECT_LE(ties, tieShare * rays);
@@ -174,6 +178,40 @@ TEST(BvhTraversal, SpheresTrianglesAndPlanesMixed) {
     }
     scene.planes.push_back({vec3(0, -6, 0), vec3(0, 1, 0), 0});
     expectBvhMatchesBruteForce(scene, vec3(-5.0f), vec3(5.0f), 100000);
+}
+
+// shading.md §2a and §4 inside traversal: single-sided triangles, masked-out surfaces and
+// surfaces that let light through, among opaque ones.
+TEST(BvhTraversal, CulledMaskedAndTranslucentSurfaces) {
+    Scene scene = sceneWithMaterial();  // 0: opaque
+    Material singleSided = test::material(vec3(0.8f));
+    singleSided.doubleSided = false;
+    scene.materials.push_back(singleSided);  // 1
+    Material maskedOut = test::material(vec3(0.8f));
+    maskedOut.alphaMode = AlphaMode::Mask;
+    maskedOut.alpha = 0.3f;  // below the cutoff 0.5: never hit
+    scene.materials.push_back(maskedOut);  // 2
+    Material pane = test::material(vec3(0.8f));
+    pane.alphaMode = AlphaMode::Blend;
+    pane.alpha = 0.5f;
+    pane.transmissive = vec3(0.9f, 0.5f, 0.1f);
+    scene.materials.push_back(pane);  // 3
+    Material glass = test::material(vec3(0.8f));
+    glass.transmissive = vec3(0.8f);
+    scene.materials.push_back(glass);  // 4
+    Random random(11);
+    for (int i = 0; i < 300; ++i) {
+        const int material = i % 5;
+        scene.spheres.push_back({random.inBox(vec3(-5.0f), vec3(5.0f)),
+                                 random.uniform(0.05f, 0.8f), material});
+        const vec3 a = random.inBox(vec3(-5.0f), vec3(5.0f));
+        scene.triangles.push_back({{a, a + random.inBox(vec3(-1.0f), vec3(1.0f)),
+                                    a + random.inBox(vec3(-1.0f), vec3(1.0f))},
+                                   {},
+                                   material});
+    }
+    scene.planes.push_back({vec3(0, -6, 0), vec3(0, 1, 0), 3});
+    expectBvhMatchesBruteForce(scene, vec3(-5.0f), vec3(5.0f), 50000);
 }
 
 // A tree that is one leaf still has an inner root (layout.h: its second child is an empty

@@ -74,6 +74,7 @@ TEST(IntersectSphere, PassingRayMisses) {
 
 TEST(IntersectSphere, NormalPointsOutAtTheFront) {
     Scene scene;
+    scene.materials.push_back(Material{});  // pack() reads every primitive's material
     scene.spheres.push_back({vec3(0.0f), 1.0f, 0});
     // From (3, 0, 0) towards the centre: P = (1, 0, 0), Ng = N = (1, 0, 0).
     const Surface surface = surfaceOf(scene, {{3, 0, 0}, {-1, 0, 0}});
@@ -84,6 +85,7 @@ TEST(IntersectSphere, NormalPointsOutAtTheFront) {
 
 TEST(IntersectSphere, NormalFlipsInside) {
     Scene scene;
+    scene.materials.push_back(Material{});  // pack() reads every primitive's material
     scene.spheres.push_back({vec3(0.0f), 2.0f, 0});
     // From the centre along +y: P = (0, 2, 0), outward (0, 1, 0) flipped to face the ray.
     const Surface surface = surfaceOf(scene, {{0, 0, 0}, {0, 1, 0}});
@@ -116,6 +118,7 @@ TEST(IntersectPlane, PlaneBehindTheRayMisses) {
 
 TEST(IntersectPlane, BackSideIsLitFromBelow) {
     Scene scene;
+    scene.materials.push_back(Material{});  // pack() reads every primitive's material
     scene.planes.push_back({vec3(0.0f), vec3(0.0f, 3.0f, 0.0f), 0});
     // From below the plane: t = 2, the normal (0, 1, 0) flipped to (0, -1, 0).
     const Surface surface = surfaceOf(scene, {{0, -2, 0}, {0, 1, 0}});
@@ -168,6 +171,7 @@ TEST(IntersectTriangle, BehindTheRayMisses) {
 
 TEST(IntersectTriangle, BackFaceIsHitAndItsNormalFlips) {
     Scene scene;
+    scene.materials.push_back(Material{});  // pack() reads every primitive's material
     scene.triangles.push_back({{vec3(0, 0, 0), vec3(1, 0, 0), vec3(0, 1, 0)}, {}, 0});
     const Surface surface = surfaceOf(scene, {{0.2f, 0.2f, -1}, {0, 0, 1}});
     expectVec(surface.position, {0.2f, 0.2f, 0});
@@ -177,6 +181,7 @@ TEST(IntersectTriangle, BackFaceIsHitAndItsNormalFlips) {
 
 TEST(IntersectTriangle, VertexNormalsAreInterpolated) {
     Scene scene;
+    scene.materials.push_back(Material{});  // pack() reads every primitive's material
     const std::array<vec3, 3> normals = {vec3(0, 0, 1), vec3(1, 0, 1), vec3(0, 1, 1)};
     scene.triangles.push_back({{vec3(0, 0, 0), vec3(1, 0, 0), vec3(0, 1, 0)}, normals, 0});
     // b1 = 0.25, b2 = 0.5: N = normalize(0.25 n0 + 0.25 n1 + 0.5 n2) = normalize(0.25, 0.5, 1).
@@ -187,6 +192,7 @@ TEST(IntersectTriangle, VertexNormalsAreInterpolated) {
 
 TEST(ClosestHit, NearestSurfaceWinsAndIdsCountSpheresPlanesTriangles) {
     Scene scene;
+    scene.materials.push_back(Material{});  // pack() reads every primitive's material
     scene.spheres.push_back({vec3(0, 0, -10), 1.0f, 0});   // id 0, t = 9
     scene.planes.push_back({vec3(0, 0, -20), vec3(0, 0, 1), 0});  // id 1, t = 20
     scene.triangles.push_back({{vec3(-1, -1, -5), vec3(1, -1, -5), vec3(0, 1, -5)}, {}, 0});
@@ -207,6 +213,7 @@ TEST(ClosestHit, NearestSurfaceWinsAndIdsCountSpheresPlanesTriangles) {
 
 TEST(ClosestHit, BruteForceFindsTheSameHits) {
     Scene scene;
+    scene.materials.push_back(Material{});  // pack() reads every primitive's material
     scene.spheres.push_back({vec3(0, 0, -10), 1.0f, 0});
     scene.planes.push_back({vec3(0, 0, -20), vec3(0, 0, 1), 0});
     scene.triangles.push_back({{vec3(-1, -1, -5), vec3(1, -1, -5), vec3(0, 1, -5)}, {}, 0});
@@ -224,15 +231,16 @@ TEST(ClosestHit, BruteForceFindsTheSameHits) {
     }
 }
 
-TEST(Occluded, OnlyHitsBeforeTMaxBlock) {
+TEST(Transmittance, OnlyOpaqueHitsBeforeTMaxBlock) {
     Scene scene;
+    scene.materials.push_back(Material{});  // pack() reads every primitive's material
     scene.spheres.push_back({vec3(0, 0, -4), 1.0f, 0});  // front at t = 3
     const PackedScene packed = pack(scene);
     const Ray ray = {{0, 0, 0}, {0, 0, -1}};
-    EXPECT_FALSE(reference::occluded(packed, ray, 2.5f));
-    EXPECT_FALSE(reference::occluded(packed, ray, 3.0f));  // t < tMax, strictly
-    EXPECT_TRUE(reference::occluded(packed, ray, 3.5f));
-    EXPECT_FALSE(reference::occluded(packed, {{0, 0, 0}, {0, 0, 1}}, 100.0f));
+    EXPECT_EQ(reference::transmittance(packed, ray, 2.5f), vec3(1.0f));
+    EXPECT_EQ(reference::transmittance(packed, ray, 3.0f), vec3(1.0f));  // t < tMax, strictly
+    EXPECT_EQ(reference::transmittance(packed, ray, 3.5f), vec3(0.0f));
+    EXPECT_EQ(reference::transmittance(packed, {{0, 0, 0}, {0, 0, 1}}, 100.0f), vec3(1.0f));
 }
 
 }  // namespace

@@ -54,6 +54,7 @@ TEST(Pack, CountsBackgroundAmbientAndBias) {
 
 TEST(Pack, PlaneNormalsStayAsGivenAndLightDirectionsAreNormalized) {
     Scene scene;
+    scene.materials.resize(3);
     scene.planes.push_back({vec3(0.0f), vec3(0, 0, 3), 2});
     Light light = test::directionalLight({0, -4, 0});
     scene.lights.push_back(light);
@@ -96,12 +97,104 @@ TEST(Pack, MaterialsAndTriangles) {
     const PackedScene packed = pack(scene);
     EXPECT_EQ(packed.materials[0].specular, glm::vec4(0.4f, 0.5f, 0.6f, 32.0f));
     EXPECT_EQ(packed.materials[0].ambient, glm::vec4(0.7f, 0.8f, 0.9f, 0.0f));
-    EXPECT_EQ(packed.materials[0].emissive, glm::vec4(1.0f, 0.0f, 0.5f, 0.0f));
+    EXPECT_EQ(packed.materials[0].emissive, glm::vec4(1.0f, 0.0f, 0.5f, 0.5f));  // w: alphaCutoff
     EXPECT_EQ(packed.materials[0].info.x, gpu::kModelBlinn);
     EXPECT_EQ(packed.triangles[0].vertex2, glm::vec4(0, 0, 1, 0));
     EXPECT_EQ(packed.triangles[0].info.y, 0);
     EXPECT_EQ(packed.triangles[1].info.y, 1);
     EXPECT_EQ(packed.triangles[1].normal0, glm::vec4(0, 0, 2, 0));  // normalized after
+}
+
+TEST(Pack, SecondaryRayMaterials) {
+    Scene scene;
+    Material mirror = test::material(vec3(0.5f));
+    mirror.reflective = vec3(0.9f, 0.8f, 0.7f);
+    scene.materials.push_back(mirror);
+    Material glass = test::material(vec3(0.0f));
+    glass.transmissive = vec3(1.0f);
+    glass.ior = 1.5f;
+    glass.fresnel = true;  // no reflective: F0 = ((1.5 - 1) / (1.5 + 1))^2 = 0.04
+    glass.thin = true;
+    scene.materials.push_back(glass);
+    Material unlit = test::material(vec3(1.0f));
+    unlit.unlit = true;
+    unlit.f90 = 0.25f;
+    scene.materials.push_back(unlit);
+    const PackedScene packed = pack(scene);
+    EXPECT_EQ(packed.materials[0].reflective, glm::vec4(0.9f, 0.8f, 0.7f, 1.0f));  // w: f90
+    EXPECT_EQ(packed.materials[0].info.z, 0);
+    EXPECT_NEAR(packed.materials[1].reflective.x, 0.04f, 1e-7f);
+    EXPECT_EQ(packed.materials[1].transmissive, glm::vec4(1.0f, 1.0f, 1.0f, 1.5f));  // w: ior
+    EXPECT_EQ(packed.materials[1].info.z, gpu::kMaterialThin | gpu::kMaterialFresnel);
+    EXPECT_EQ(packed.materials[2].info.z, gpu::kMaterialUnlit);
+    EXPECT_EQ(packed.materials[2].reflective, glm::vec4(0.0f, 0.0f, 0.0f, 0.25f));
+}
+
+TEST(Pack, FresnelWithAGivenReflectiveUsesItAsF0) {
+    Scene scene;
+    Material m = test::material(vec3(0.0f));
+    m.reflective = vec3(0.0f);  // given, even as black (shading.md §7)
+    m.fresnel = true;
+    scene.materials.push_back(m);
+    EXPECT_EQ(pack(scene).materials[0].reflective, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+}
+
+TEST(Pack, SurfaceTestsOfEachPrimitiveAndOfTheScene) {
+    Scene scene;
+    scene.materials.push_back(test::material(vec3(1.0f)));  // 0: opaque, double-sided
+    Material singleSided = test::material(vec3(1.0f));
+    singleSided.doubleSided = false;
+    scene.materials.push_back(singleSided);  // 1
+    Material masked = test::material(vec3(1.0f));
+    masked.alphaMode = AlphaMode::Mask;
+    masked.alpha = 0.25f;
+    masked.alphaCutoff = 0.75f;
+    scene.materials.push_back(masked);  // 2
+    Material glass = test::material(vec3(1.0f));
+    glass.transmissive = vec3(0.5f);
+    scene.materials.push_back(glass);  // 3
+    scene.spheres.push_back({vec3(0.0f), 1.0f, 1});  // spheres are always double-sided
+    scene.planes.push_back({vec3(0.0f), vec3(0, 1, 0), 3});
+    scene.triangles.push_back({{vec3(1, 0, 0), vec3(0, 1, 0), vec3(0, 0, 1)}, {}, 1});
+    const PackedScene packed = pack(scene);
+    EXPECT_EQ(packed.spheres[0].info.y, 0);
+    EXPECT_EQ(packed.planes[0].info.y, gpu::kSurfaceTranslucent);
+    EXPECT_EQ(packed.triangles[0].info.w, gpu::kSurfaceSingleSided);
+    EXPECT_EQ(packed.uniforms.tracing.z, gpu::kSurfaceSingleSided | gpu::kSurfaceTranslucent);
+    EXPECT_EQ(packed.materials[2].diffuse.w, 0.25f);   // alpha
+    EXPECT_EQ(packed.materials[2].emissive.w, 0.75f);  // alphaCutoff
+    EXPECT_EQ(packed.materials[2].info.y, gpu::kAlphaMask);
+
+    Scene opaque;
+    opaque.materials.push_back(test::material(vec3(1.0f)));
+    opaque.spheres.push_back({vec3(0.0f), 1.0f, 0});
+    EXPECT_EQ(pack(opaque).uniforms.tracing.z, 0);  // a v1 scene needs no test
+}
+
+TEST(Pack, OutputAndDepthSettings) {
+    Scene scene;
+    scene.exposure = -1.5f;
+    scene.toneMap = ToneMap::PbrNeutral;
+    scene.maxDepth = 7;
+    const PackedScene packed = pack(scene);
+    EXPECT_NEAR(packed.uniforms.exposure.x, 0.35355339f, 1e-7f);  // 2^-1.5
+    EXPECT_EQ(packed.uniforms.tracing.x, gpu::kToneMapPbrNeutral);
+    EXPECT_EQ(packed.uniforms.tracing.y, 7);
+    EXPECT_EQ(pack(Scene{}).uniforms.exposure.x, 1.0f);
+    EXPECT_EQ(pack(Scene{}).uniforms.tracing.x, gpu::kToneMapClamp);
+    EXPECT_EQ(pack(Scene{}).uniforms.tracing.y, 4);
+}
+
+TEST(Pack, VertexAlphaGoesWithTheColour) {
+    Scene scene;
+    scene.materials.push_back(test::material(vec3(1.0f)));
+    Triangle t{{vec3(1, 0, 0), vec3(0, 1, 0), vec3(0, 0, 1)}, {}, 0};
+    t.alphas = std::array{0.25f, 0.5f, 1.0f};
+    scene.triangles.push_back(t);
+    const PackedScene packed = pack(scene);
+    ASSERT_EQ(packed.triangleAttributes.size(), 1u);
+    EXPECT_EQ(packed.triangleAttributes[0].color0, glm::vec4(1, 1, 1, 0.25f));
+    EXPECT_EQ(packed.triangleAttributes[0].color1, glm::vec4(1, 1, 1, 0.5f));
 }
 
 }  // namespace

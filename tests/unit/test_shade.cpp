@@ -108,11 +108,11 @@ TEST(ShadeReference, NoLightAndNoSpecularFromBehindTheSurface) {
     ASSERT_LT(glm::dot(L, N), 0.0f);
     ASSERT_GT(glm::dot(V, R), 0.0f);
 
-    const reference::Surface surface = {vec3(0.0f), N, N, 0};
-    int visible = -1;
-    const vec3 lit = reference::shade(packed, {V * 5.0f, -V}, surface, visible);
+    const reference::Surface surface = {vec3(0.0f), N, N, true, 0};
+    float shadow = -1.0f;
+    const vec3 lit = reference::shade(packed, {V * 5.0f, -V}, surface, packed.materials[0], shadow);
     expectVec(lit, vec3(0.0f));
-    EXPECT_EQ(visible, 0);
+    EXPECT_EQ(shadow, 0.0f);
 }
 
 TEST_P(Shade, AttenuationDividesByTheQuadratic) {

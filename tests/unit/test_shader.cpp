@@ -133,11 +133,11 @@ TEST_F(ShaderFolder, MissingIncludeIsAnInputError) {
 
 TEST_F(ShaderFolder, ShaderDirAndDefineChangeTheImage) {
     // A variant that paints misses magenta when UMBRA_TEST_MAGENTA is defined.
-    edit("raytrace.comp", "if (aov == kAovNone) return clamp(vec3(scene.background), 0.0, 1.0);",
+    edit("raytrace.comp", "color = color + tree.weight * vec3(scene.background);",
+         "color = color + tree.weight * vec3(scene.background);\n"
          "#ifdef UMBRA_TEST_MAGENTA\n"
-         "        if (aov == kAovNone) return vec3(1.0, 0.0, 1.0);\n"
-         "#endif\n"
-         "        if (aov == kAovNone) return clamp(vec3(scene.background), 0.0, 1.0);");
+         "            color = vec3(1.0, 0.0, 1.0);\n"
+         "#endif\n");
     Scene scene = test::onePixelScene();
     scene.background = {0.0f, 0.5f, 0.0f};
     const PackedScene packed = pack(scene);
