@@ -55,10 +55,12 @@ target_compile_definitions(umbra_unit_tests PRIVATE
   UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 umbra_test_target(umbra_unit_tests)
 
-# The CLI as a process: exit codes, the one-line errors, output files.
+# The CLI as a process: exit codes, the one-line errors, output files; and the flags that
+# the commands share (umbra_cli), tested directly.
 add_executable(umbra_cli_tests cli/test_cli.cpp)
 target_link_libraries(umbra_cli_tests PRIVATE
-  umbra_test_environment GTest::gtest_main nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+  umbra_cli umbra_test_environment GTest::gtest_main nlohmann_json::nlohmann_json
+  ${CMAKE_DL_LIBS})
 target_compile_definitions(umbra_cli_tests PRIVATE
   UMBRA_EXECUTABLE="$<TARGET_FILE:umbra>"
   UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

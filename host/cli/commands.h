@@ -34,11 +34,16 @@ struct GpuFlags {
     GpuOptions options() const;  // throws InputError for a malformed value
 };
 
-// The image-size flags shared by render, compare and bench.
+// The flags shared by render, compare and bench that override the scene's values (cli.md):
+// image size, samples, exposure, tone map and secondary-ray depth. addTo checks each range
+// as the command line is parsed.
 struct SceneOverrides {
     std::optional<int> width;
     std::optional<int> height;
     std::optional<int> samples;
+    std::optional<float> exposure;       // stops
+    std::optional<std::string> toneMap;  // a name of shading.md §5
+    std::optional<int> maxDepth;
 
     void addTo(CLI::App& command);
     void applyTo(Scene& scene) const;  // throws InputError for a bad sample count

@@ -1,5 +1,8 @@
 // Flags and steps that several commands share.
+#include <algorithm>
 #include <charconv>
+#include <cstdlib>
+#include <utility>
 
 #include "base/errors.h"
 #include "cli/commands.h"
@@ -38,12 +41,45 @@ GpuOptions GpuFlags::options() const {
     return options;
 }
 
+namespace {
+
+// shading.md §5's tone maps, by their scene-format.md names, in the spec's order.
+const std::vector<std::pair<std::string, ToneMap>> kToneMapNames = {
+    {"clamp", ToneMap::Clamp},           {"none", ToneMap::None},
+    {"reinhard", ToneMap::Reinhard},     {"aces", ToneMap::Aces},
+    {"pbrNeutral", ToneMap::PbrNeutral},
+};
+
+// Stops in [-kMaxExposure, kMaxExposure] (scene-format.md). Not CLI::Range, which lets
+// "nan" through (no comparison with NaN holds) and prints its bounds as -20.000000.
+const std::string kExposureRange =
+    "[-" + std::to_string(int(kMaxExposure)) + ", " + std::to_string(int(kMaxExposure)) + "]";
+const CLI::Validator kExposure(
+    [](std::string& text) {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !(value >= -kMaxExposure && value <= kMaxExposure))
+            return text + " is not a number of stops in " + kExposureRange;
+        return std::string();
+    },
+    "FLOAT in " + kExposureRange);
+
+}  // namespace
+
 void SceneOverrides::addTo(CLI::App& command) {
     command.add_option("--width", width, "image width in pixels")
         ->check(CLI::Range(1, kMaxImageSize));
     command.add_option("--height", height, "image height in pixels")
         ->check(CLI::Range(1, kMaxImageSize));
     command.add_option("--samples", samples, "samples per pixel, a perfect square");
+    command.add_option("--exposure", exposure, "exposure in stops (colours times 2^EV)")
+        ->check(kExposure);
+    command
+        .add_option("--tone-map", toneMap,
+                    "tone map: clamp, none (an unbounded PFM), reinhard, aces or pbrNeutral")
+        ->check(CLI::IsMember(kToneMapNames));
+    command.add_option("--max-depth", maxDepth, "secondary-ray depth (reflection, refraction)")
+        ->check(CLI::Range(0, kMaxDepth));
 }
 
 void SceneOverrides::applyTo(Scene& scene) const {
@@ -56,6 +92,18 @@ void SceneOverrides::applyTo(Scene& scene) const {
         }
         scene.samples = *samples;
     }
+    if (exposure) scene.exposure = *exposure;
+    if (toneMap) {
+        // addTo's check admits only these names; an unchecked caller gets InputError.
+        const auto named = std::find_if(kToneMapNames.begin(), kToneMapNames.end(),
+                                        [&](const auto& entry) { return entry.first == *toneMap; });
+        if (named == kToneMapNames.end()) {
+            throw InputError("--tone-map: unknown tone map \"" + *toneMap +
+                             "\" (use clamp, none, reinhard, aces or pbrNeutral)");
+        }
+        scene.toneMap = named->second;
+    }
+    if (maxDepth) scene.maxDepth = *maxDepth;
 }
 
 std::unique_ptr<Backend> makeBackend(const std::string& name, const GpuFlags& gpu,

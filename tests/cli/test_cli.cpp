@@ -1,8 +1,10 @@
 // The umbra executable as a process (cli.md): exit codes, one-line errors on stderr, and
-// output files that exist only after a successful run.
+// output files that exist only after a successful run; and the scene overrides that the
+// commands share, applied to a Scene directly.
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -10,10 +12,15 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include "base/errors.h"
+#include "cli/commands.h"
+#include "scene/scene.h"
 
 namespace {
 
@@ -122,7 +129,8 @@ TEST_F(Cli, HelpListsTheCommandsAndExitsZero) {
 TEST_F(Cli, RenderHelpListsItsFlags) {
     const Result result = run({"render", "--help"});
     EXPECT_EQ(result.status, 0);
-    for (const char* flag : {"--backend", "--width", "--samples", "--aov", "--encoding", "-o"}) {
+    for (const char* flag : {"--backend", "--width", "--samples", "--aov", "--encoding",
+                             "--exposure", "--tone-map", "--max-depth", "-o"}) {
         EXPECT_NE(result.out.find(flag), std::string::npos) << flag;
     }
 }
@@ -333,6 +341,71 @@ TEST_F(Cli, BadValuesAreBadUsage) {
     expectOneLineError(run({"render", "--aov", "albedo"}), 2, "--aov");
     expectOneLineError(run({"render", "--backend", "metal"}), 2, "--backend");
     EXPECT_EQ(files().size(), 0u);
+}
+
+// cli.md: --exposure, --tone-map and --max-depth on each command that renders. The
+// renderers' use of the values is tested with them; here, that each command takes them.
+TEST_F(Cli, ExposureToneMapAndMaxDepthAreAcceptedByRenderCompareAndBench) {
+    write("tiny.json", kTinyScene);
+    const std::vector<std::string> flags = {"--exposure", "-1.5",        "--tone-map",
+                                            "reinhard",   "--max-depth", "8"};
+    std::vector<std::string> render = {"render", "tiny.json", "--backend", "cpu",
+                                       "-o",     "out.pfm",   "-q"};
+    render.insert(render.end(), flags.begin(), flags.end());
+    const Result rendered = run(render);
+    EXPECT_EQ(rendered.status, 0) << rendered.err;
+    EXPECT_TRUE(fs::exists(folder_ / "out.pfm"));
+
+    std::vector<std::string> compare = {"compare", "tiny.json"};
+    compare.insert(compare.end(), flags.begin(), flags.end());
+    const Result compared = run(compare);
+    EXPECT_EQ(compared.status, 0) << compared.out << compared.err;
+
+    std::vector<std::string> bench = {"bench", "tiny.json", "--backend", "cpu", "--frames",
+                                      "1",     "--warmup",  "0",         "-q"};
+    bench.insert(bench.end(), flags.begin(), flags.end());
+    const Result benched = run(bench);
+    EXPECT_EQ(benched.status, 0) << benched.err;
+}
+
+TEST_F(Cli, EveryToneMapNameIsAccepted) {
+    for (const char* name : {"clamp", "none", "reinhard", "aces", "pbrNeutral"}) {
+        const Result result = run({"render", "--backend", "cpu", "--width", "4", "--height", "3",
+                                   "--tone-map", name, "-o", "out.ppm", "-q"});
+        EXPECT_EQ(result.status, 0) << name << ": " << result.err;
+    }
+}
+
+// cli.md: a value out of the scene format's range (exposure in [-20, 20], maxDepth an
+// integer in 0..8) or an unknown tone-map name is bad usage, found before anything is
+// written.
+TEST_F(Cli, BadExposureToneMapOrMaxDepthIsBadUsageOnEveryCommand) {
+    write("tiny.json", kTinyScene);
+    const std::vector<std::vector<std::string>> bad = {
+        {"--exposure", "20.5"},       {"--exposure", "-21"},    {"--exposure", "nan"},
+        {"--exposure", "inf"},        {"--exposure", "bright"}, {"--tone-map", "filmic"},
+        {"--tone-map", "PbrNeutral"}, {"--tone-map", "ACES"},   {"--tone-map", ""},
+        {"--max-depth", "9"},         {"--max-depth", "-1"},    {"--max-depth", "2.5"},
+    };
+    const std::vector<std::vector<std::string>> commands = {
+        {"render", "tiny.json", "--backend", "cpu", "-o", "out.png"},
+        {"compare", "tiny.json", "--report", "report"},
+        {"bench", "tiny.json", "--backend", "cpu", "--frames", "1", "--warmup", "0"},
+    };
+    for (const std::vector<std::string>& command : commands) {
+        for (const std::vector<std::string>& flag : bad) {
+            SCOPED_TRACE(command[0] + " " + flag[0] + " " + flag[1]);
+            std::vector<std::string> args = command;
+            args.insert(args.end(), flag.begin(), flag.end());
+            expectOneLineError(run(args), 2, flag[0]);
+            EXPECT_EQ(files(), std::vector<std::string>{"tiny.json"});
+        }
+    }
+    expectOneLineError(run({"render", "--exposure", "nan"}), 2,
+                       "--exposure: nan is not a number of stops in [-20, 20]");
+    expectOneLineError(run({"render", "--max-depth", "9"}), 2, "--max-depth: Value 9 not in range");
+    expectOneLineError(run({"render", "--tone-map", "filmic"}), 2,
+                       "--tone-map: filmic not in {clamp,none,reinhard,aces,pbrNeutral}");
 }
 
 TEST_F(Cli, BothBackendsRenderTheSameSmallImage) {
@@ -582,6 +655,82 @@ TEST_F(Cli, BenchScenesRun) {
         EXPECT_EQ(out["width"], 16) << scene;
         EXPECT_EQ(out["primitives"]["lights"], 2) << scene;
     }
+}
+
+// ---- SceneOverrides (host/cli/common.cpp): the flags as each command parses and applies them
+
+// Parses `args` as a command that has only the scene overrides, and applies them to `scene`.
+umbra::Scene overridden(std::vector<std::string> args, umbra::Scene scene = {}) {
+    CLI::App command;
+    umbra::cli::SceneOverrides overrides;
+    overrides.addTo(command);
+    std::reverse(args.begin(), args.end());  // CLI11 takes the vector last argument first
+    command.parse(args);
+    overrides.applyTo(scene);
+    return scene;
+}
+
+TEST(SceneOverrides, ExposureToneMapAndMaxDepthReachTheScene) {
+    const umbra::Scene scene =
+        overridden({"--exposure", "-1.5", "--tone-map", "reinhard", "--max-depth", "0"});
+    EXPECT_EQ(scene.exposure, -1.5f);
+    EXPECT_EQ(scene.toneMap, umbra::ToneMap::Reinhard);
+    EXPECT_EQ(scene.maxDepth, 0);
+}
+
+TEST(SceneOverrides, EachToneMapNameGivesItsToneMap) {
+    using umbra::ToneMap;
+    const std::pair<const char*, ToneMap> names[] = {{"clamp", ToneMap::Clamp},
+                                                     {"none", ToneMap::None},
+                                                     {"reinhard", ToneMap::Reinhard},
+                                                     {"aces", ToneMap::Aces},
+                                                     {"pbrNeutral", ToneMap::PbrNeutral}};
+    umbra::Scene start;
+    start.toneMap = ToneMap::Aces;  // so that "clamp", the default, is seen to be set
+    for (const auto& [name, toneMap] : names) {
+        EXPECT_EQ(overridden({"--tone-map", name}, start).toneMap, toneMap) << name;
+    }
+}
+
+TEST(SceneOverrides, TheRangesIncludeTheirEnds) {
+    EXPECT_EQ(overridden({"--exposure", "-20"}).exposure, -20.0f);
+    EXPECT_EQ(overridden({"--exposure", "20"}).exposure, 20.0f);
+    EXPECT_EQ(overridden({"--exposure", "0.25"}).exposure, 0.25f);
+    EXPECT_EQ(overridden({"--max-depth", "8"}).maxDepth, 8);
+    umbra::Scene start;
+    start.maxDepth = 3;
+    EXPECT_EQ(overridden({"--max-depth", "0"}, start).maxDepth, 0);
+}
+
+TEST(SceneOverrides, WithoutTheFlagsTheScenesValuesStay) {
+    umbra::Scene start;
+    start.exposure = 2.0f;
+    start.toneMap = umbra::ToneMap::PbrNeutral;
+    start.maxDepth = 6;
+    const umbra::Scene scene = overridden({"--width", "7"}, start);
+    EXPECT_EQ(scene.camera.width, 7);
+    EXPECT_EQ(scene.exposure, 2.0f);
+    EXPECT_EQ(scene.toneMap, umbra::ToneMap::PbrNeutral);
+    EXPECT_EQ(scene.maxDepth, 6);
+}
+
+TEST(SceneOverrides, OutOfRangeOrUnknownValuesAreParseErrors) {
+    const std::vector<std::vector<std::string>> bad = {
+        {"--exposure", "20.001"}, {"--exposure", "-20.5"}, {"--exposure", "nan"},
+        {"--exposure", "-inf"},   {"--exposure", "1e40"},  {"--exposure", "2stops"},
+        {"--tone-map", "filmic"}, {"--tone-map", "Clamp"}, {"--tone-map", "pbrneutral"},
+        {"--max-depth", "9"},     {"--max-depth", "-1"},   {"--max-depth", "1.0"},
+    };
+    for (const std::vector<std::string>& args : bad) {
+        EXPECT_THROW(overridden(args), CLI::ParseError) << args[0] << " " << args[1];
+    }
+}
+
+TEST(SceneOverrides, AnUncheckedToneMapNameIsInputError) {
+    umbra::cli::SceneOverrides overrides;  // not parsed: no CLI11 check ran
+    overrides.toneMap = "filmic";
+    umbra::Scene scene;
+    EXPECT_THROW(overrides.applyTo(scene), umbra::InputError);
 }
 
 TEST_F(Cli, EveryShippedSceneRenders) {
