@@ -138,9 +138,9 @@ void writePpm(TemporaryFile& out, const Image& image, Encoding encoding) {
 }
 
 // PFM colour: a negative scale means little-endian, and rows run from the bottom up. The
-// floats are written as they are (cli.md: the clamped linear values; for AOVs t, or the
-// primitive index with -1 for no hit). Bytes are laid out by hand, so the file is
-// little-endian whatever the host.
+// floats are written as they are, never clamped (shading.md §5: the averaged tone-mapped
+// values, above 1 only with tone map `none`; for AOVs t, or the primitive index with -1 for
+// no hit). Bytes are laid out by hand, so the file is little-endian whatever the host.
 void writePfm(TemporaryFile& out, const Image& image) {
     out.write("PF\n" + std::to_string(image.width) + " " + std::to_string(image.height) +
               "\n-1.0\n");
@@ -177,8 +177,8 @@ void writeImage(const Image& image, const fs::path& file, Encoding encoding) {
         static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height))
         throw std::logic_error("writeImage: pixel count does not match width * height");
 
-    // shading.md §5: the encoding is for 8-bit colour only; toEightBit ignores it for the
-    // AOVs, and PFM holds the linear floats.
+    // shading.md §5: 8-bit images clamp to [0, 1] before encoding (toEightBit), and the
+    // encoding is for colour only; PFM holds the floats as they are.
     TemporaryFile out(file);
     switch (*format) {
         case Format::Png:

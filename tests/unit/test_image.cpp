@@ -286,6 +286,49 @@ TEST_F(WriteImage, PfmIsLittleEndianFloatRowsFromTheBottom) {
         EXPECT_EQ(littleEndianFloat(bytes, header.size() + 4 * i), expected[i]) << "float " << i;
 }
 
+// shading.md §5: the PFM holds the averaged tone-mapped values, which with tone map `none`
+// run above 1; the writer clamps nothing, so whatever the backend averaged is what is read.
+TEST_F(WriteImage, PfmKeepsColoursAboveOneAsTheyAre) {
+    Image image(3, 1);
+    image.at(0, 0) = glm::vec3(1.5f, 1000.0f, 1.0f);
+    image.at(1, 0) = glm::vec3(0.0f, 3e38f, 0.999f);
+    image.at(2, 0) = glm::vec3(-0.25f, std::numeric_limits<float>::infinity(),
+                               std::numeric_limits<float>::quiet_NaN());
+    writeImage(image, folder_ / "hdr.pfm", Encoding::Linear);
+
+    const Bytes bytes = readFile(folder_ / "hdr.pfm");
+    const std::size_t header = std::string("PF\n3 1\n-1.0\n").size();
+    ASSERT_EQ(bytes.size(), header + 3 * 12);
+    const std::vector<float> expected{
+        1.5f, 1000.0f, 1.0f, 0.0f, 3e38f, 0.999f, -0.25f, std::numeric_limits<float>::infinity()};
+    for (std::size_t i = 0; i < expected.size(); ++i)
+        EXPECT_EQ(littleEndianFloat(bytes, header + 4 * i), expected[i]) << "float " << i;
+    EXPECT_TRUE(std::isnan(littleEndianFloat(bytes, header + 4 * 8)));
+}
+
+// shading.md §5: an 8-bit image clamps to [0, 1] before encoding; NaN becomes 0.
+TEST_F(WriteImage, EightBitFilesClampColoursFirst) {
+    Image image(2, 1);
+    image.at(0, 0) = glm::vec3(1.5f, -0.5f, 1000.0f);
+    image.at(1, 0) = glm::vec3(std::numeric_limits<float>::quiet_NaN(),
+                               std::numeric_limits<float>::infinity(), 0.5f);
+    for (Encoding encoding : {Encoding::Linear, Encoding::Srgb}) {
+        const std::uint8_t half = encoding == Encoding::Srgb ? 188 : 128;
+        const Bytes pixels{255, 0, 255, 0, 255, half};
+        writeImage(image, folder_ / "out.ppm", encoding);
+        Bytes expected = asBytes("P6\n2 1\n255\n");
+        expected.insert(expected.end(), pixels.begin(), pixels.end());
+        EXPECT_EQ(readFile(folder_ / "out.ppm"), expected);
+
+        writeImage(image, folder_ / "out.png", encoding);
+        int width = 0, height = 0, channels = 0;
+        stbi_uc* read = stbi_load((folder_ / "out.png").c_str(), &width, &height, &channels, 3);
+        ASSERT_NE(read, nullptr) << stbi_failure_reason();
+        EXPECT_EQ(Bytes(read, read + 6), pixels);
+        stbi_image_free(read);
+    }
+}
+
 TEST_F(WriteImage, PfmKeepsAovValuesAsTheyAre) {
     Image ids(2, 1, ImageKind::Primitive);
     ids.at(0, 0) = glm::vec3(-1.0f);  // no hit
