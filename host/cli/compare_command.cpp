@@ -52,14 +52,18 @@ int runCompare(const CompareOptions& options) {
     const Agreement agreement = compareImages(gpu.colour, cpu.colour);
     const DifferenceCauses causes = classifyDifferences(gpu.colour, cpu.colour, gpu.primitive,
                                                         cpu.primitive, gpu.shadow, cpu.shadow);
+    // shading.md §6: the mean leaves out the pixels over 2 levels, which the share counts.
+    const std::size_t pixelsWithinTwo = agreement.pixels - agreement.pixelsOverTwo;
     std::cout << std::fixed << std::setprecision(4) << "gpu: " << gpuBackend->device()
               << "\ncpu: reference\n"
               << "pixels over " << kAgreementLevels << " levels: " << agreement.pixelsOverTwo
               << " of " << agreement.pixels << " (" << 100.0 * agreement.shareOverTwo
               << "%, at most " << kAgreementSharePercent << "%)\n"
               << "largest difference: " << agreement.largestDifference << " levels\n"
-              << "mean absolute difference: " << agreement.meanAbsoluteDifference
-              << " levels (below " << kAgreementMeanLevels << ")\n"
+              << "mean absolute difference over all channels of the " << pixelsWithinTwo
+              << " pixels within " << kAgreementLevels
+              << " levels: " << agreement.meanAbsoluteDifferenceOfOthers << " levels (below "
+              << kAgreementMeanLevels << ")\n"
               << "PSNR: "
               << (std::isinf(agreement.psnr) ? std::string("inf") : std::to_string(agreement.psnr))
               << " dB\n"

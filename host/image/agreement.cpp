@@ -64,28 +64,35 @@ Agreement compareImages(const Image& a, const Image& b) {
     Agreement result;
     result.pixels = a.pixels.size();
 
-    std::uint64_t sumAbsolute = 0;
+    std::uint64_t sumAbsoluteOfOthers = 0;  // of the pixels not over kAgreementLevels
     std::uint64_t sumSquared = 0;
-    for (std::size_t byte = 0; byte < bytes.a.size(); ++byte) {
-        const int d = bytes.difference(byte);
-        sumAbsolute += static_cast<std::uint64_t>(d);
-        sumSquared += static_cast<std::uint64_t>(d * d);
-        result.largestDifference = std::max(result.largestDifference, d);
+    for (std::size_t pixel = 0; pixel < result.pixels; ++pixel) {
+        const bool over = bytes.largestInPixel(pixel) > kAgreementLevels;
+        if (over) ++result.pixelsOverTwo;
+        for (std::size_t byte = 3 * pixel; byte < 3 * pixel + 3; ++byte) {
+            const int d = bytes.difference(byte);
+            if (!over) sumAbsoluteOfOthers += static_cast<std::uint64_t>(d);
+            sumSquared += static_cast<std::uint64_t>(d * d);
+            result.largestDifference = std::max(result.largestDifference, d);
+        }
     }
-    for (std::size_t pixel = 0; pixel < result.pixels; ++pixel)
-        if (bytes.largestInPixel(pixel) > kAgreementLevels) ++result.pixelsOverTwo;
 
-    const double channels = 3.0 * static_cast<double>(result.pixels);
     result.shareOverTwo =
         static_cast<double>(result.pixelsOverTwo) / static_cast<double>(result.pixels);
-    result.meanAbsoluteDifference = static_cast<double>(sumAbsolute) / channels;
-    const double meanSquared = static_cast<double>(sumSquared) / channels;
+    // shading.md §6: the mean is over all channels of the other pixels, so that the few
+    // pixels an edge flips (the share's business) do not count twice. The spec leaves the
+    // mean of no pixels open; it is 0 here, and such images disagree on the share anyway.
+    const double otherChannels = 3.0 * static_cast<double>(result.pixels - result.pixelsOverTwo);
+    result.meanAbsoluteDifferenceOfOthers =
+        otherChannels == 0.0 ? 0.0 : static_cast<double>(sumAbsoluteOfOthers) / otherChannels;
+    const double meanSquared =
+        static_cast<double>(sumSquared) / (3.0 * static_cast<double>(result.pixels));
     result.psnr = sumSquared == 0 ? std::numeric_limits<double>::infinity()
                                   : 10.0 * std::log10(255.0 * 255.0 / meanSquared);
 
     // shading.md §6.
     result.agree = withinAgreementShare(result.pixelsOverTwo, result.pixels) &&
-                   result.meanAbsoluteDifference < kAgreementMeanLevels;
+                   result.meanAbsoluteDifferenceOfOthers < kAgreementMeanLevels;
     return result;
 }
 

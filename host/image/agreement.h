@@ -9,7 +9,8 @@ namespace umbra {
 // shading.md §6's thresholds, here alone: used by compareImages, `umbra compare`'s report
 // and the parity tests. A pixel differs when some channel is more than kAgreementLevels
 // apart; at most one pixel in kAgreementShareDenominator (0.1%) may differ, and the mean
-// absolute difference must be below kAgreementMeanLevels.
+// absolute difference over all channels of the other pixels must be below
+// kAgreementMeanLevels.
 inline constexpr int kAgreementLevels = 2;
 inline constexpr std::size_t kAgreementShareDenominator = 1000;
 inline constexpr double kAgreementSharePercent = 100.0 / kAgreementShareDenominator;
@@ -25,10 +26,12 @@ struct Agreement {
     std::size_t pixels = 0;         // pixels compared
     std::size_t pixelsOverTwo = 0;  // pixels with some channel more than kAgreementLevels apart
     double shareOverTwo = 0.0;      // pixelsOverTwo / pixels
-    int largestDifference = 0;      // in levels, over all channels
-    double meanAbsoluteDifference = 0.0;  // in levels, over all channels of all pixels
-    double psnr = 0.0;                    // dB; +infinity for identical images
-    bool agree = false;                   // within the share and below the mean above
+    int largestDifference = 0;      // in levels, over all channels of all pixels
+    // In levels, over all channels of the pixels not counted in pixelsOverTwo (shading.md
+    // §6); 0 when every pixel is over.
+    double meanAbsoluteDifferenceOfOthers = 0.0;
+    double psnr = 0.0;   // dB, over all channels of all pixels; +infinity for identical images
+    bool agree = false;  // within the share and below kAgreementMeanLevels
 };
 
 // Compares two images of the same size and kind (throws InputError otherwise).

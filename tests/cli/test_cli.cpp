@@ -451,6 +451,11 @@ TEST_F(Cli, CompareAgreesAndWritesAReport) {
                                "48", "--report", "report"});
     EXPECT_EQ(result.status, 0) << result.out << result.err;
     EXPECT_NE(result.out.find("pixels over 2 levels: "), std::string::npos) << result.out;
+    // shading.md §6: the mean is over the pixels not over 2 levels, and says so.
+    EXPECT_NE(result.out.find("mean absolute difference over all channels of the "),
+              std::string::npos)
+        << result.out;
+    EXPECT_NE(result.out.find(" pixels within 2 levels: "), std::string::npos) << result.out;
     EXPECT_NE(result.out.find("PSNR"), std::string::npos) << result.out;
     EXPECT_NE(result.out.find("\nagree\n"), std::string::npos) << result.out;
     for (const char* name : {"gpu.png", "cpu.png", "diff.png"}) {

@@ -69,8 +69,8 @@ void expectParity(const Scene& scene, const std::string& name) {
     ::testing::Test::RecordProperty("primitiveMismatches", std::to_string(mismatches));
     ::testing::Test::RecordProperty("pixelsOverTwo", std::to_string(agreement.pixelsOverTwo));
     ::testing::Test::RecordProperty("largestDifference", agreement.largestDifference);
-    ::testing::Test::RecordProperty("meanAbsoluteDifference",
-                                    std::to_string(agreement.meanAbsoluteDifference));
+    ::testing::Test::RecordProperty("meanAbsoluteDifferenceOfOthers",
+                                    std::to_string(agreement.meanAbsoluteDifferenceOfOthers));
     if (primitivesAgree && agreement.agree) return;
 
     const DifferenceCauses causes = classifyDifferences(cpu.colour, gpu.colour, cpu.primitive,
@@ -80,7 +80,7 @@ void expectParity(const Scene& scene, const std::string& name) {
             << " samples): " << mismatches << " of " << pixels << " pixels see another primitive; "
             << agreement.pixelsOverTwo << " pixels over 2 levels ("
             << 100.0 * agreement.shareOverTwo << "%), largest " << agreement.largestDifference
-            << " levels, mean " << agreement.meanAbsoluteDifference
+            << " levels, mean of the other pixels " << agreement.meanAbsoluteDifferenceOfOthers
             << " levels; differing pixels by cause: " << causes.primitive << " primitive, "
             << causes.shadow << " shadow, " << causes.rounding << " rounding; "
             << writeFailureImages(name, cpu, gpu);

@@ -443,7 +443,7 @@ TEST(Agreement, IdenticalImagesAgreeWithInfinitePsnr) {
     EXPECT_EQ(result.pixelsOverTwo, 0u);
     EXPECT_EQ(result.shareOverTwo, 0.0);
     EXPECT_EQ(result.largestDifference, 0);
-    EXPECT_EQ(result.meanAbsoluteDifference, 0.0);
+    EXPECT_EQ(result.meanAbsoluteDifferenceOfOthers, 0.0);
     EXPECT_EQ(result.psnr, std::numeric_limits<double>::infinity());
     EXPECT_TRUE(result.agree);
 }
@@ -455,8 +455,8 @@ TEST(Agreement, OnePixelInAThousandOffByThreeStillAgrees) {
     EXPECT_EQ(result.pixelsOverTwo, 1u);
     EXPECT_DOUBLE_EQ(result.shareOverTwo, 0.001);
     EXPECT_EQ(result.largestDifference, 3);
-    EXPECT_DOUBLE_EQ(result.meanAbsoluteDifference, 3.0 / 3000.0);
-    // MSE = 9 / 3000; 10 log10(255^2 / 0.003) = 73.3596 dB.
+    EXPECT_EQ(result.meanAbsoluteDifferenceOfOthers, 0.0);  // the other 999 pixels are equal
+    // PSNR is over every pixel: MSE = 9 / 3000; 10 log10(255^2 / 0.003) = 73.3596 dB.
     EXPECT_NEAR(result.psnr, 73.3596, 1e-4);
     EXPECT_TRUE(result.agree);
 }
@@ -469,7 +469,7 @@ TEST(Agreement, TwoPixelsInAThousandOverTwoLevelsDisagree) {
     EXPECT_EQ(result.pixelsOverTwo, 2u);
     EXPECT_DOUBLE_EQ(result.shareOverTwo, 0.002);
     EXPECT_EQ(result.largestDifference, 28);
-    EXPECT_DOUBLE_EQ(result.meanAbsoluteDifference, 31.0 / 3000.0);
+    EXPECT_EQ(result.meanAbsoluteDifferenceOfOthers, 0.0);  // disagree on the share alone
     EXPECT_FALSE(result.agree);
 }
 
@@ -479,7 +479,7 @@ TEST(Agreement, TwoLevelsIsNotOverTwo) {
     const Agreement result = compareImages(thousandGrey(), b);
     EXPECT_EQ(result.pixelsOverTwo, 0u);
     EXPECT_EQ(result.largestDifference, 2);
-    EXPECT_DOUBLE_EQ(result.meanAbsoluteDifference, 60.0 / 3000.0);  // 0.02
+    EXPECT_DOUBLE_EQ(result.meanAbsoluteDifferenceOfOthers, 60.0 / 3000.0);  // 0.02
     EXPECT_TRUE(result.agree);
 }
 
@@ -489,7 +489,7 @@ TEST(Agreement, EveryPixelOffByOneInOneChannelDisagreesOnTheMean) {
     const Agreement result = compareImages(thousandGrey(), b);
     EXPECT_EQ(result.pixelsOverTwo, 0u);
     EXPECT_EQ(result.largestDifference, 1);
-    EXPECT_DOUBLE_EQ(result.meanAbsoluteDifference, 1.0 / 3.0);
+    EXPECT_DOUBLE_EQ(result.meanAbsoluteDifferenceOfOthers, 1.0 / 3.0);
     EXPECT_NEAR(result.psnr, 10.0 * std::log10(65025.0 * 3.0), 1e-9);  // MSE 1/3: 52.90 dB
     EXPECT_FALSE(result.agree);
 }
@@ -501,8 +501,58 @@ TEST(Agreement, MeanMustBeBelowFiveHundredthsOfALevel) {
     EXPECT_TRUE(compareImages(thousandGrey(), b).agree);
     b.pixels[149].x = levels(129);
     const Agreement result = compareImages(thousandGrey(), b);
-    EXPECT_DOUBLE_EQ(result.meanAbsoluteDifference, 0.05);
+    EXPECT_DOUBLE_EQ(result.meanAbsoluteDifferenceOfOthers, 0.05);
     EXPECT_FALSE(result.agree);
+}
+
+// shading.md §6 (v2): the mean is over the pixels not over 2 levels. One pixel far off (the
+// 0.1% allowed: white, 127 levels above the grey in each channel) and the rest equal agree;
+// over all pixels the mean would be 381 / 3000 = 0.127 levels, and they would not.
+TEST(Agreement, PixelsOverTwoLevelsAreLeftOutOfTheMean) {
+    Image b = thousandGrey();
+    b.at(20, 10) = glm::vec3(1.0f);
+    const Agreement result = compareImages(thousandGrey(), b);
+    EXPECT_EQ(result.pixelsOverTwo, 1u);
+    EXPECT_EQ(result.largestDifference, 127);
+    EXPECT_EQ(result.meanAbsoluteDifferenceOfOthers, 0.0);
+    EXPECT_TRUE(result.agree);
+}
+
+TEST(Agreement, MeanIsOverAllChannelsOfThePixelsWithinTwoLevels) {
+    // One pixel 100 levels off in red (over 2), and 60 of the other 999 pixels 1 level off in
+    // green: 60 levels over 3 * 999 channels = 0.02002, below 0.05 (over all pixels it would
+    // be 160 / 3000 = 0.0533, not below).
+    Image b = thousandGrey();
+    b.pixels[0].x = levels(28);
+    for (std::size_t i = 1; i <= 60; ++i) b.pixels[i].y = levels(129);
+    const Agreement result = compareImages(thousandGrey(), b);
+    EXPECT_EQ(result.pixelsOverTwo, 1u);
+    EXPECT_DOUBLE_EQ(result.meanAbsoluteDifferenceOfOthers, 60.0 / (3.0 * 999.0));
+    EXPECT_TRUE(result.agree);
+    // One more pixel 1 level off in all three channels: 63 / 2997 = 0.02102, still agrees;
+    // 90 more single levels in blue reach 153 / 2997 = 0.05105, and disagree on the mean.
+    b.pixels[61] = glm::vec3(levels(129));
+    EXPECT_DOUBLE_EQ(compareImages(thousandGrey(), b).meanAbsoluteDifferenceOfOthers,
+                     63.0 / 2997.0);
+    for (std::size_t i = 100; i < 190; ++i) b.pixels[i].z = levels(127);
+    const Agreement more = compareImages(thousandGrey(), b);
+    EXPECT_EQ(more.pixelsOverTwo, 1u);
+    EXPECT_DOUBLE_EQ(more.meanAbsoluteDifferenceOfOthers, 153.0 / 2997.0);
+    EXPECT_FALSE(more.agree);
+}
+
+TEST(Agreement, WhenEveryPixelIsOverTwoLevelsTheMeanOfNoPixelsIsZero) {
+    Image b = thousandGrey();
+    for (glm::vec3& p : b.pixels) p.z = levels(131);
+    const Agreement result = compareImages(thousandGrey(), b);
+    EXPECT_EQ(result.pixelsOverTwo, 1000u);
+    EXPECT_EQ(result.shareOverTwo, 1.0);
+    EXPECT_EQ(result.meanAbsoluteDifferenceOfOthers, 0.0);
+    EXPECT_FALSE(result.agree);  // on the share
+    const Agreement one = compareImages(solid(1, 1, glm::vec3(0.0f)), solid(1, 1, glm::vec3(1.0f)));
+    EXPECT_EQ(one.pixelsOverTwo, 1u);
+    EXPECT_EQ(one.meanAbsoluteDifferenceOfOthers, 0.0);
+    EXPECT_FALSE(one.agree);
 }
 
 TEST(Agreement, ComparesTheLinearEightBitValues) {
