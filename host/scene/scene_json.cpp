@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -186,6 +187,13 @@ json parseTree(std::string_view text, const std::string& fileName) {
 
 // ---- Reading values -----------------------------------------------------------------------
 
+// The shortest text that reads back as `value` (0.6f: "0.6", -20: "-20"), for messages.
+std::string numberText(float value) {
+    char text[32];
+    const auto [end, error] = std::to_chars(text, text + sizeof text, value);
+    return error == std::errc() ? std::string(text, end) : std::string("?");
+}
+
 // Downstream code normalizes directions in float: refuse what that would make 0, inf or NaN.
 bool normalizable(vec3 v) {
     const float lengthSquared = glm::dot(v, v);
@@ -251,6 +259,14 @@ public:
         if (number < 0.0f) fail("must be >= 0");
         return number;
     }
+    // A number in the closed range [min, max].
+    float inRange(float min, float max) const {
+        const float number = this->number();
+        if (!(number >= min && number <= max)) {
+            fail("must be in [" + numberText(min) + ", " + numberText(max) + "]");
+        }
+        return number;
+    }
 
     // An integral number (800 or 800.0), checked before conversion so 1e30 cannot overflow.
     int integer(int min, int max) const {
@@ -266,6 +282,12 @@ public:
     std::string text() const {
         if (!data->is_string()) fail("must be a string");
         return data->get<std::string>();
+    }
+
+    // A JSON true or false; 0, 1 and "true" are not booleans.
+    bool boolean() const {
+        if (!data->is_boolean()) fail("must be true or false");
+        return data->get<bool>();
     }
 
     template <typename E, std::size_t N>
@@ -288,6 +310,12 @@ public:
     vec3 colour() const {
         requireArray(3, "numbers");
         return {element(0).nonNegative(), element(1).nonNegative(), element(2).nonNegative()};
+    }
+    // A fraction of light per channel (reflective, transmissive): each in [0, 1].
+    vec3 unitColour() const {
+        requireArray(3, "numbers");
+        return {element(0).inRange(0.0f, 1.0f), element(1).inRange(0.0f, 1.0f),
+                element(2).inRange(0.0f, 1.0f)};
     }
     // Directions need not be unit length, but must have one.
     vec3 direction() const {
@@ -346,17 +374,19 @@ private:
 
 // ---- The scene, field by field as scene-format.md lists them --------------------------------
 
-constexpr std::string_view kRootKeys[] = {"camera",    "background", "ambient",
-                                          "samples",   "shadowBias", "output",
-                                          "materials", "lights",     "objects"};
+constexpr std::string_view kRootKeys[] = {"camera",     "background", "ambient",  "samples",
+                                          "shadowBias", "output",     "maxDepth", "materials",
+                                          "lights",     "objects"};
 constexpr std::string_view kCameraKeys[] = {"position",   "target", "up",     "fov",
                                             "projection", "width",  "height", "orthoHeight"};
 // orthoHeight is the orthographic camera's only (scene-format.md: required for it).
 constexpr std::string_view kPerspectiveCameraKeys[] = {"position",   "target", "up",    "fov",
                                                        "projection", "width",  "height"};
-constexpr std::string_view kOutputKeys[] = {"encoding"};
-constexpr std::string_view kMaterialKeys[] = {"diffuse",   "ambient",  "specular",
-                                              "shininess", "emissive", "model"};
+constexpr std::string_view kOutputKeys[] = {"encoding", "exposure", "toneMap"};
+constexpr std::string_view kMaterialKeys[] = {
+    "diffuse",    "ambient",      "specular",    "shininess", "emissive", "model",
+    "reflective", "transmissive", "ior",         "thin",      "fresnel",  "alphaMode",
+    "alpha",      "alphaCutoff",  "doubleSided", "unlit"};
 constexpr std::string_view kLightKeys[] = {"type",    "position",   "direction",
                                            "diffuse", "specular",   "attenuation",
                                            "range",   "innerAngle", "outerAngle"};
@@ -377,8 +407,15 @@ enum class ObjectType { Sphere, Plane, Triangle, Mesh };
 constexpr Named<Projection> kProjections[] = {{"perspective", Projection::Perspective},
                                               {"orthographic", Projection::Orthographic}};
 constexpr Named<Encoding> kEncodings[] = {{"linear", Encoding::Linear}, {"srgb", Encoding::Srgb}};
+constexpr Named<ToneMap> kToneMaps[] = {{"clamp", ToneMap::Clamp},
+                                        {"none", ToneMap::None},
+                                        {"reinhard", ToneMap::Reinhard},
+                                        {"aces", ToneMap::Aces},
+                                        {"pbrNeutral", ToneMap::PbrNeutral}};
 constexpr Named<ShadingModel> kShadingModels[] = {{"phong", ShadingModel::Phong},
                                                   {"blinn", ShadingModel::Blinn}};
+constexpr Named<AlphaMode> kAlphaModes[] = {
+    {"opaque", AlphaMode::Opaque}, {"mask", AlphaMode::Mask}, {"blend", AlphaMode::Blend}};
 constexpr Named<LightType> kLightTypes[] = {{"point", LightType::Point},
                                             {"spot", LightType::Spot},
                                             {"directional", LightType::Directional}};
@@ -428,16 +465,31 @@ Camera readCamera(const Object& camera) {
     return c;
 }
 
-Encoding readOutput(const Object& output) {
+void readOutput(const Object& output, Scene& scene) {
     output.allowOnly(kOutputKeys);
-    if (auto v = output.get("encoding")) return v->oneOf(kEncodings);
-    return Encoding::Linear;
+    if (auto v = output.get("encoding")) scene.encoding = v->oneOf(kEncodings);
+    if (auto v = output.get("exposure")) scene.exposure = v->inRange(-kMaxExposure, kMaxExposure);
+    if (auto v = output.get("toneMap")) scene.toneMap = v->oneOf(kToneMaps);
 }
 
 int readSamples(const Node& node) {
     const int samples = node.integer(1, kMaxSamples);
     if (samplesPerAxis(samples) == 0) node.fail("must be a perfect square (1, 4, 9, 16 ...)");
     return samples;
+}
+
+// scene-format.md: reflective + transmissive <= 1 in every channel (a surface gives back no
+// more light than it gets). Compared in float, as the backends add them: decimals that sum
+// to exactly 1 stay at 1 after rounding.
+void checkEnergy(const Object& m, vec3 reflective, vec3 transmissive) {
+    constexpr std::string_view kChannels[] = {"red", "green", "blue"};
+    for (int c = 0; c < 3; ++c) {
+        if (reflective[c] + transmissive[c] > 1.0f) {
+            m.self().fail("reflective + transmissive must be <= 1 in every channel, but " +
+                          std::string(kChannels[c]) + " is " + numberText(reflective[c]) + " + " +
+                          numberText(transmissive[c]));
+        }
+    }
 }
 
 Material readMaterial(const Object& m, const std::string& name) {
@@ -451,6 +503,20 @@ Material readMaterial(const Object& m, const std::string& name) {
     if (auto v = m.get("shininess")) material.shininess = v->nonNegative();
     if (auto v = m.get("emissive")) material.emissive = v->colour();
     if (auto v = m.get("model")) material.model = v->oneOf(kShadingModels);
+    // shading.md §7: written even as [0, 0, 0], reflective is "given" (F0 under fresnel).
+    if (auto v = m.get("reflective")) material.reflective = v->unitColour();
+    if (auto v = m.get("transmissive")) material.transmissive = v->unitColour();
+    checkEnergy(m, material.reflective.value_or(vec3(0.0f)), material.transmissive);
+    if (auto v = m.get("ior")) material.ior = v->positive();
+    if (auto v = m.get("thin")) material.thin = v->boolean();
+    if (auto v = m.get("fresnel")) material.fresnel = v->boolean();
+    // shading.md §2a: alpha and alphaCutoff may be given whatever the mode ("opaque: α = 1,
+    // whatever the values").
+    if (auto v = m.get("alphaMode")) material.alphaMode = v->oneOf(kAlphaModes);
+    if (auto v = m.get("alpha")) material.alpha = v->inRange(0.0f, 1.0f);
+    if (auto v = m.get("alphaCutoff")) material.alphaCutoff = v->inRange(0.0f, 1.0f);
+    if (auto v = m.get("doubleSided")) material.doubleSided = v->boolean();
+    if (auto v = m.get("unlit")) material.unlit = v->boolean();
     return material;
 }
 
@@ -624,7 +690,8 @@ Scene readScene(const Object& root, const MeshFiles& files) {
     if (auto v = root.get("ambient")) scene.ambient = v->colour();
     if (auto v = root.get("samples")) scene.samples = readSamples(*v);
     if (auto v = root.get("shadowBias")) scene.shadowBias = v->nonNegative();
-    if (auto v = root.get("output")) scene.encoding = readOutput(Object(*v));
+    if (auto v = root.get("output")) readOutput(Object(*v), scene);
+    if (auto v = root.get("maxDepth")) scene.maxDepth = v->integer(0, kMaxDepth);
 
     MaterialIndex materials;
     if (auto v = root.get("materials")) readMaterials(Object(*v), scene, materials);

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -69,6 +70,17 @@ void expectError(const std::string& text, std::string_view path, std::string_vie
         EXPECT_TRUE(message.starts_with("test.json: " + std::string(path) + ": ")) << message;
         EXPECT_NE(message.find(fragment), std::string::npos) << message;
         EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    }
+}
+
+// Parsing `text` throws an InputError whose message is exactly `message`.
+void expectExactError(const std::string& text, std::string_view message) {
+    SCOPED_TRACE(text);
+    try {
+        parse(text);
+        ADD_FAILURE() << "parsed without an error; expected: " << message;
+    } catch (const InputError& error) {
+        EXPECT_EQ(std::string(error.what()), message);
     }
 }
 
@@ -200,6 +212,9 @@ TEST(SceneJson, MinimalSceneGetsTheSpecDefaults) {
     EXPECT_EQ(scene.samples, 1);
     EXPECT_EQ(scene.shadowBias, 1e-4f);
     EXPECT_EQ(scene.encoding, Encoding::Linear);
+    EXPECT_EQ(scene.exposure, 0.0f);
+    EXPECT_EQ(scene.toneMap, ToneMap::Clamp);
+    EXPECT_EQ(scene.maxDepth, 4);
     EXPECT_TRUE(scene.materials.empty());
     EXPECT_TRUE(scene.lights.empty());
     EXPECT_TRUE(scene.spheres.empty());
@@ -217,6 +232,18 @@ TEST(SceneJson, EmptyMaterialGetsDefaultsAndAmbientFollowsDiffuse) {
     EXPECT_TRUE(same(plain.emissive, {0.0f, 0.0f, 0.0f}));
     EXPECT_EQ(plain.shininess, 1.0f);
     EXPECT_EQ(plain.model, ShadingModel::Phong);
+    // v2 (shading.md §2a, §3, §7): no reflection or transmission, opaque, double-sided, lit.
+    EXPECT_FALSE(plain.reflective.has_value());
+    EXPECT_TRUE(same(plain.transmissive, {0.0f, 0.0f, 0.0f}));
+    EXPECT_EQ(plain.ior, 1.5f);
+    EXPECT_FALSE(plain.thin);
+    EXPECT_FALSE(plain.fresnel);
+    EXPECT_EQ(plain.f90, 1.0f);
+    EXPECT_EQ(plain.alphaMode, AlphaMode::Opaque);
+    EXPECT_EQ(plain.alpha, 1.0f);
+    EXPECT_EQ(plain.alphaCutoff, 0.5f);
+    EXPECT_TRUE(plain.doubleSided);
+    EXPECT_FALSE(plain.unlit);
     const Material& green = scene.materials[materialIndex(scene, "green")];
     EXPECT_TRUE(same(green.ambient, {0.0f, 1.0f, 0.0f}));
 }
@@ -303,6 +330,109 @@ TEST(SceneJson, ExtrasAreAllowedInEveryObjectAndIgnored) {
     EXPECT_EQ(scene.materials[0].name, "red");
     EXPECT_EQ(scene.lights.size(), 1u);
     EXPECT_EQ(scene.spheres.size(), 1u);
+}
+
+// ---- Valid scenes: the v2 keys (shading.md §2a, §3, §5, §7) ----------------------------------
+
+TEST(SceneJson, ReadsEveryV2Key) {
+    const Scene scene = parse(sceneWith(R"(
+      "maxDepth": 8,
+      "output": {"encoding": "srgb", "exposure": -1.5, "toneMap": "aces"},
+      "materials": {
+        "glass": {"reflective": [0.25, 0.5, 0.125], "transmissive": [0.75, 0.5, 0.875],
+                  "ior": 1.33, "thin": true, "fresnel": true, "alphaMode": "mask",
+                  "alpha": 0.25, "alphaCutoff": 0.75, "doubleSided": false, "unlit": true}})"));
+    EXPECT_EQ(scene.maxDepth, 8);
+    EXPECT_EQ(scene.encoding, Encoding::Srgb);
+    EXPECT_EQ(scene.exposure, -1.5f);
+    EXPECT_EQ(scene.toneMap, ToneMap::Aces);
+    ASSERT_EQ(scene.materials.size(), 1u);
+    const Material& glass = scene.materials[0];
+    ASSERT_TRUE(glass.reflective.has_value());
+    EXPECT_TRUE(same(*glass.reflective, {0.25f, 0.5f, 0.125f}));
+    EXPECT_TRUE(same(glass.transmissive, {0.75f, 0.5f, 0.875f}));
+    EXPECT_EQ(glass.ior, 1.33f);
+    EXPECT_TRUE(glass.thin);
+    EXPECT_TRUE(glass.fresnel);
+    EXPECT_EQ(glass.f90, 1.0f);  // not a key of JSON scenes: glTF's only (shading.md §8)
+    EXPECT_EQ(glass.alphaMode, AlphaMode::Mask);
+    EXPECT_EQ(glass.alpha, 0.25f);
+    EXPECT_EQ(glass.alphaCutoff, 0.75f);
+    EXPECT_FALSE(glass.doubleSided);
+    EXPECT_TRUE(glass.unlit);
+}
+
+TEST(SceneJson, FalseFlagsAndTheEndsOfEachRangeAreRead) {
+    const Scene scene = parse(sceneWith(R"(
+      "maxDepth": 0, "output": {"exposure": 20},
+      "materials": {"a": {"thin": false, "fresnel": false, "doubleSided": true, "unlit": false,
+                          "alpha": 0, "alphaCutoff": 1, "reflective": [1, 0, 0],
+                          "transmissive": [0, 1, 1], "ior": 1e-3}})"));
+    EXPECT_EQ(scene.maxDepth, 0);
+    EXPECT_EQ(scene.exposure, 20.0f);
+    const Material& a = scene.materials[0];
+    EXPECT_FALSE(a.thin);
+    EXPECT_FALSE(a.fresnel);
+    EXPECT_TRUE(a.doubleSided);
+    EXPECT_FALSE(a.unlit);
+    EXPECT_EQ(a.alpha, 0.0f);
+    EXPECT_EQ(a.alphaCutoff, 1.0f);
+    EXPECT_TRUE(same(*a.reflective, {1.0f, 0.0f, 0.0f}));
+    EXPECT_TRUE(same(a.transmissive, {0.0f, 1.0f, 1.0f}));
+    EXPECT_EQ(a.ior, 1e-3f);
+    EXPECT_EQ(parse(sceneWith(R"("output": {"exposure": -20})")).exposure, -20.0f);
+}
+
+// shading.md §7: with fresnel, a written reflective is F0 even when it is black; an absent
+// one leaves F0 to ior.
+TEST(SceneJson, ReflectiveWrittenAsBlackIsStillGiven) {
+    const Scene scene = parse(sceneWith(R"("materials": {
+      "black": {"reflective": [0, 0, 0], "fresnel": true}, "absent": {"fresnel": true}})"));
+    const Material& black = scene.materials[materialIndex(scene, "black")];
+    ASSERT_TRUE(black.reflective.has_value());
+    EXPECT_TRUE(same(*black.reflective, {0.0f, 0.0f, 0.0f}));
+    EXPECT_FALSE(scene.materials[materialIndex(scene, "absent")].reflective.has_value());
+}
+
+TEST(SceneJson, EveryToneMapAndAlphaModeName) {
+    const std::pair<const char*, ToneMap> toneMaps[] = {{"clamp", ToneMap::Clamp},
+                                                        {"none", ToneMap::None},
+                                                        {"reinhard", ToneMap::Reinhard},
+                                                        {"aces", ToneMap::Aces},
+                                                        {"pbrNeutral", ToneMap::PbrNeutral}};
+    for (const auto& [name, toneMap] : toneMaps) {
+        EXPECT_EQ(
+            parse(sceneWith(R"("output": {"toneMap": ")" + std::string(name) + "\"}")).toneMap,
+            toneMap)
+            << name;
+    }
+    const std::pair<const char*, AlphaMode> alphaModes[] = {
+        {"opaque", AlphaMode::Opaque}, {"mask", AlphaMode::Mask}, {"blend", AlphaMode::Blend}};
+    for (const auto& [name, alphaMode] : alphaModes) {
+        EXPECT_EQ(parse(withMaterial(R"({"alphaMode": ")" + std::string(name) + "\"}"))
+                      .materials[0]
+                      .alphaMode,
+                  alphaMode)
+            << name;
+    }
+}
+
+// scene-format.md: "opaque: α = 1, whatever the values": alpha and alphaCutoff are read in
+// every mode, as glTF writes them.
+TEST(SceneJson, AlphaAndAlphaCutoffAreReadWhateverTheMode) {
+    const Material m = parse(withMaterial(R"({"alpha": 0.5, "alphaCutoff": 0.25})")).materials[0];
+    EXPECT_EQ(m.alphaMode, AlphaMode::Opaque);
+    EXPECT_EQ(m.alpha, 0.5f);
+    EXPECT_EQ(m.alphaCutoff, 0.25f);
+}
+
+// Compared in float as the backends add them: decimals that sum to 1 are 1.
+TEST(SceneJson, ReflectivePlusTransmissiveMayBeExactlyOne) {
+    const Material m = parse(withMaterial(R"({"reflective": [0.6, 0.7, 0.1],
+                                                "transmissive": [0.4, 0.3, 0.9]})"))
+                           .materials[0];
+    EXPECT_TRUE(same(*m.reflective, {0.6f, 0.7f, 0.1f}));
+    EXPECT_TRUE(same(m.transmissive, {0.4f, 0.3f, 0.9f}));
 }
 
 // ---- Not JSON --------------------------------------------------------------------------------
@@ -636,6 +766,116 @@ TEST(SceneJson, ShininessMustNotBeNegative) {
 TEST(SceneJson, MaterialModelMustBePhongOrBlinn) {
     expectError(withMaterial(R"({"model": "cook-torrance"})"), "materials.red.model",
                 R"(must be "phong" or "blinn", not "cook-torrance")");
+}
+
+// ---- The v2 keys: types and ranges, each with its whole message ------------------------------
+
+TEST(SceneJson, MaxDepthMustBeAnIntegerIn0To8) {
+    expectExactError(sceneWith(R"("maxDepth": 9)"), "test.json: maxDepth: must be in 0..8");
+    expectExactError(sceneWith(R"("maxDepth": -1)"), "test.json: maxDepth: must be in 0..8");
+    expectExactError(sceneWith(R"("maxDepth": 2.5)"), "test.json: maxDepth: must be an integer");
+    expectExactError(sceneWith(R"("maxDepth": "4")"), "test.json: maxDepth: must be an integer");
+    expectExactError(sceneWith(R"("maxDepth": true)"), "test.json: maxDepth: must be an integer");
+}
+
+TEST(SceneJson, ExposureMustBeANumberInMinus20To20) {
+    expectExactError(sceneWith(R"("output": {"exposure": 20.5})"),
+                     "test.json: output.exposure: must be in [-20, 20]");
+    expectExactError(sceneWith(R"("output": {"exposure": -21})"),
+                     "test.json: output.exposure: must be in [-20, 20]");
+    expectExactError(sceneWith(R"("output": {"exposure": "+1"})"),
+                     "test.json: output.exposure: must be a number");
+}
+
+TEST(SceneJson, ToneMapMustBeOneOfTheFiveCurves) {
+    expectExactError(sceneWith(R"("output": {"toneMap": "filmic"})"),
+                     "test.json: output.toneMap: must be \"clamp\", \"none\", \"reinhard\", "
+                     "\"aces\" or \"pbrNeutral\", not \"filmic\"");
+    expectExactError(sceneWith(R"("output": {"toneMap": "ACES"})"),
+                     "test.json: output.toneMap: must be \"clamp\", \"none\", \"reinhard\", "
+                     "\"aces\" or \"pbrNeutral\", not \"ACES\"");
+    expectExactError(sceneWith(R"("output": {"toneMap": 2})"),
+                     "test.json: output.toneMap: must be a string");
+}
+
+TEST(SceneJson, ReflectiveAndTransmissiveAreColoursIn0To1) {
+    for (const char* key : {"reflective", "transmissive"}) {
+        const auto material = [&](std::string_view value) {
+            return withMaterial("{\"" + std::string(key) + "\": " + std::string(value) + "}");
+        };
+        const std::string path = "test.json: materials.red." + std::string(key);
+        expectExactError(material("[0, 1.5, 0]"), path + "[1]: must be in [0, 1]");
+        expectExactError(material("[0, 0, -0.25]"), path + "[2]: must be in [0, 1]");
+        expectExactError(material("[0, 0, 1e39]"),
+                         path + "[2]: is out of float range (magnitude above 3.4e38)");
+        expectExactError(material("[true, 0, 0]"), path + "[0]: must be a number");
+        expectExactError(material("[0.5, 0.5]"), path + ": must be an array of 3 numbers");
+        expectExactError(material("0.5"), path + ": must be an array of 3 numbers");
+    }
+}
+
+TEST(SceneJson, ReflectivePlusTransmissiveMustNotExceed1InAnyChannel) {
+    expectExactError(withMaterial(R"({"reflective": [0.5, 0.6, 0],
+                                      "transmissive": [0.5, 0.5, 0]})"),
+                     "test.json: materials.red: reflective + transmissive must be <= 1 in every "
+                     "channel, but green is 0.6 + 0.5");
+    // The first channel over 1 is named.
+    expectExactError(withMaterial(R"({"reflective": [0.25, 0, 1],
+                                      "transmissive": [0.875, 0, 0.125]})"),
+                     "test.json: materials.red: reflective + transmissive must be <= 1 in every "
+                     "channel, but red is 0.25 + 0.875");
+    // An absent reflective counts as black; the sum is also checked without fresnel.
+    EXPECT_NO_THROW(parse(withMaterial(R"({"transmissive": [1, 1, 1]})")));
+}
+
+TEST(SceneJson, IorMustBePositive) {
+    expectExactError(withMaterial(R"({"ior": 0})"), "test.json: materials.red.ior: must be > 0");
+    expectExactError(withMaterial(R"({"ior": -1.5})"), "test.json: materials.red.ior: must be > 0");
+    expectExactError(withMaterial(R"({"ior": "glass"})"),
+                     "test.json: materials.red.ior: must be a number");
+}
+
+TEST(SceneJson, MaterialFlagsMustBeJsonBooleans) {
+    for (const char* key : {"thin", "fresnel", "doubleSided", "unlit"}) {
+        for (const char* value : {"1", "0", "\"true\"", "null", "[true]"}) {
+            expectExactError(
+                withMaterial("{\"" + std::string(key) + "\": " + std::string(value) + "}"),
+                "test.json: materials.red." + std::string(key) + ": must be true or false");
+        }
+    }
+}
+
+TEST(SceneJson, AlphaModeMustBeOpaqueMaskOrBlend) {
+    expectExactError(withMaterial(R"({"alphaMode": "cutout"})"),
+                     "test.json: materials.red.alphaMode: must be \"opaque\", \"mask\" or "
+                     "\"blend\", not \"cutout\"");
+    expectExactError(withMaterial(R"({"alphaMode": "BLEND"})"),
+                     "test.json: materials.red.alphaMode: must be \"opaque\", \"mask\" or "
+                     "\"blend\", not \"BLEND\"");
+    expectExactError(withMaterial(R"({"alphaMode": false})"),
+                     "test.json: materials.red.alphaMode: must be a string");
+}
+
+TEST(SceneJson, AlphaAndAlphaCutoffMustBeNumbersIn0To1) {
+    for (const char* key : {"alpha", "alphaCutoff"}) {
+        const std::string path = "test.json: materials.red." + std::string(key);
+        for (const char* value : {"1.5", "-0.25", "2"}) {
+            expectExactError(
+                withMaterial("{\"" + std::string(key) + "\": " + std::string(value) + "}"),
+                path + ": must be in [0, 1]");
+        }
+        expectExactError(withMaterial("{\"" + std::string(key) + "\": \"half\"}"),
+                         path + ": must be a number");
+    }
+}
+
+TEST(SceneJson, UnknownKeyNextToTheV2KeysIsStillAnError) {
+    expectExactError(withMaterial(R"({"reflection": [1, 1, 1]})"),
+                     "test.json: materials.red.reflection: unknown key");
+    expectExactError(withMaterial(R"({"f90": 0.5})"), "test.json: materials.red.f90: unknown key");
+    expectExactError(sceneWith(R"("output": {"tonemap": "aces"})"),
+                     "test.json: output.tonemap: unknown key");
+    expectExactError(sceneWith(R"("maxdepth": 2)"), "test.json: maxdepth: unknown key");
 }
 
 // ---- Lights ----------------------------------------------------------------------------------
