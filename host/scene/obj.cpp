@@ -13,6 +13,7 @@
 #include <utility>
 
 #include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
 
 #include "base/errors.h"
 #include "scene/image_decode.h"
@@ -229,6 +230,33 @@ vec3 colour(std::string_view arguments, std::string_view keyword, const LineRead
         if (value < 0.0f) lines.fail(std::string(keyword) + " must not be negative");
     }
     return values.size() == 1 ? vec3(values[0]) : vec3(values[0], values[1], values[2]);
+}
+
+// Ns, Ni, d, Tr, illum: exactly one number.
+float single(std::string_view arguments, std::string_view keyword, const LineReader& lines) {
+    const std::vector<float> values = numbers(arguments, 1, keyword, lines);
+    if (values.size() != 1) lines.fail(std::string(keyword) + " needs 1 number");
+    return values[0];
+}
+
+// d (dissolve) and Tr (transparency, 1 - d): a fraction of coverage.
+float fraction(std::string_view arguments, std::string_view keyword, const LineReader& lines) {
+    const float value = single(arguments, keyword, lines);
+    if (!(value >= 0.0f && value <= 1.0f)) lines.fail(std::string(keyword) + " must be in [0, 1]");
+    return value;
+}
+
+// shading.md §8: illum 3 and 5 reflect Ks, 4, 6 and 7 also transmit Tf; 5 and 7 weight them
+// by Fresnel (f90 stays 1). Other values change nothing. MTL values are taken as given: Ks
+// may exceed 1, and Ks + Tf may exceed 1 in a channel (real files have both: the rule
+// reflective + transmissive <= 1 is scene-format.md's, for JSON), and nothing is clamped or
+// scaled.
+void applyIllum(Material& m, int illum, vec3 transmission) {
+    const bool reflects = illum >= 3 && illum <= 7;
+    const bool transmits = illum == 4 || illum == 6 || illum == 7;
+    if (reflects) m.reflective = m.specular;
+    if (transmits) m.transmissive = transmission;
+    if (illum == 5 || illum == 7) m.fresnel = true;
 }
 
 std::string name(std::string_view arguments, std::string_view keyword, const LineReader& lines) {
@@ -553,14 +581,19 @@ std::vector<MtlMaterial> parseMtl(std::string_view text, const std::string& file
     IgnoredStatements ignored(warn);
     std::vector<MtlMaterial> materials;
     std::set<std::string, std::less<>> names;
-    bool skipping = false;    // inside a repeated newmtl, whose first definition stays
-    bool hasAmbient = false;  // scene-format.md: ambient defaults to the diffuse colour
+    bool skipping = false;  // inside a repeated newmtl, whose first definition stays
     bool warnedMaps = false;
     bool warnedOptions = false;
+    // What takes effect when a material ends, whatever the order of its statements (Ka after
+    // Kd, illum before the Ks and Tf it uses).
+    bool hasAmbient = false;  // scene-format.md: ambient defaults to the diffuse colour
+    int illum = 0;            // absent: changes nothing, as 0, 1 and 2
+    vec3 transmission{1.0f};  // Tf; shading.md §8: (1, 1, 1) when illum needs it
     const auto finishMaterial = [&]() {
-        if (!skipping && !materials.empty() && !hasAmbient) {
-            materials.back().material.ambient = materials.back().material.diffuse;
-        }
+        if (skipping || materials.empty()) return;
+        Material& m = materials.back().material;
+        if (!hasAmbient) m.ambient = m.diffuse;
+        applyIllum(m, illum, transmission);
     };
 
     std::string_view keyword;
@@ -571,6 +604,8 @@ std::vector<MtlMaterial> parseMtl(std::string_view text, const std::string& file
             const std::string material = name(arguments, keyword, lines);
             skipping = !names.insert(material).second;
             hasAmbient = false;
+            illum = 0;
+            transmission = vec3(1.0f);
             if (skipping) {
                 warn(lines.where() + ": material " + quotedText(material) +
                      " is defined twice; the first definition is used");
@@ -581,7 +616,9 @@ std::vector<MtlMaterial> parseMtl(std::string_view text, const std::string& file
             continue;
         }
         const bool mapped = keyword == "Ka" || keyword == "Kd" || keyword == "Ks" ||
-                            keyword == "Ke" || keyword == "Ns";
+                            keyword == "Ke" || keyword == "Ns" || keyword == "d" ||
+                            keyword == "Tr" || keyword == "Ni" || keyword == "Tf" ||
+                            keyword == "illum";
         if (keyword == "map_Kd" || keyword == "map_Ke") {
             if (materials.empty()) lines.fail(std::string(keyword) + " comes before any newmtl");
             bool optionsIgnored = false;
@@ -606,11 +643,7 @@ std::vector<MtlMaterial> parseMtl(std::string_view text, const std::string& file
             continue;
         }
         if (!mapped) {
-            // Ni (refraction), d and Tr (transparency), Tf (transmission) and illum have no
-            // meaning in umbra's Phong model.
-            const bool known = keyword == "Ni" || keyword == "d" || keyword == "Tr" ||
-                               keyword == "Tf" || keyword == "illum";
-            if (!known) ignored.ignore(keyword, lines);
+            ignored.ignore(keyword, lines);
             continue;
         }
         if (materials.empty()) lines.fail(std::string(keyword) + " comes before any newmtl");
@@ -625,11 +658,27 @@ std::vector<MtlMaterial> parseMtl(std::string_view text, const std::string& file
             m.specular = colour(arguments, keyword, lines);
         } else if (keyword == "Ke") {
             m.emissive = colour(arguments, keyword, lines);
+        } else if (keyword == "Ns") {
+            m.shininess = single(arguments, keyword, lines);
+            if (m.shininess < 0.0f) lines.fail("Ns must not be negative");
+        } else if (keyword == "d" || keyword == "Tr") {
+            // shading.md §8: coverage d (Tr = 1 - d) below 1 blends; the last one written wins.
+            const float value = fraction(arguments, keyword, lines);
+            m.alpha = keyword == "d" ? value : 1.0f - value;
+            m.alphaMode = m.alpha < 1.0f ? AlphaMode::Blend : AlphaMode::Opaque;
+        } else if (keyword == "Ni") {
+            m.ior = single(arguments, keyword, lines);
+            if (!(m.ior > 0.0f)) lines.fail("Ni must be > 0");
+        } else if (keyword == "Tf") {
+            transmission = colour(arguments, keyword, lines);
+            if (glm::any(glm::greaterThan(transmission, vec3(1.0f)))) {
+                lines.fail("Tf must not exceed 1");
+            }
         } else {
-            const std::vector<float> ns = numbers(arguments, 1, keyword, lines);
-            if (ns.size() != 1) lines.fail("Ns needs 1 number");
-            if (ns[0] < 0.0f) lines.fail("Ns must not be negative");
-            m.shininess = ns[0];
+            const float value = single(arguments, keyword, lines);
+            if (std::trunc(value) != value) lines.fail("illum must be an integer");
+            // Only 3 to 7 mean anything (applyIllum); any other integer is kept as 0.
+            illum = value >= 3.0f && value <= 7.0f ? static_cast<int>(value) : 0;
         }
     }
     finishMaterial();

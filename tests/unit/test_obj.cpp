@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -305,7 +306,16 @@ TEST_F(Obj, MtlValuesMapToTheMaterial) {
     EXPECT_TRUE(same(red.emissive, {0.0f, 0.0f, 2.0f}));
     EXPECT_EQ(red.shininess, 50.0f);
     EXPECT_EQ(red.model, ShadingModel::Phong);
-    EXPECT_TRUE(warnings.empty());  // Ni, d, Tr, Tf, illum are ignored silently
+    // shading.md §8: Ni is the ior; d 1 and Tr 0 are opaque; illum 2 neither reflects nor
+    // transmits, so Tf is not used.
+    EXPECT_EQ(red.ior, 1.5f);
+    EXPECT_EQ(red.alphaMode, AlphaMode::Opaque);
+    EXPECT_EQ(red.alpha, 1.0f);
+    EXPECT_FALSE(red.reflective.has_value());
+    EXPECT_TRUE(same(red.transmissive, vec3(0.0f)));
+    EXPECT_FALSE(red.fresnel);
+    EXPECT_TRUE(red.doubleSided);  // shading.md §2a: MTL materials are double-sided
+    EXPECT_TRUE(warnings.empty());
 }
 
 TEST_F(Obj, MtllibIsRelativeToTheObjFolderAndMayListSeveralFiles) {
@@ -449,6 +459,170 @@ TEST_F(Obj, RepeatedNewmtlKeepsTheFirstWithAWarning) {
     EXPECT_TRUE(same(materials[0].material.diffuse, {1.0f, 0.0f, 0.0f}));
     ASSERT_EQ(warnings.size(), 1u);
     EXPECT_TRUE(warnings[0].starts_with("x.mtl:3: ")) << warnings[0];
+}
+
+// ---- MTL coverage, refraction and illum (shading.md §8) ------------------------------------
+
+// The one material of an .mtl file of one newmtl followed by `statements`.
+Material mtlMaterial(const std::string& statements) {
+    const std::vector<MtlMaterial> materials =
+        parseMtl("newmtl m\n" + statements, "x.mtl", [](const std::string&) {});
+    EXPECT_EQ(materials.size(), 1u);
+    return materials.empty() ? Material{} : materials[0].material;
+}
+
+TEST_F(Obj, DissolveBelowOneBlendsWithAlphaD) {
+    const Material quarter = mtlMaterial("d 0.25\n");
+    EXPECT_EQ(quarter.alphaMode, AlphaMode::Blend);
+    EXPECT_EQ(quarter.alpha, 0.25f);
+    // Tr = 1 - d.
+    const Material tr = mtlMaterial("Tr 0.25\n");
+    EXPECT_EQ(tr.alphaMode, AlphaMode::Blend);
+    EXPECT_EQ(tr.alpha, 0.75f);
+    const Material none = mtlMaterial("d 0\n");
+    EXPECT_EQ(none.alphaMode, AlphaMode::Blend);
+    EXPECT_EQ(none.alpha, 0.0f);
+    for (const char* opaque : {"d 1\n", "Tr 0\n", "", "d 0.5\nd 1\n", "d 0.5\nTr 0\n"}) {
+        const Material m = mtlMaterial(opaque);
+        EXPECT_EQ(m.alphaMode, AlphaMode::Opaque) << opaque;
+        EXPECT_EQ(m.alpha, 1.0f) << opaque;
+    }
+    // The last of d and Tr written is the one used.
+    EXPECT_EQ(mtlMaterial("d 1\nTr 0.5\n").alpha, 0.5f);
+}
+
+TEST_F(Obj, NiIsTheIor) {
+    EXPECT_EQ(mtlMaterial("Ni 1.33\n").ior, 1.33f);
+    EXPECT_EQ(mtlMaterial("Ni 0.5\n").ior, 0.5f);
+    EXPECT_EQ(mtlMaterial("Kd 1 1 1\n").ior, 1.5f);  // scene-format.md's default
+}
+
+// Ks (0.5, 0.25, 0.125) and Tf (0.25, 0.5, 0.75) under each illum value.
+TEST_F(Obj, IllumDecidesReflectionTransmissionAndFresnel) {
+    const vec3 ks(0.5f, 0.25f, 0.125f);
+    const vec3 tf(0.25f, 0.5f, 0.75f);
+    for (int illum = 0; illum <= 10; ++illum) {
+        SCOPED_TRACE("illum " + std::to_string(illum));
+        const Material m = mtlMaterial("Ks 0.5 0.25 0.125\nTf 0.25 0.5 0.75\nillum " +
+                                       std::to_string(illum) + "\n");
+        const bool reflects = illum >= 3 && illum <= 7;
+        const bool transmits = illum == 4 || illum == 6 || illum == 7;
+        ASSERT_EQ(m.reflective.has_value(), reflects);
+        if (reflects) {
+            EXPECT_TRUE(same(*m.reflective, ks));
+        }
+        EXPECT_TRUE(same(m.transmissive, transmits ? tf : vec3(0.0f)));
+        EXPECT_EQ(m.fresnel, illum == 5 || illum == 7);
+        EXPECT_EQ(m.f90, 1.0f);
+        EXPECT_TRUE(same(m.specular, ks));  // Ks stays the Phong specular colour too
+        EXPECT_EQ(m.alphaMode, AlphaMode::Opaque);
+    }
+}
+
+TEST_F(Obj, IllumUsesKsAndTfWrittenAfterIt) {
+    const Material m = mtlMaterial("illum 7\nKs 0.25 0.25 0.25\nTf 0.5 0.5 0.5\n");
+    ASSERT_TRUE(m.reflective.has_value());
+    EXPECT_TRUE(same(*m.reflective, vec3(0.25f)));
+    EXPECT_TRUE(same(m.transmissive, vec3(0.5f)));
+    EXPECT_TRUE(m.fresnel);
+}
+
+TEST_F(Obj, TransmittingIllumWithoutTfTransmitsWhite) {
+    const Material m = mtlMaterial("Ks 0.125 0.125 0.125\nillum 6\n");
+    EXPECT_TRUE(same(m.transmissive, vec3(1.0f)));
+    EXPECT_TRUE(same(*m.reflective, vec3(0.125f)));
+}
+
+// shading.md §7: "given" counts even for black, so under Fresnel F0 is 0, not from Ni.
+TEST_F(Obj, ReflectingIllumWithoutKsReflectsTheDefaultBlack) {
+    const Material m = mtlMaterial("Ni 1.5\nillum 5\n");
+    ASSERT_TRUE(m.reflective.has_value());
+    EXPECT_TRUE(same(*m.reflective, vec3(0.0f)));
+    EXPECT_TRUE(m.fresnel);
+}
+
+TEST_F(Obj, TfAndNiWithoutIllumStayOpaque) {
+    const Material m = mtlMaterial("Ks 0.04\nNi 1.6\nTf 0.95 0.95 0.95\n");
+    EXPECT_EQ(m.ior, 1.6f);
+    EXPECT_FALSE(m.reflective.has_value());
+    EXPECT_TRUE(same(m.transmissive, vec3(0.0f)));
+    EXPECT_FALSE(m.fresnel);
+}
+
+// Real files have Ks + Tf above 1 (and Ks above 1): MTL values are taken as given, neither
+// refused nor clamped nor scaled (scene-format.md's sum rule is for JSON scenes).
+TEST_F(Obj, MtlReflectionAndTransmissionAreTakenAsGiven) {
+    const Material m = mtlMaterial("Ks 0.9 1.5 0.9\nTf 0.9 0.25 1\nillum 4\n");
+    EXPECT_TRUE(same(*m.reflective, {0.9f, 1.5f, 0.9f}));
+    EXPECT_TRUE(same(m.transmissive, {0.9f, 0.25f, 1.0f}));
+}
+
+// Each material starts afresh: the illum and Tf of one (or of a repeated newmtl, which is
+// still checked) do not reach the next.
+TEST_F(Obj, IllumAndTfBelongToTheirOwnMaterial) {
+    const std::vector<MtlMaterial> materials = parseMtl(
+        "newmtl a\nKs 1\nTf 0.5\nillum 7\nnewmtl a\nillum 4\nnewmtl b\nKs 1\n"
+        "newmtl c\nillum 4\n",
+        "x.mtl", collect());
+    ASSERT_EQ(materials.size(), 3u);
+    EXPECT_TRUE(same(materials[0].material.transmissive, vec3(0.5f)));
+    EXPECT_FALSE(materials[1].material.reflective.has_value());
+    EXPECT_TRUE(same(materials[1].material.transmissive, vec3(0.0f)));
+    EXPECT_TRUE(same(materials[2].material.transmissive, vec3(1.0f)));  // Tf's default
+    EXPECT_FALSE(materials[2].material.fresnel);
+    EXPECT_EQ(warnings.size(), 1u);  // the repeated "a"
+}
+
+TEST_F(Obj, BadCoverageRefractionAndIllumAreErrors) {
+    const std::pair<std::string, std::string> cases[] = {
+        {"d 1.5", "d must be in [0, 1]"},
+        {"d -0.25", "d must be in [0, 1]"},
+        {"Tr 2", "Tr must be in [0, 1]"},
+        {"d opaque", "\"opaque\" is not a number"},
+        {"d", "d needs 1 number"},
+        {"Tr 0.5 0.5", "Tr has more than 1 number"},
+        {"Ni 0", "Ni must be > 0"},
+        {"Ni -1.33", "Ni must be > 0"},
+        {"Ni 1e39", "out of float range"},
+        {"Ni", "Ni needs 1 number"},
+        {"Tf 1.5 1 1", "Tf must not exceed 1"},
+        {"Tf 2", "Tf must not exceed 1"},
+        {"Tf 0 -0.5 0", "Tf must not be negative"},
+        {"Tf 1 1", "Tf needs 3 numbers (r g b), not 2"},
+        {"Tf spectral glass.rfl", "Tf spectral colours are not supported"},
+        {"illum 2.5", "illum must be an integer"},
+        {"illum two", "\"two\" is not a number"},
+        {"illum", "illum needs 1 number"},
+    };
+    const std::string obj =
+        std::string("mtllib model.mtl\n") + std::string(kTriangle) + "usemtl a\nf 1 2 3\n";
+    for (const auto& [statement, fragment] : cases) {
+        write("model.mtl", "newmtl a\n" + statement + "\n");
+        expectError(obj, "model.mtl", 2, fragment);
+    }
+    for (const char* keyword : {"d 1", "Tr 0", "Ni 1.5", "Tf 1 1 1", "illum 2"}) {
+        write("model.mtl", std::string(keyword) + "\nnewmtl a\n");
+        expectError(obj, "model.mtl", 1, "comes before any newmtl");
+    }
+}
+
+TEST_F(Obj, BadMtlValueMessageIsOneExactLine) {
+    write("model.mtl", "newmtl glass\nKd 1 1 1\nd 1.25\n");
+    try {
+        load(std::string("mtllib model.mtl\n") + std::string(kTriangle) + "f 1 2 3\n");
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& error) {
+        EXPECT_EQ(std::string(error.what()),
+                  (folder / "model.mtl").string() + ":3: d must be in [0, 1]");
+    }
+    write("model.mtl", "newmtl glass\nNi 0.0\n");
+    try {
+        load(std::string("mtllib model.mtl\n") + std::string(kTriangle) + "f 1 2 3\n");
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& error) {
+        EXPECT_EQ(std::string(error.what()),
+                  (folder / "model.mtl").string() + ":2: Ni must be > 0");
+    }
 }
 
 // ---- Bad files: one line naming the file and line ------------------------------------------
@@ -635,9 +809,119 @@ TEST_F(Obj, CornellBoxHas36TrianglesAndItsEightMaterials) {
     EXPECT_TRUE(same(mesh.materials[4].diffuse, {0.63f, 0.065f, 0.05f}));  // leftWall
     EXPECT_EQ(mesh.materials[4].name, "leftWall");
     EXPECT_EQ(mesh.materials[4].shininess, 10.0f);
+    EXPECT_EQ(mesh.materials[4].ior, 1.5f);  // Ni 1.5 with illum 2: opaque, no reflection
+    EXPECT_FALSE(mesh.materials[4].reflective.has_value());
+    EXPECT_EQ(mesh.materials[0].ior, 1.0f);  // floor: Ni 1.0
     // The floor's first vertex is -1.01 0.00 0.99.
     EXPECT_TRUE(same(mesh.triangles[0].vertices[0], {-1.01f, 0.0f, 0.99f}));
     EXPECT_TRUE(warnings.empty()) << warnings[0];
+}
+
+// The material called `name` of a mesh (its materials are in order of first use).
+const Material& materialNamed(const Mesh& mesh, std::string_view name) {
+    for (const Material& m : mesh.materials) {
+        if (m.name == name) return m;
+    }
+    ADD_FAILURE() << "no material " << name;
+    static const Material none;
+    return none;
+}
+
+// A material that neither reflects nor transmits and is opaque (shading.md §8: illum 2 or
+// none, d 1).
+void expectPlain(const Material& m) {
+    SCOPED_TRACE(m.name);
+    EXPECT_FALSE(m.reflective.has_value());
+    EXPECT_TRUE(same(m.transmissive, vec3(0.0f)));
+    EXPECT_FALSE(m.fresnel);
+    EXPECT_EQ(m.alphaMode, AlphaMode::Opaque);
+    EXPECT_EQ(m.alpha, 1.0f);
+}
+
+// The one warning of the Cornell variants: the light's "Pe" (not MTL, and not umbra's).
+void expectOnlyThePeWarning(const std::vector<std::string>& warnings) {
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("ignoring \"Pe\" statements"), std::string::npos) << warnings[0];
+}
+
+TEST_F(Obj, CornellBoxWaterHasARefractingWaterSurfaceAndTwoMirrorSpheres) {
+    const Mesh mesh = loadObj(modelsDir() + "CornellBox/CornellBox-Water.obj", collect());
+    EXPECT_EQ(mesh.triangles.size(), 7088u);
+    ASSERT_EQ(mesh.materials.size(), 9u);
+    // water: Ks 0.30, Tf 0.10, Ni 1.33, illum 7.
+    const Material& water = materialNamed(mesh, "water");
+    EXPECT_EQ(water.ior, 1.33f);
+    EXPECT_TRUE(same(water.transmissive, vec3(0.1f)));
+    ASSERT_TRUE(water.reflective.has_value());
+    EXPECT_TRUE(same(*water.reflective, vec3(0.3f)));
+    EXPECT_TRUE(water.fresnel);
+    EXPECT_EQ(water.f90, 1.0f);
+    EXPECT_EQ(water.alphaMode, AlphaMode::Opaque);
+    EXPECT_FALSE(water.thin);
+    // leftSphere: Ks 0.95, illum 5 (a Fresnel mirror, F0 = Ks).
+    const Material& left = materialNamed(mesh, "leftSphere");
+    ASSERT_TRUE(left.reflective.has_value());
+    EXPECT_TRUE(same(*left.reflective, vec3(0.95f)));
+    EXPECT_TRUE(left.fresnel);
+    EXPECT_TRUE(same(left.transmissive, vec3(0.0f)));
+    // rightSphere: Ks 0.30, Tf 0.10, Ni 2.5, illum 7.
+    const Material& right = materialNamed(mesh, "rightSphere");
+    EXPECT_EQ(right.ior, 2.5f);
+    EXPECT_TRUE(same(right.transmissive, vec3(0.1f)));
+    EXPECT_TRUE(same(*right.reflective, vec3(0.3f)));
+    // The light's "d 1", "Tr 0" and "Tf 1 1 1" with illum 2: opaque, nothing transmitted.
+    const Material& light = materialNamed(mesh, "light");
+    expectPlain(light);
+    EXPECT_TRUE(same(light.emissive, vec3(1.0f)));
+    for (const char* wall : {"floor", "ceiling", "backWall", "rightWall", "leftWall"}) {
+        expectPlain(materialNamed(mesh, wall));
+    }
+    expectOnlyThePeWarning(warnings);
+}
+
+TEST_F(Obj, CornellBoxMirrorHasAMirrorTallBox) {
+    const Mesh mesh = loadObj(modelsDir() + "CornellBox/CornellBox-Mirror.obj", collect());
+    EXPECT_EQ(mesh.triangles.size(), 36u);
+    ASSERT_EQ(mesh.materials.size(), 8u);
+    // tallBox: Ks 0.95, Ni 3.3, illum 5 ("newmtl tallBox " with a trailing space).
+    const Material& mirror = materialNamed(mesh, "tallBox");
+    ASSERT_TRUE(mirror.reflective.has_value());
+    EXPECT_TRUE(same(*mirror.reflective, vec3(0.95f)));
+    EXPECT_TRUE(mirror.fresnel);
+    EXPECT_EQ(mirror.ior, 3.3f);
+    EXPECT_TRUE(same(mirror.transmissive, vec3(0.0f)));
+    EXPECT_TRUE(same(mirror.diffuse, vec3(0.01f)));
+    for (const char* other :
+         {"floor", "ceiling", "backWall", "rightWall", "leftWall", "shortBox", "light"}) {
+        expectPlain(materialNamed(mesh, other));
+    }
+    expectOnlyThePeWarning(warnings);
+}
+
+// Both give Ni or Tf without an illum: the spheres stay opaque Phong surfaces.
+TEST_F(Obj, CornellBoxSphereAndGlossyReadNiButNeitherReflectNorTransmit) {
+    const Mesh sphere = loadObj(modelsDir() + "CornellBox/CornellBox-Sphere.obj", collect());
+    EXPECT_EQ(sphere.triangles.size(), 2188u);
+    ASSERT_EQ(sphere.materials.size(), 8u);
+    // rightSphere: Ks 0.04, Ns 200, Ni 1.6, Tf 0.95, no illum.
+    const Material& glass = materialNamed(sphere, "rightSphere");
+    EXPECT_EQ(glass.ior, 1.6f);
+    EXPECT_TRUE(same(glass.specular, vec3(0.04f)));
+    EXPECT_EQ(glass.shininess, 200.0f);
+    for (const Material& m : sphere.materials) expectPlain(m);
+    expectOnlyThePeWarning(warnings);
+
+    warnings.clear();
+    const Mesh glossy = loadObj(modelsDir() + "CornellBox/CornellBox-Glossy.obj", collect());
+    EXPECT_EQ(glossy.triangles.size(), 1112u);
+    ASSERT_EQ(glossy.materials.size(), 8u);
+    // sphere: Ks 0.7, Ns 32, Tf 0.3, no Ni and no illum.
+    const Material& ball = materialNamed(glossy, "sphere");
+    EXPECT_EQ(ball.ior, 1.5f);
+    EXPECT_TRUE(same(ball.specular, vec3(0.7f)));
+    EXPECT_EQ(ball.shininess, 32.0f);
+    for (const Material& m : glossy.materials) expectPlain(m);
+    expectOnlyThePeWarning(warnings);
 }
 
 TEST_F(Obj, SpotQuadsGiveAsManyTrianglesAsItsTriangulation) {
