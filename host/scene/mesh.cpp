@@ -86,6 +86,7 @@ void reverseWinding(Triangle& triangle) {
         if (set) std::swap((*set)[1], (*set)[2]);
     }
     if (triangle.colors) std::swap((*triangle.colors)[1], (*triangle.colors)[2]);
+    if (triangle.alphas) std::swap((*triangle.alphas)[1], (*triangle.alphas)[2]);
 }
 
 void addMesh(Scene& scene, const Mesh& mesh, std::optional<int> material) {
