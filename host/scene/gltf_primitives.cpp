@@ -1,6 +1,6 @@
 // The triangles of one glTF primitive (§3.7.2.1) from its accessors: positions, unit
-// normals, two texture coordinate sets and vertex colours per corner, in the primitive's
-// index order.
+// normals, two texture coordinate sets and vertex colours (with their alpha) per corner, in
+// the primitive's index order.
 #include "scene/gltf_primitives.h"
 
 #include <algorithm>
@@ -14,7 +14,7 @@
 namespace umbra {
 namespace {
 
-// Colours are in [0, 1]; a float outside it is clamped.
+// Colours and their alpha are in [0, 1]; a float outside it is clamped.
 float unitClamped(double value) {
     return static_cast<float>(std::clamp(value, 0.0, 1.0));
 }
@@ -39,8 +39,8 @@ void appendTriangles(const tinygltf::Model& model, const AccessorReader& reader,
             reader.fail(name + ": NORMAL and POSITION have different counts");
         }
     }
-    // TEXCOORD_0 and _1 (float, or normalized unsigned byte/short) and COLOR_0 (RGB or
-    // RGBA; alpha is not used), one element per vertex like NORMAL.
+    // TEXCOORD_0 and _1 (float, or normalized unsigned byte/short) and COLOR_0 (RGB, or
+    // RGBA whose alpha is coverage, shading.md §2a), one element per vertex like NORMAL.
     const auto perVertex = [&](const std::string& attribute, int components) {
         const auto found = primitive.attributes.find(attribute);
         if (found == primitive.attributes.end()) return std::vector<double>();
@@ -129,14 +129,17 @@ void appendTriangles(const tinygltf::Model& model, const AccessorReader& reader,
         if (!colors.empty()) {
             const auto stride = static_cast<std::size_t>(colorComponents);
             std::array<vec3, 3> rgb;
+            std::array<float, 3> alpha{};
             for (int k = 0; k < 3; ++k) {
                 const std::size_t at = stride * ids[k];
                 // Colours are in [0, 1]; a float outside it is clamped.
                 rgb[static_cast<std::size_t>(k)] =
                     vec3(unitClamped(colors[at]), unitClamped(colors[at + 1]),
                          unitClamped(colors[at + 2]));
+                if (stride == 4) alpha[static_cast<std::size_t>(k)] = unitClamped(colors[at + 3]);
             }
             t.colors = rgb;
+            if (stride == 4) t.alphas = alpha;  // VEC3: no alpha, which reads as 1
         }
         triangles.push_back(t);
     };

@@ -462,15 +462,16 @@ TEST_F(Gltf, MaterialsMapMetallicRoughnessToPhong) {
 // ---- Texture coordinates, vertex colours and textures (shading.md §3a) ----------------------
 
 // The unit triangle with TEXCOORD_0 (float), TEXCOORD_1 (normalized u16) and COLOR_0
-// (normalized u8 RGBA), one material with a base colour texture (set 0, clamp x mirror) and
-// an emissive texture (set 1, no sampler: repeat) of the same image, `imageUri`.
+// (normalized u8 RGBA, the last corner's alpha 102 = 0.4), one material with a base colour texture
+// (set 0, clamp x mirror) and an emissive texture (set 1, no sampler: repeat) of the same image,
+// `imageUri`.
 std::string texturedModel(const std::string& imageUri,
                           const std::string& baseColorTexture = R"({"index":0,"texCoord":0})") {
     Bytes bytes;
     bytes.add<float>({0, 0, 0, 1, 0, 0, 0, 1, 0});
     bytes.add<float>({0, 0, 1, 0, 0, 1});
     bytes.add<std::uint16_t>({0, 0, 65535, 0, 0, 32768});
-    bytes.add<std::uint8_t>({255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 51, 255});
+    bytes.add<std::uint8_t>({255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 51, 102});
     return R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
            R"("meshes":[{"primitives":[{"attributes":{"POSITION":0,"TEXCOORD_0":1,"TEXCOORD_1":2,)"
            R"("COLOR_0":3},"material":0}]}],)"
@@ -509,6 +510,10 @@ TEST_F(Gltf, TexcoordsColoursAndTexturesReachTheMesh) {
     ASSERT_TRUE(t.colors);
     EXPECT_TRUE(near((*t.colors)[0], {1, 0, 0}, 1e-7f));
     EXPECT_TRUE(near((*t.colors)[2], {0, 0, 0.2f}, 1e-7f));
+    ASSERT_TRUE(t.alphas);  // shading.md §2a: the vertex colour's alpha is coverage
+    EXPECT_EQ((*t.alphas)[0], 1.0f);
+    EXPECT_EQ((*t.alphas)[1], 1.0f);
+    EXPECT_NEAR((*t.alphas)[2], 0.4f, 1e-7f);
 
     ASSERT_EQ(model.mesh.images.size(), 1u);  // two textures, one image decoded once
     EXPECT_EQ(model.mesh.images[0].width, 2);
@@ -535,6 +540,45 @@ TEST_F(Gltf, NegativeScaleSwapsTexcoordsAndColoursWithTheCorners) {
     EXPECT_TRUE(near(t.vertices[1], {0, 1, 0}));  // corners 1 and 2 swapped
     EXPECT_EQ((*t.texcoords[0])[1], glm::vec2(0, 1));
     EXPECT_TRUE(near((*t.colors)[1], {0, 0, 0.2f}, 1e-7f));
+    EXPECT_NEAR((*t.alphas)[1], 0.4f, 1e-7f);
+    EXPECT_EQ((*t.alphas)[2], 1.0f);
+}
+
+// The unit triangle with a float COLOR_0 of `type` (VEC3 or VEC4) holding `values`.
+std::string colouredTriangle(const std::string& type, std::initializer_list<float> values) {
+    Bytes bytes;
+    bytes.add<float>({0, 0, 0, 1, 0, 0, 0, 1, 0});
+    bytes.add<float>(values);
+    return R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
+           R"("meshes":[{"primitives":[{"attributes":{"POSITION":0,"COLOR_0":1}}]}],)"
+           R"("buffers":[{"byteLength":)" +
+           bytes.size() + R"(,"uri":")" + bytes.uri() + R"("}],)" +
+           R"("bufferViews":[{"buffer":0,"byteLength":)" + bytes.size() + R"(}],)" +
+           R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"},)"
+           R"({"bufferView":0,"byteOffset":36,"componentType":5126,"count":3,"type":")" +
+           type + R"("}]})";
+}
+
+TEST_F(Gltf, Vec4ColourAlphaIsClampedLikeTheColours) {
+    const Triangle t =
+        load(colouredTriangle("VEC4", {1, 0, 0, 1.5f, 0, 1, 0, 0.25f, 0, 0, 2, -0.5f}))
+            .mesh.triangles[0];
+    ASSERT_TRUE(t.colors);
+    EXPECT_EQ((*t.colors)[2], vec3(0, 0, 1));  // 2 clamped
+    ASSERT_TRUE(t.alphas);
+    EXPECT_EQ((*t.alphas)[0], 1.0f);  // 1.5
+    EXPECT_EQ((*t.alphas)[1], 0.25f);
+    EXPECT_EQ((*t.alphas)[2], 0.0f);  // -0.5
+}
+
+TEST_F(Gltf, Vec3ColourOrNoColourHasNoAlpha) {
+    const Triangle rgb =
+        load(colouredTriangle("VEC3", {1, 0, 0, 0, 1, 0, 0, 0, 1})).mesh.triangles[0];
+    EXPECT_TRUE(rgb.colors);
+    EXPECT_FALSE(rgb.alphas);
+    const Triangle plain = load(triangleModel(R"({"mesh":0})", "0")).mesh.triangles[0];
+    EXPECT_FALSE(plain.colors);
+    EXPECT_FALSE(plain.alphas);
 }
 
 TEST_F(Gltf, DataUriImagesDecodeToo) {
