@@ -151,7 +151,8 @@ struct SceneUniforms {
     ivec4 bvh;            // x = BVH node count (0: no spheres or triangles)
     vec4 exposure;        // x = 2^exposure (shading.md §5)
     ivec4 tracing;        // x = tone map (kToneMap*), y = maxDepth, z = the kSurface* bits
-                          // of any primitive
+                          // of any primitive, w = 1 if some hit may have children (§7: a
+                          // material reflects or transmits and maxDepth > 0, or blends)
     // shading.md §3a: the linear value of each 8-bit sRGB code c, at [c / 4][c % 4]. One
     // table that both backends read, so their texels decode identically.
     vec4 srgbToLinear[64];

@@ -10,6 +10,9 @@ layout(local_size_x_id = 0, local_size_y_id = 1) in;  // workgroup size: special
 // the C++ reads instead): the backend sets it per scene, so a scene without single-sided,
 // masked or translucent surfaces pays nothing for them. The default is correct for any scene.
 layout(constant_id = 2) const int sceneSurfaceTests = kSurfaceTestsAll;
+// Whether some hit of the scene may have children (SceneUniforms.tracing.w): without, the
+// ray tree is the camera ray alone and the stack is not needed.
+layout(constant_id = 3) const bool sceneSpawnsRays = true;
 
 // The buffers, before the includes that read them (camera, intersect, bvh, shade). The
 // scene's arrays are texel buffers of words (layout.h), read back into their structs here.
@@ -152,6 +155,7 @@ bool worthTracing(vec3 weight) {
 // traced: reflection, transmission, blending ---
 int childRays(TreeRay parent, Surface surface, Material material, float alpha,
               out TreeRay children[3]) {
+    if (!sceneSpawnsRays) return 0;
     precise vec3 D = parent.ray.direction;
     precise vec3 N = surface.normal;
     precise vec3 P = surface.position;
@@ -207,40 +211,45 @@ precise vec3 toneMap(vec3 c, int mode) {
     return clamp(c, 0.0, 1.0);
 }
 
-// --- shading.md §7 and §5: one sample: the sum over its ray tree of W ⊗ α lit (or the
-// background), traced depth first from an explicit stack, then exposed and tone-mapped ---
-precise vec3 traceSample(Ray cameraRay) {
-    TreeRay pending[kRayStackSize];
-    pending[0] = TreeRay(cameraRay, vec3(1.0), 0);
-    int size = 1;
-    precise vec3 color = vec3(0.0);
-    // The camera ray, then at most kSecondaryRayBudget secondary rays in depth-first order.
-    for (int traced = 0; size > 0 && traced <= kSecondaryRayBudget; ++traced) {
-        size = size - 1;
-        TreeRay tree = pending[size];
-        precise Hit hit;
-        if (!closestHit(tree.ray, 0.0, hit)) {
-            color = color + tree.weight * vec3(scene.background);
-            continue;
-        }
-        precise Surface surface = hitSurface(tree.ray, hit);
-        Material material = materialAt(surface.material);
-        precise float alpha = 1.0;
-        if (material.info.y == kAlphaBlend) {
-            int attributes;
-            materialOf(hit.primitive, attributes);
-            alpha = coverage(material, attributes, hit.barycentrics);
-        }
-        float shadow;
-        precise vec3 lit = shade(tree.ray, surface, material, shadow);
-        color = color + tree.weight * (alpha * lit);
+// --- shading.md §7: what one ray of a tree adds to its sample, W ⊗ α lit at its hit (or
+// W ⊗ the background), and its hit's children ---
+precise vec3 traceRay(TreeRay tree, out TreeRay children[3], out int count) {
+    count = 0;
+    precise Hit hit;
+    if (!closestHit(tree.ray, 0.0, hit)) return tree.weight * vec3(scene.background);
+    precise Surface surface = hitSurface(tree.ray, hit);
+    Material material = materialAt(surface.material);
+    precise float alpha = 1.0;
+    if (material.info.y == kAlphaBlend) {
+        int attributes;
+        materialOf(hit.primitive, attributes);
+        alpha = coverage(material, attributes, hit.barycentrics);
+    }
+    float shadow;
+    precise vec3 lit = shade(tree.ray, surface, material, shadow);
+    count = childRays(tree, surface, material, alpha, children);
+    return tree.weight * (alpha * lit);
+}
 
-        // Pushed last first, so that they are traced in their order.
-        TreeRay children[3];
-        int count = childRays(tree, surface, material, alpha, children);
-        for (int i = count - 1; i >= 0; --i) {
-            pending[size] = children[i];
-            size = size + 1;
+// --- shading.md §7 and §5: one sample: the sum over its ray tree, traced depth first from
+// an explicit stack, then exposed and tone-mapped ---
+precise vec3 traceSample(Ray cameraRay) {
+    TreeRay children[3];
+    int count;
+    precise vec3 color = traceRay(TreeRay(cameraRay, vec3(1.0), 0), children, count);
+    if (sceneSpawnsRays) {
+        TreeRay pending[kRayStackSize];
+        int size = 0;
+        // The camera ray, then at most kSecondaryRayBudget secondary rays in depth-first
+        // order; children are pushed last first, so that they are traced in their order.
+        for (int traced = 1; traced <= kSecondaryRayBudget; ++traced) {
+            for (int i = count - 1; i >= 0; --i) {
+                pending[size] = children[i];
+                size = size + 1;
+            }
+            if (size == 0) break;
+            size = size - 1;
+            color = color + traceRay(pending[size], children, count);
         }
     }
     return toneMap(color * scene.exposure.x, scene.tracing.x);

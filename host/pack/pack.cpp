@@ -34,6 +34,18 @@ int packToneMap(ToneMap toneMap) {
     return gpu::kToneMapClamp;
 }
 
+// shading.md §7: whether any hit of the scene can have a child ray.
+int spawnsRays(const Scene& scene) {
+    for (const Material& material : scene.materials) {
+        const bool reflects = material.reflective.value_or(vec3(0.0f)) != vec3(0.0f) ||
+                              (material.fresnel && !material.reflective);  // F0 from ior
+        const bool transmits = material.transmissive != vec3(0.0f);
+        if (material.alphaMode == AlphaMode::Blend) return 1;
+        if (!material.unlit && (reflects || transmits) && scene.maxDepth > 0) return 1;
+    }
+    return 0;
+}
+
 gpu::SceneUniforms packUniforms(const Scene& scene) {
     const Camera& camera = scene.camera;
     // shading.md §1: the camera basis.
@@ -60,7 +72,8 @@ gpu::SceneUniforms packUniforms(const Scene& scene) {
     uniforms.options = ivec4(gpu::kAovNone, 0, 0, 0);
     // shading.md §5: c * 2^exposure; exp2 is exact for whole stops.
     uniforms.exposure = vec4(std::exp2(scene.exposure), 0.0f, 0.0f, 0.0f);
-    uniforms.tracing = ivec4(packToneMap(scene.toneMap), scene.maxDepth, 0, 0);  // z: pack()
+    uniforms.tracing = ivec4(packToneMap(scene.toneMap), scene.maxDepth, 0, spawnsRays(scene));
+    // tracing.z: pack(), primitive by primitive
     for (int code = 0; code < 256; ++code) {
         // The sRGB transfer function (IEC 61966-2-1), in double, rounded once to float.
         const double c = code / 255.0;

@@ -65,6 +65,8 @@ bool worthTracing(vec3 weight) {
 // traced: reflection, transmission, blending ---
 int childRays(const PackedScene& scene, const TreeRay& parent, const Surface& surface,
               const Material& material, float alpha, TreeRay (&children)[3]) {
+    // The shader's sceneSpawnsRays (a specialization constant) is this uniform.
+    if (scene.uniforms.tracing.w == 0) return 0;
     const vec3 D = parent.ray.direction;
     const vec3 N = surface.normal;
     const vec3 P = surface.position;
@@ -120,40 +122,47 @@ vec3 toneMap(vec3 c, int mode) {
     return clamp(c, 0.0f, 1.0f);
 }
 
-// --- shading.md §7 and §5: one sample: the sum over its ray tree of W ⊗ α lit (or the
-// background), traced depth first from an explicit stack, then exposed and tone-mapped ---
-vec3 traceSample(const PackedScene& scene, const Ray& cameraRay) {
-    TreeRay pending[gpu::kRayStackSize];
-    pending[0] = TreeRay{cameraRay, vec3(1.0f), 0};
-    int size = 1;
-    vec3 color = vec3(0.0f);
-    // The camera ray, then at most kSecondaryRayBudget secondary rays in depth-first order.
-    for (int traced = 0; size > 0 && traced <= gpu::kSecondaryRayBudget; ++traced) {
-        size = size - 1;
-        const TreeRay tree = pending[size];
-        Hit hit;
-        if (!closestHit(scene, tree.ray, 0.0f, hit)) {
-            color = color + tree.weight * vec3(scene.uniforms.background);
-            continue;
-        }
-        const Surface surface = hitSurface(scene, tree.ray, hit);
-        const Material& material = scene.materials[surface.material];
-        float alpha = 1.0f;
-        if (material.info.y == gpu::kAlphaBlend) {
-            int attributes;
-            materialOf(scene, hit.primitive, attributes);
-            alpha = coverage(scene, material, attributes, hit.barycentrics);
-        }
-        float shadow;
-        const vec3 lit = shade(scene, tree.ray, surface, material, shadow);
-        color = color + tree.weight * (alpha * lit);
+// --- shading.md §7: what one ray of a tree adds to its sample, W ⊗ α lit at its hit (or
+// W ⊗ the background), and its hit's children ---
+vec3 traceRay(const PackedScene& scene, const TreeRay& tree, TreeRay (&children)[3], int& count) {
+    count = 0;
+    Hit hit;
+    if (!closestHit(scene, tree.ray, 0.0f, hit)) {
+        return tree.weight * vec3(scene.uniforms.background);
+    }
+    const Surface surface = hitSurface(scene, tree.ray, hit);
+    const Material& material = scene.materials[surface.material];
+    float alpha = 1.0f;
+    if (material.info.y == gpu::kAlphaBlend) {
+        int attributes;
+        materialOf(scene, hit.primitive, attributes);
+        alpha = coverage(scene, material, attributes, hit.barycentrics);
+    }
+    float shadow;
+    const vec3 lit = shade(scene, tree.ray, surface, material, shadow);
+    count = childRays(scene, tree, surface, material, alpha, children);
+    return tree.weight * (alpha * lit);
+}
 
-        // Pushed last first, so that they are traced in their order.
-        TreeRay children[3];
-        const int count = childRays(scene, tree, surface, material, alpha, children);
-        for (int i = count - 1; i >= 0; --i) {
-            pending[size] = children[i];
-            size = size + 1;
+// --- shading.md §7 and §5: one sample: the sum over its ray tree, traced depth first from
+// an explicit stack, then exposed and tone-mapped ---
+vec3 traceSample(const PackedScene& scene, const Ray& cameraRay) {
+    TreeRay children[3];
+    int count;
+    vec3 color = traceRay(scene, TreeRay{cameraRay, vec3(1.0f), 0}, children, count);
+    if (scene.uniforms.tracing.w != 0) {  // the shader's sceneSpawnsRays
+        TreeRay pending[gpu::kRayStackSize];
+        int size = 0;
+        // The camera ray, then at most kSecondaryRayBudget secondary rays in depth-first
+        // order; children are pushed last first, so that they are traced in their order.
+        for (int traced = 1; traced <= gpu::kSecondaryRayBudget; ++traced) {
+            for (int i = count - 1; i >= 0; --i) {
+                pending[size] = children[i];
+                size = size + 1;
+            }
+            if (size == 0) break;
+            size = size - 1;
+            color = color + traceRay(scene, pending[size], children, count);
         }
     }
     return toneMap(color * scene.uniforms.exposure.x, scene.uniforms.tracing.x);

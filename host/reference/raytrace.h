@@ -51,6 +51,9 @@ bool worthTracing(vec3 weight);
 int childRays(const PackedScene& scene, const TreeRay& parent, const Surface& surface,
               const Material& material, float alpha, TreeRay (&children)[3]);
 
+// What one ray of a sample's tree adds to the sample (shading.md §7), and its hit's children.
+vec3 traceRay(const PackedScene& scene, const TreeRay& tree, TreeRay (&children)[3], int& count);
+
 // shading.md §5: a gpu::kToneMap* curve applied to an exposed colour.
 vec3 toneMap(vec3 c, int mode);
 

@@ -209,6 +209,14 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// What the shader is specialized for (raytrace.comp's constants 2 and 3): the surface tests
+// some primitive needs, and whether any hit may have child rays. The default is a v1 scene.
+struct SceneShape {
+    int surfaceTests = 0;
+    bool spawnsRays = false;
+    auto operator<=>(const SceneShape&) const = default;
+};
+
 }  // namespace
 
 struct VulkanRenderer::Impl {
@@ -219,7 +227,7 @@ struct VulkanRenderer::Impl {
     Banding bandingFor(int width, int height) const;
     Tiling tilingFor(const PackedScene& scene) const;
     const vk::raii::Pipeline& pipelineFor(const PackedScene& scene);
-    vk::raii::Pipeline makePipeline(int surfaceTests) const;
+    vk::raii::Pipeline makePipeline(const SceneShape& shape) const;
     void checkMemory(std::span<const SceneArray> arrays, const Banding& banding) const;
     RenderBuffers createBuffers(std::span<const SceneArray> arrays, const Banding& banding) const;
     Timing upload(const RenderBuffers& buffers, const gpu::SceneUniforms& uniforms,
@@ -244,9 +252,8 @@ struct VulkanRenderer::Impl {
     vk::raii::DescriptorSetLayout setLayout = nullptr;
     vk::raii::PipelineLayout pipelineLayout = nullptr;
     vk::raii::ShaderModule module = nullptr;
-    // One pipeline per set of surface tests that scenes have needed (specialization constant
-    // 2, raytrace.comp sceneSurfaceTests), built when a scene first needs it.
-    std::map<int, vk::raii::Pipeline> pipelines;
+    // One pipeline per SceneShape that scenes have had, built when a scene first needs it.
+    std::map<SceneShape, vk::raii::Pipeline> pipelines;
     vk::raii::CommandPool commandPool = nullptr;
     vk::raii::QueryPool queryPool = nullptr;
 };
@@ -277,9 +284,9 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
 
         module = vk::raii::ShaderModule(context.device, vk::ShaderModuleCreateInfo({}, spirv));
         context.name(module, "raytrace.comp");
-        // The pipeline of v1 scenes (no surface tests), built now so that the first render
-        // of one does not pay for it.
-        pipelines.emplace(0, makePipeline(0));
+        // The pipeline of v1 scenes (no surface tests, no secondary rays), built now, so that
+        // a broken driver shows at once and the first render of such a scene does not wait.
+        pipelines.emplace(SceneShape{}, makePipeline(SceneShape{}));
 
         commandPool = vk::raii::CommandPool(
             context.device,
@@ -303,28 +310,31 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
     context.checkValidation();
 }
 
-// DESIGN.md: the workgroup size is a specialization constant (ids 0 and 1); id 2 is the
-// scene's surface tests (layout.h kSurface*).
-vk::raii::Pipeline VulkanRenderer::Impl::makePipeline(int surfaceTests) const {
-    const std::uint32_t constants[3] = {static_cast<std::uint32_t>(options.workgroupWidth),
+// DESIGN.md: the workgroup size is a specialization constant (ids 0 and 1); ids 2 and 3 are
+// the scene's shape (raytrace.comp sceneSurfaceTests, sceneSpawnsRays).
+vk::raii::Pipeline VulkanRenderer::Impl::makePipeline(const SceneShape& shape) const {
+    const std::uint32_t constants[4] = {static_cast<std::uint32_t>(options.workgroupWidth),
                                         static_cast<std::uint32_t>(options.workgroupHeight),
-                                        static_cast<std::uint32_t>(surfaceTests)};
-    const vk::SpecializationMapEntry entries[3] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}};
-    const vk::SpecializationInfo specialization(3, entries, sizeof(constants), constants);
+                                        static_cast<std::uint32_t>(shape.surfaceTests),
+                                        shape.spawnsRays ? VK_TRUE : VK_FALSE};
+    const vk::SpecializationMapEntry entries[4] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}};
+    const vk::SpecializationInfo specialization(4, entries, sizeof(constants), constants);
     const vk::PipelineShaderStageCreateInfo stage({}, vk::ShaderStageFlagBits::eCompute, *module,
                                                   "main", &specialization);
     vk::raii::Pipeline pipeline(context.device, nullptr,
                                 vk::ComputePipelineCreateInfo({}, stage, *pipelineLayout));
-    context.name(pipeline, "umbra raytrace pipeline, surface tests " + std::to_string(surfaceTests));
+    context.name(pipeline, "umbra raytrace pipeline, surface tests " +
+                               std::to_string(shape.surfaceTests) +
+                               (shape.spawnsRays ? ", secondary rays" : ""));
     return pipeline;
 }
 
 const vk::raii::Pipeline& VulkanRenderer::Impl::pipelineFor(const PackedScene& scene) {
-    const int surfaceTests = scene.uniforms.tracing.z;
-    auto found = pipelines.find(surfaceTests);
+    const SceneShape shape{scene.uniforms.tracing.z, scene.uniforms.tracing.w != 0};
+    auto found = pipelines.find(shape);
     if (found == pipelines.end()) {
         try {
-            found = pipelines.emplace(surfaceTests, makePipeline(surfaceTests)).first;
+            found = pipelines.emplace(shape, makePipeline(shape)).first;
         } catch (const vk::SystemError&) {
             vulkan::rethrowAsDeviceError("creating the raytrace pipeline failed");
         }
@@ -384,18 +394,11 @@ Banding VulkanRenderer::Impl::bandingFor(int width, int height) const {
 
 namespace {
 
-// shading.md §7: a sample whose scene reflects, transmits or blends may trace a ray tree;
-// two rays per level is what mirrors and glass together typically give (the budget of 64
-// is the worst case, far from the typical).
+// shading.md §7: a sample of a scene whose hits may have children traces a ray tree; two
+// rays per level is what mirrors and glass together typically give (the budget of 64 is
+// the worst case, far from the typical).
 int likelyRaysPerSample(const PackedScene& scene) {
-    for (const gpu::Material& material : scene.materials) {
-        if (glm::vec3(material.reflective) != glm::vec3(0.0f) ||
-            glm::vec3(material.transmissive) != glm::vec3(0.0f) ||
-            material.info.y == gpu::kAlphaBlend) {
-            return 2 * scene.uniforms.tracing.y + 1;
-        }
-    }
-    return 1;
+    return scene.uniforms.tracing.w != 0 ? 2 * scene.uniforms.tracing.y + 1 : 1;
 }
 
 }  // namespace

@@ -470,9 +470,9 @@ TEST_F(Cli, CompareOfADifferentShaderDisagrees) {
         fs::copy_file(entry.path(), folder_ / "shaders" / entry.path().filename());
     }
     std::string comp = readFile(folder_ / "shaders" / "raytrace.comp");
-    const std::string from = "color = color + tree.weight * (alpha * lit);";
+    const std::string from = "return tree.weight * (alpha * lit);";
     ASSERT_NE(comp.find(from), std::string::npos);
-    comp.replace(comp.find(from), from.size(), "color = color + tree.weight * (alpha * lit * 0.5);");
+    comp.replace(comp.find(from), from.size(), "return tree.weight * (alpha * lit * 0.5);");
     write("shaders/raytrace.comp", comp);
     const Result result = run({"compare", scenePath("sphere-shadow.json"), "--width", "32",
                                "--height", "24", "--shader-dir", "shaders"});

@@ -133,11 +133,12 @@ TEST_F(ShaderFolder, MissingIncludeIsAnInputError) {
 
 TEST_F(ShaderFolder, ShaderDirAndDefineChangeTheImage) {
     // A variant that paints misses magenta when UMBRA_TEST_MAGENTA is defined.
-    edit("raytrace.comp", "color = color + tree.weight * vec3(scene.background);",
-         "color = color + tree.weight * vec3(scene.background);\n"
+    edit("raytrace.comp",
+         "if (!closestHit(tree.ray, 0.0, hit)) return tree.weight * vec3(scene.background);",
          "#ifdef UMBRA_TEST_MAGENTA\n"
-         "            color = vec3(1.0, 0.0, 1.0);\n"
-         "#endif\n");
+         "    if (!closestHit(tree.ray, 0.0, hit)) return vec3(1.0, 0.0, 1.0);\n"
+         "#endif\n"
+         "    if (!closestHit(tree.ray, 0.0, hit)) return tree.weight * vec3(scene.background);");
     Scene scene = test::onePixelScene();
     scene.background = {0.0f, 0.5f, 0.0f};
     const PackedScene packed = pack(scene);
