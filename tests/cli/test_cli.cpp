@@ -207,6 +207,36 @@ TEST_F(Cli, PrimitiveAovInPfmHoldsTheIndices) {
     EXPECT_EQ(centre, 0.0f);
 }
 
+// cli.md: the PFM holds the tone-mapped values, unbounded only with --tone-map none; the
+// flags reach the renderers on both backends. A wall glowing 3 fills the view.
+TEST_F(Cli, ToneMapAndExposureReachThePfm) {
+    write("bright.json", R"({
+      "camera": {"position": [0, 0, 5], "target": [0, 0, 0], "width": 2, "height": 2},
+      "materials": {"glow": {"diffuse": [0, 0, 0], "emissive": [3, 3, 3]}},
+      "objects": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 0, 1], "material": "glow"}]
+    })");
+    const std::string header = "PF\n2 2\n-1.0\n";
+    auto firstValue = [&](const std::vector<std::string>& flags) {
+        std::vector<std::string> args = {"render", "bright.json", "-o", "out.pfm", "-q"};
+        args.insert(args.end(), flags.begin(), flags.end());
+        const Result result = run(args);
+        EXPECT_EQ(result.status, 0) << result.err;
+        const std::string pfm = readFile(folder_ / "out.pfm");
+        float value = -1.0f;
+        if (pfm.size() >= header.size() + sizeof(float)) {
+            std::memcpy(&value, pfm.data() + header.size(), sizeof(float));
+        }
+        return value;
+    };
+    for (const std::string backend : {"gpu", "cpu"}) {
+        EXPECT_EQ(firstValue({"--backend", backend}), 1.0f);  // clamp, the default
+        EXPECT_EQ(firstValue({"--backend", backend, "--tone-map", "none"}), 3.0f);
+        EXPECT_EQ(firstValue({"--backend", backend, "--tone-map", "none", "--exposure", "-1"}),
+                  1.5f);
+        EXPECT_EQ(firstValue({"--backend", backend, "--tone-map", "reinhard"}), 0.75f);
+    }
+}
+
 TEST_F(Cli, MissingSceneFileIsBadInputAndWritesNothing) {
     expectOneLineError(run({"render", "nowhere.json"}), 2, "nowhere.json");
     EXPECT_EQ(files().size(), 0u);
