@@ -37,8 +37,9 @@ int packToneMap(ToneMap toneMap) {
 // shading.md §7: whether any hit of the scene can have a child ray.
 int spawnsRays(const Scene& scene) {
     for (const Material& material : scene.materials) {
-        const bool reflects = material.reflective.value_or(vec3(0.0f)) != vec3(0.0f) ||
-                              (material.fresnel && !material.reflective);  // F0 from ior
+        // With fresnel even F0 = 0 reflects, towards f90 at grazing angles.
+        const bool reflects =
+            material.fresnel || material.reflective.value_or(vec3(0.0f)) != vec3(0.0f);
         const bool transmits = material.transmissive != vec3(0.0f);
         if (material.alphaMode == AlphaMode::Blend) return 1;
         if (!material.unlit && (reflects || transmits) && scene.maxDepth > 0) return 1;

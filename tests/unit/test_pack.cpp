@@ -185,6 +185,35 @@ TEST(Pack, OutputAndDepthSettings) {
     EXPECT_EQ(pack(Scene{}).uniforms.tracing.y, 4);
 }
 
+// SceneUniforms.tracing.w: whether any hit can have a child ray (shading.md §7).
+TEST(Pack, WhetherHitsMaySpawnRays) {
+    auto spawns = [](const Material& m, int maxDepth = 4) {
+        Scene scene;
+        scene.materials.push_back(m);
+        scene.maxDepth = maxDepth;
+        return pack(scene).uniforms.tracing.w;
+    };
+    Material plain = test::material(vec3(1.0f));
+    EXPECT_EQ(spawns(plain), 0);  // v1
+    Material mirror = plain;
+    mirror.reflective = vec3(0.5f);
+    EXPECT_EQ(spawns(mirror), 1);
+    EXPECT_EQ(spawns(mirror, 0), 0);  // no depth left for it
+    Material unlit = mirror;
+    unlit.unlit = true;
+    EXPECT_EQ(spawns(unlit), 0);  // §3: no reflection or transmission rays
+    Material grazing = plain;
+    grazing.reflective = vec3(0.0f);
+    grazing.fresnel = true;  // F0 = 0 still reflects towards f90 = 1 at grazing angles
+    EXPECT_EQ(spawns(grazing), 1);
+    Material glass = plain;
+    glass.transmissive = vec3(1.0f);
+    EXPECT_EQ(spawns(glass), 1);
+    Material blended = plain;
+    blended.alphaMode = AlphaMode::Blend;
+    EXPECT_EQ(spawns(blended, 0), 1);  // a blending ray keeps its depth
+}
+
 TEST(Pack, VertexAlphaGoesWithTheColour) {
     Scene scene;
     scene.materials.push_back(test::material(vec3(1.0f)));
