@@ -35,6 +35,13 @@ inline Material material(vec3 diffuse, vec3 specular = vec3(0.0f), float shinine
     return m;
 }
 
+// A material that only glows: lit = E, with no ambient and whatever the lights.
+inline Material glowing(vec3 emissive) {
+    Material m = material(vec3(0.0f));
+    m.emissive = emissive;
+    return m;
+}
+
 // The plane z = 0 facing the camera of onePixelScene(), with material 0.
 inline Plane facingPlane() {
     return Plane{vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 0};

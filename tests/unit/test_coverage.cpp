@@ -13,6 +13,7 @@ namespace umbra {
 namespace {
 
 using test::expectVec;
+using test::glowing;
 using test::material;
 
 class Coverage : public test::BothBackends {};
@@ -21,12 +22,6 @@ UMBRA_ON_BOTH_BACKENDS(Coverage);
 UMBRA_ON_BOTH_BACKENDS(ShadowTransmittance);
 
 const vec3 kRed(1, 0, 0), kBlue(0, 0, 1);
-
-Material glowing(vec3 emissive) {
-    Material m = material(vec3(0.0f));
-    m.emissive = emissive;
-    return m;
-}
 
 // A red glowing triangle at z = 0 around the camera ray (counter-clockwise seen from the
 // camera, or clockwise with `reversed`) in front of a blue glowing wall at z = -1.

@@ -15,19 +15,13 @@ namespace umbra {
 namespace {
 
 using test::expectVec;
+using test::glowing;
 using test::material;
 
 class SecondaryRays : public test::BothBackends {};
 class ToneMapping : public test::BothBackends {};
 UMBRA_ON_BOTH_BACKENDS(SecondaryRays);
 UMBRA_ON_BOTH_BACKENDS(ToneMapping);
-
-// A material that only glows: lit = E (no ambient, no lights are needed).
-Material glowing(vec3 emissive) {
-    Material m = material(vec3(0.0f));
-    m.emissive = emissive;
-    return m;
-}
 
 // A black material (lit = 0) that reflects and transmits.
 Material mirror(vec3 reflective, vec3 transmissive = vec3(0.0f)) {
