@@ -284,9 +284,6 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
 
         module = vk::raii::ShaderModule(context.device, vk::ShaderModuleCreateInfo({}, spirv));
         context.name(module, "raytrace.comp");
-        // The pipeline of v1 scenes (no surface tests, no secondary rays), built now, so that
-        // a broken driver shows at once and the first render of such a scene does not wait.
-        pipelines.emplace(SceneShape{}, makePipeline(SceneShape{}));
 
         commandPool = vk::raii::CommandPool(
             context.device,
