@@ -5,7 +5,6 @@
 #include <random>
 
 #include <glm/geometric.hpp>
-#include <glm/trigonometric.hpp>
 
 namespace umbra::test {
 
@@ -137,29 +136,6 @@ Camera randomCamera(Random& random, const Sphere& first) {
     return camera;
 }
 
-// Whether every camera ray meets the plane at more than a grazing angle, so that no far
-// horizon is in view: there t runs to thousands, the hit point's rounding outgrows
-// shadowBias and one ulp flips a shadow (shading.md §4) on either backend.
-bool horizonOutOfView(const Camera& camera, vec3 normal) {
-    constexpr float kLeastCosine = 0.05f;  // t at most 20x the plane's distance
-    // shading.md §1: the rays through the image corners bound every ray's D · n.
-    const vec3 forward = forwardOf(camera);
-    const vec3 right = glm::normalize(glm::cross(forward, camera.up));
-    const vec3 up = glm::cross(right, forward);
-    const bool orthographic = camera.projection == Projection::Orthographic;
-    const float h = orthographic ? 0.0f : std::tan(glm::radians(camera.fov) / 2.0f);
-    const float w = h * static_cast<float>(camera.width) / static_cast<float>(camera.height);
-    const float first = glm::dot(forward + w * right + h * up, normal);
-    for (const float su : {-1.0f, 1.0f}) {
-        for (const float sv : {-1.0f, 1.0f}) {
-            const vec3 corner = glm::normalize(forward + su * w * right + sv * h * up);
-            const float cosine = glm::dot(corner, normal);
-            if (std::abs(cosine) < kLeastCosine || cosine * first < 0.0f) return false;
-        }
-    }
-    return true;
-}
-
 }  // namespace
 
 Scene randomScene(std::uint32_t seed) {
@@ -185,12 +161,10 @@ Scene randomScene(std::uint32_t seed) {
 
     const int planes = random.between(0, 2);
     for (int i = 0; i < planes; ++i) {
-        // Either side towards the camera, so some are seen from the back. With no horizon
-        // in view a plane is hit by every ray or by none: mostly a backdrop that cuts through
-        // the content, sometimes behind the camera, only casting shadows.
-        vec3 normal;
-        do normal = random.direction();
-        while (!horizonOutOfView(scene.camera, normal));
+        // Either side towards the camera, so some are seen from the back: mostly through the
+        // content, sometimes behind the camera, only casting shadows; often with its horizon in
+        // view (the ray offset grows with |P|, shading.md §4, so far hits agree too).
+        const vec3 normal = random.direction();
         const float along =
             random.chance(0.2f) ? -random.between(13.0f, 16.0f) : random.between(-0.5f, 4.0f);
         scene.planes.push_back({scene.camera.target + along * forwardOf(scene.camera), normal,
