@@ -6,6 +6,9 @@
 
 #include <glm/geometric.hpp>
 
+#include "pack/pack.h"
+#include "ray_trees.h"
+
 namespace umbra::test {
 
 namespace {
@@ -136,6 +139,90 @@ Camera randomCamera(Random& random, const Sphere& first) {
     return camera;
 }
 
+// --- shading.md v2: drawn after the whole v1 scene, so that every seed keeps its v1 scene ---
+
+// shading.md §6: a masked coverage this close to its cutoff is not a valid agreement scene.
+constexpr float kCutoffMargin = 0.05f;
+
+bool clearOfCutoff(float coverage, float cutoff) {
+    return std::abs(coverage - cutoff) > kCutoffMargin;
+}
+
+// Reflection and transmission (§7), coverage and sides (§2a), unlit (§3).
+void addOptics(Random& random, Material& m) {
+    if (random.chance(0.35f)) m.reflective = random.colour();
+    if (random.chance(0.3f)) {
+        // scene-format.md: reflective + transmissive <= 1 in every channel.
+        m.transmissive = (vec3(1.0f) - m.reflective.value_or(vec3(0.0f))) * random.colour();
+        m.thin = random.chance(0.3f);
+    }
+    m.ior = random.between(1.1f, 2.0f);
+    if ((m.reflective || m.transmissive != vec3(0.0f)) && random.chance(0.5f)) {
+        m.fresnel = true;
+        if (random.chance(0.4f)) m.reflective.reset();  // F0 from ior
+    }
+    // alpha is drawn for opaque materials too, which must ignore it.
+    m.alpha = random.unit();
+    switch (random.below(4)) {
+        case 0:
+            m.alphaMode = AlphaMode::Mask;
+            m.alphaCutoff = random.between(0.1f, 0.9f);
+            while (!clearOfCutoff(m.alpha, m.alphaCutoff)) m.alpha = random.unit();
+            break;
+        case 1:
+            // Away from 1, or the blending ray's weight 1 - alpha could be near 1/256 (§6).
+            m.alphaMode = AlphaMode::Blend;
+            m.alpha = random.between(0.1f, 0.9f);
+            break;
+        default:
+            break;  // opaque
+    }
+    m.doubleSided = !random.chance(0.3f);  // only triangles have a back
+    m.unlit = random.chance(0.1f);
+}
+
+// Vertex alphas (shading.md §2a). On a masked triangle every corner's coverage is on the
+// same side of the cutoff and clear of it, so the interpolated coverage never comes near it.
+void addVertexAlphas(Random& random, Triangle& triangle, const Material& material) {
+    const bool masked = material.alphaMode == AlphaMode::Mask;
+    const bool covered = material.alpha > material.alphaCutoff && random.chance(0.5f);
+    const auto allowed = [&](float a) {
+        const float coverage = material.alpha * a;
+        return !masked || (clearOfCutoff(coverage, material.alphaCutoff) &&
+                           (coverage > material.alphaCutoff) == covered);
+    };
+    std::array<float, 3> alphas;
+    for (float& a : alphas) {
+        do a = random.unit();
+        while (!allowed(a));
+    }
+    triangle.alphas = alphas;
+}
+
+void addVersion2(Random& random, Scene& scene) {
+    scene.maxDepth = random.between(0, kMaxDepth);
+    scene.exposure = random.between(-2.0f, 2.0f);
+    scene.toneMap = static_cast<ToneMap>(random.below(5));
+    for (Material& m : scene.materials) addOptics(random, m);
+    for (Triangle& triangle : scene.triangles) {
+        if (random.chance(0.3f))
+            addVertexAlphas(random, triangle, scene.materials[triangle.material]);
+    }
+}
+
+// The v1 scene with v2 parts that leave it a valid agreement scene (shading.md §6): drawn
+// again while some sample's ray tree reaches the ray budget or has a weight at the
+// threshold, which only tracing can tell. After a few tries the scene stays v1.
+Scene withVersion2(Random& random, const Scene& v1) {
+    constexpr int kTries = 8;
+    for (int i = 0; i < kTries; ++i) {
+        Scene scene = v1;
+        addVersion2(random, scene);
+        if (decidable(rayTreeExtremes(pack(scene)))) return scene;
+    }
+    return v1;
+}
+
 }  // namespace
 
 Scene randomScene(std::uint32_t seed) {
@@ -173,7 +260,9 @@ Scene randomScene(std::uint32_t seed) {
     const int triangles = random.between(0, 12);
     for (int i = 0; i < triangles; ++i)
         scene.triangles.push_back(randomTriangle(random, materials));
-    return scene;
+
+    // One seed in five stays a v1 scene (shading.md §7: it renders as in v1).
+    return random.chance(0.8f) ? withVersion2(random, scene) : scene;
 }
 
 }  // namespace umbra::test
