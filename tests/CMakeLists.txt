@@ -69,10 +69,12 @@ target_compile_definitions(umbra_cli_tests PRIVATE
 add_dependencies(umbra_cli_tests umbra)
 umbra_test_target(umbra_cli_tests)
 
-# GPU against CPU reference: every shipped scene and seeded random scenes (DESIGN.md).
+# GPU against CPU reference: every shipped scene and seeded random scenes (DESIGN.md), and
+# what those random scenes cover.
 add_executable(umbra_parity_tests
   parity/random_scene.cpp
   parity/ray_trees.cpp
+  parity/test_random_scene.cpp
   parity/test_parity.cpp)
 target_link_libraries(umbra_parity_tests PRIVATE
   umbra_test_support umbra_test_environment nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
