@@ -5,7 +5,9 @@
 #include <random>
 
 #include <glm/geometric.hpp>
-#include <glm/trigonometric.hpp>
+
+#include "pack/pack.h"
+#include "ray_trees.h"
 
 namespace umbra::test {
 
@@ -137,27 +139,88 @@ Camera randomCamera(Random& random, const Sphere& first) {
     return camera;
 }
 
-// Whether every camera ray meets the plane at more than a grazing angle, so that no far
-// horizon is in view: there t runs to thousands, the hit point's rounding outgrows
-// shadowBias and one ulp flips a shadow (shading.md §4) on either backend.
-bool horizonOutOfView(const Camera& camera, vec3 normal) {
-    constexpr float kLeastCosine = 0.05f;  // t at most 20x the plane's distance
-    // shading.md §1: the rays through the image corners bound every ray's D · n.
-    const vec3 forward = forwardOf(camera);
-    const vec3 right = glm::normalize(glm::cross(forward, camera.up));
-    const vec3 up = glm::cross(right, forward);
-    const bool orthographic = camera.projection == Projection::Orthographic;
-    const float h = orthographic ? 0.0f : std::tan(glm::radians(camera.fov) / 2.0f);
-    const float w = h * static_cast<float>(camera.width) / static_cast<float>(camera.height);
-    const float first = glm::dot(forward + w * right + h * up, normal);
-    for (const float su : {-1.0f, 1.0f}) {
-        for (const float sv : {-1.0f, 1.0f}) {
-            const vec3 corner = glm::normalize(forward + su * w * right + sv * h * up);
-            const float cosine = glm::dot(corner, normal);
-            if (std::abs(cosine) < kLeastCosine || cosine * first < 0.0f) return false;
-        }
+// --- shading.md v2: drawn after the whole v1 scene, so that every seed keeps its v1 scene ---
+
+// shading.md §6: a masked coverage this close to its cutoff is not a valid agreement scene.
+constexpr float kCutoffMargin = 0.05f;
+
+bool clearOfCutoff(float coverage, float cutoff) {
+    return std::abs(coverage - cutoff) > kCutoffMargin;
+}
+
+// Reflection and transmission (§7), coverage and sides (§2a), unlit (§3).
+void addOptics(Random& random, Material& m) {
+    if (random.chance(0.35f)) m.reflective = random.colour();
+    if (random.chance(0.3f)) {
+        // scene-format.md: reflective + transmissive <= 1 in every channel.
+        m.transmissive = (vec3(1.0f) - m.reflective.value_or(vec3(0.0f))) * random.colour();
+        m.thin = random.chance(0.3f);
     }
-    return true;
+    m.ior = random.between(1.1f, 2.0f);
+    if ((m.reflective || m.transmissive != vec3(0.0f)) && random.chance(0.5f)) {
+        m.fresnel = true;
+        if (random.chance(0.4f)) m.reflective.reset();  // F0 from ior
+    }
+    // alpha is drawn for opaque materials too, which must ignore it.
+    m.alpha = random.unit();
+    switch (random.below(4)) {
+        case 0:
+            m.alphaMode = AlphaMode::Mask;
+            m.alphaCutoff = random.between(0.1f, 0.9f);
+            while (!clearOfCutoff(m.alpha, m.alphaCutoff)) m.alpha = random.unit();
+            break;
+        case 1:
+            // Away from 1, or the blending ray's weight 1 - alpha could be near 1/256 (§6).
+            m.alphaMode = AlphaMode::Blend;
+            m.alpha = random.between(0.1f, 0.9f);
+            break;
+        default:
+            break;  // opaque
+    }
+    m.doubleSided = !random.chance(0.3f);  // only triangles have a back
+    m.unlit = random.chance(0.1f);
+}
+
+// Vertex alphas (shading.md §2a). On a masked triangle every corner's coverage is on the
+// same side of the cutoff and clear of it, so the interpolated coverage never comes near it.
+void addVertexAlphas(Random& random, Triangle& triangle, const Material& material) {
+    const bool masked = material.alphaMode == AlphaMode::Mask;
+    const bool covered = material.alpha > material.alphaCutoff && random.chance(0.5f);
+    const auto allowed = [&](float a) {
+        const float coverage = material.alpha * a;
+        return !masked || (clearOfCutoff(coverage, material.alphaCutoff) &&
+                           (coverage > material.alphaCutoff) == covered);
+    };
+    std::array<float, 3> alphas;
+    for (float& a : alphas) {
+        do a = random.unit();
+        while (!allowed(a));
+    }
+    triangle.alphas = alphas;
+}
+
+void addVersion2(Random& random, Scene& scene) {
+    scene.maxDepth = random.between(0, kMaxDepth);
+    scene.exposure = random.between(-2.0f, 2.0f);
+    scene.toneMap = static_cast<ToneMap>(random.below(5));
+    for (Material& m : scene.materials) addOptics(random, m);
+    for (Triangle& triangle : scene.triangles) {
+        if (random.chance(0.3f))
+            addVertexAlphas(random, triangle, scene.materials[triangle.material]);
+    }
+}
+
+// The v1 scene with v2 parts that leave it a valid agreement scene (shading.md §6): drawn
+// again while some sample's ray tree reaches the ray budget or has a weight at the
+// threshold, which only tracing can tell. After a few tries the scene stays v1.
+Scene withVersion2(Random& random, const Scene& v1) {
+    constexpr int kTries = 8;
+    for (int i = 0; i < kTries; ++i) {
+        Scene scene = v1;
+        addVersion2(random, scene);
+        if (decidable(rayTreeExtremes(pack(scene)))) return scene;
+    }
+    return v1;
 }
 
 }  // namespace
@@ -185,12 +248,10 @@ Scene randomScene(std::uint32_t seed) {
 
     const int planes = random.between(0, 2);
     for (int i = 0; i < planes; ++i) {
-        // Either side towards the camera, so some are seen from the back. With no horizon
-        // in view a plane is hit by every ray or by none: mostly a backdrop that cuts through
-        // the content, sometimes behind the camera, only casting shadows.
-        vec3 normal;
-        do normal = random.direction();
-        while (!horizonOutOfView(scene.camera, normal));
+        // Either side towards the camera, so some are seen from the back: mostly through the
+        // content, sometimes behind the camera, only casting shadows; often with its horizon in
+        // view (the ray offset grows with |P|, shading.md §4, so far hits agree too).
+        const vec3 normal = random.direction();
         const float along =
             random.chance(0.2f) ? -random.between(13.0f, 16.0f) : random.between(-0.5f, 4.0f);
         scene.planes.push_back({scene.camera.target + along * forwardOf(scene.camera), normal,
@@ -199,7 +260,9 @@ Scene randomScene(std::uint32_t seed) {
     const int triangles = random.between(0, 12);
     for (int i = 0; i < triangles; ++i)
         scene.triangles.push_back(randomTriangle(random, materials));
-    return scene;
+
+    // One seed in five stays a v1 scene (shading.md §7: it renders as in v1).
+    return random.chance(0.8f) ? withVersion2(random, scene) : scene;
 }
 
 }  // namespace umbra::test
