@@ -181,20 +181,16 @@ void addOptics(Random& random, Material& m) {
     m.unlit = random.chance(0.1f);
 }
 
-// Vertex alphas (shading.md §2a). On a masked triangle every corner's coverage is on the
-// same side of the cutoff and clear of it, so the interpolated coverage never comes near it.
+// Vertex alphas (shading.md §2a). On a masked triangle each corner's coverage is clear of
+// the cutoff, so that the coverage is never near it over an area: where the corners lie on
+// both sides, the cutoff crosses the triangle along a line, an edge like its own three
+// (which shading.md §6 allows for).
 void addVertexAlphas(Random& random, Triangle& triangle, const Material& material) {
     const bool masked = material.alphaMode == AlphaMode::Mask;
-    const bool covered = material.alpha > material.alphaCutoff && random.chance(0.5f);
-    const auto allowed = [&](float a) {
-        const float coverage = material.alpha * a;
-        return !masked || (clearOfCutoff(coverage, material.alphaCutoff) &&
-                           (coverage > material.alphaCutoff) == covered);
-    };
     std::array<float, 3> alphas;
     for (float& a : alphas) {
         do a = random.unit();
-        while (!allowed(a));
+        while (masked && !clearOfCutoff(material.alpha * a, material.alphaCutoff));
     }
     triangle.alphas = alphas;
 }

@@ -1,5 +1,6 @@
 // What the seeded random scenes of test_parity.cpp cover (README "Tests"): each feature of
 // the v1 and v2 scene in some of the 60 seeds, on primitives that use it.
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -151,6 +152,16 @@ std::vector<Feature> features() {
          [](const Scene& s) {
              for (const Triangle& t : s.triangles)
                  if (t.alphas && s.materials[t.material].alphaMode == AlphaMode::Mask) return true;
+             return false;
+         }},
+        {"a masked triangle that its cutoff crosses",
+         [](const Scene& s) {
+             for (const Triangle& t : s.triangles) {
+                 const Material& m = s.materials[t.material];
+                 if (!t.alphas || m.alphaMode != AlphaMode::Mask) continue;
+                 const auto [low, high] = std::minmax_element(t.alphas->begin(), t.alphas->end());
+                 if (m.alpha * *low < m.alphaCutoff && m.alpha * *high > m.alphaCutoff) return true;
+             }
              return false;
          }},
         {"vertex alphas on a blended triangle",
