@@ -206,10 +206,10 @@ gpu::Material packMaterial(const Material& material) {
         ivec4(material.model == ShadingModel::Blinn ? gpu::kModelBlinn : gpu::kModelPhong,
               packAlphaMode(material.alphaMode), flags, 0);
     packed.textures =
-        ivec4(material.diffuseTexture < 0 ? gpu::kNoTexture : material.diffuseTexture,
-              material.diffuseTexCoord,
-              material.emissiveTexture < 0 ? gpu::kNoTexture : material.emissiveTexture,
-              material.emissiveTexCoord);
+        ivec4(material.diffuseTexture.used() ? material.diffuseTexture.texture : gpu::kNoTexture,
+              material.diffuseTexture.texCoord,
+              material.emissiveTexture.used() ? material.emissiveTexture.texture : gpu::kNoTexture,
+              material.emissiveTexture.texCoord);
     return packed;
 }
 

@@ -68,10 +68,8 @@ private:
         Material material = gltfMaterial(pbr.baseColorFactor, pbr.metallicFactor,
                                          pbr.roughnessFactor, m.emissiveFactor, strength, m.name);
         const std::string name = "material " + quotedText(m.name);
-        std::tie(material.diffuseTexture, material.diffuseTexCoord) =
-            texture(pbr.baseColorTexture, name + " baseColorTexture");
-        std::tie(material.emissiveTexture, material.emissiveTexCoord) =
-            texture(m.emissiveTexture, name + " emissiveTexture");
+        material.diffuseTexture = texture(pbr.baseColorTexture, name + " baseColorTexture");
+        material.emissiveTexture = texture(m.emissiveTexture, name + " emissiveTexture");
         if (!warnedMaps && (m.normalTexture.index >= 0 || m.occlusionTexture.index >= 0 ||
                             pbr.metallicRoughnessTexture.index >= 0)) {
             warn(fileName + ": umbra reads base colour and emissive textures only: ignoring " +
@@ -83,8 +81,8 @@ private:
 
     // A material's texture: its index in mesh.textures (-1: none) and texture
     // coordinate set. Each image is decoded once, when a material first uses it.
-    std::pair<int, int> texture(const tinygltf::TextureInfo& info, const std::string& name) {
-        if (info.index < 0) return {-1, 0};
+    TextureReference texture(const tinygltf::TextureInfo& info, const std::string& name) {
+        if (info.index < 0) return {};
         if (static_cast<std::size_t>(info.index) >= model.textures.size()) {
             fail(name + " names texture " + std::to_string(info.index) + ", but the file has " +
                  std::to_string(model.textures.size()));
@@ -92,7 +90,7 @@ private:
         if (info.texCoord < 0 || info.texCoord >= kTexCoordSets) {
             warn(fileName + ": " + name + " reads TEXCOORD_" + std::to_string(info.texCoord) +
                  "; umbra reads TEXCOORD_0 and TEXCOORD_1 only, so it is ignored");
-            return {-1, 0};
+            return {};
         }
         if (info.extensions.count("KHR_texture_transform") && !warnedTransform) {
             warn(fileName + ": ignoring KHR_texture_transform (textures are not offset, " +
@@ -111,7 +109,7 @@ private:
                          " and any other such texture are ignored");
                 }
                 warnedSourceless = true;
-                return {-1, 0};
+                return {};
             }
             Texture texture;
             texture.image = image(t.source, textureName);
@@ -128,7 +126,7 @@ private:
             textureSlots[key] = static_cast<int>(mesh.textures.size());
             mesh.textures.push_back(texture);
         }
-        return {textureSlots[key], info.texCoord};
+        return {textureSlots[key], info.texCoord, {}};
     }
 
     Wrap wrap(int mode, const std::string& name) const {

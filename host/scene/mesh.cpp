@@ -95,8 +95,9 @@ void addMesh(Scene& scene, const Mesh& mesh, std::optional<int> material) {
         const int textureOffset = static_cast<int>(scene.textures.size());
         const int imageOffset = static_cast<int>(scene.images.size());
         for (Material m : mesh.materials) {
-            if (m.diffuseTexture >= 0) m.diffuseTexture += textureOffset;
-            if (m.emissiveTexture >= 0) m.emissiveTexture += textureOffset;
+            for (TextureReference* reference : textureReferences(m)) {
+                if (reference->used()) reference->texture += textureOffset;
+            }
             scene.materials.push_back(m);
         }
         for (Texture texture : mesh.textures) {

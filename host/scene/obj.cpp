@@ -508,8 +508,8 @@ private:
 
     Material withTextures(const MtlMaterial& source) {
         Material material = source.material;
-        material.diffuseTexture = texture(source.diffuseMap, source.diffuseWrap);
-        material.emissiveTexture = texture(source.emissiveMap, source.emissiveWrap);
+        material.diffuseTexture.texture = texture(source.diffuseMap, source.diffuseWrap);
+        material.emissiveTexture.texture = texture(source.emissiveMap, source.emissiveWrap);
         return material;
     }
 

@@ -1,5 +1,6 @@
 #include "scene/scene.h"
 
+#include <array>
 #include <iostream>
 #include <string>
 
@@ -20,6 +21,16 @@ int samplesPerAxis(int samples) {
         if (n * n == samples) return n;
     }
     return 0;
+}
+
+std::array<TextureReference*, 6> textureReferences(Material& m) {
+    return {&m.diffuseTexture,   &m.emissiveTexture,          &m.normalTexture,
+            &m.occlusionTexture, &m.metallicRoughnessTexture, &m.transmissionTexture};
+}
+
+std::array<const TextureReference*, 6> textureReferences(const Material& m) {
+    return {&m.diffuseTexture,   &m.emissiveTexture,          &m.normalTexture,
+            &m.occlusionTexture, &m.metallicRoughnessTexture, &m.transmissionTexture};
 }
 
 void printWarning(const std::string& message) {

@@ -11,6 +11,7 @@
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "base/encoding.h"
 
@@ -18,11 +19,13 @@ namespace umbra {
 
 using glm::vec2;
 using glm::vec3;
+using glm::vec4;
 
 enum class Projection { Perspective, Orthographic };
 enum class ShadingModel { Phong, Blinn };
 enum class LightType { Point, Spot, Directional };
 enum class Wrap { Repeat, Clamp, Mirror };  // shading.md §3a, per texture axis
+enum class Filter { Linear, Nearest };         // shading.md §3a
 enum class AlphaMode { Opaque, Mask, Blend };  // shading.md §2a
 enum class ToneMap { Clamp, None, Reinhard, Aces, PbrNeutral };  // shading.md §5
 
@@ -37,6 +40,34 @@ struct Camera {
     int height = 480;
 };
 
+// shading.md §3a: glTF's KHR_texture_transform of one texture reference,
+// u' = cos(r) sx u + sin(r) sy v + ox, v' = -sin(r) sx u + cos(r) sy v + oy.
+struct TextureTransform {
+    vec2 offset{0.0f, 0.0f};
+    float rotation = 0.0f;  // radians
+    vec2 scale{1.0f, 1.0f};
+    bool operator==(const TextureTransform&) const = default;
+};
+
+// A material's use of a texture: which one (an index into Scene::textures, -1: none), read
+// through which of a triangle's texture coordinate sets, transformed how.
+struct TextureReference {
+    int texture = -1;
+    int texCoord = 0;
+    TextureTransform transform;
+    bool used() const { return texture >= 0; }
+};
+
+// shading.md §8: the factors of a glTF metallic-roughness material. With them, `diffuse` and
+// `alpha` are glTF's baseColorFactor, and D_M, A_M, S_M, shininess, k_r, f90 and k_t are
+// derived at every hit (textures vary the inputs); the material's own values of those are not
+// used.
+struct MetallicRoughness {
+    float metallic = 1.0f;      // metallicFactor
+    float roughness = 1.0f;     // roughnessFactor
+    float transmission = 0.0f;  // KHR_materials_transmission's transmissionFactor
+};
+
 struct Material {
     std::string name;
     vec3 ambient{0.8f, 0.8f, 0.8f};  // the loader sets it to `diffuse` when absent
@@ -45,12 +76,17 @@ struct Material {
     vec3 emissive{0.0f, 0.0f, 0.0f};
     float shininess = 1.0f;
     ShadingModel model = ShadingModel::Phong;
-    // shading.md §3a: indexes into Scene::textures (-1: none), and which of a triangle's
-    // texture coordinate sets each one reads.
-    int diffuseTexture = -1;
-    int diffuseTexCoord = 0;
-    int emissiveTexture = -1;
-    int emissiveTexCoord = 0;
+    // shading.md §3a, §3b: the textures. Colour textures are sRGB-encoded, the others (§3b)
+    // linear data.
+    TextureReference diffuseTexture;  // base colour, its alpha coverage (§2a)
+    TextureReference emissiveTexture;
+    TextureReference normalTexture;
+    float normalScale = 1.0f;
+    TextureReference occlusionTexture;  // red channel
+    float occlusionStrength = 1.0f;
+    std::optional<MetallicRoughness> metallicRoughness;  // glTF materials (§8)
+    TextureReference metallicRoughnessTexture;  // §3b: metallic in blue, roughness in green
+    TextureReference transmissionTexture;       // §8: its red channel
     // shading.md §7: mirror reflection k_r (absent with fresnel: F0 comes from ior, so
     // "given" is kept apart from the value), transmission k_t, and how they are weighted.
     std::optional<vec3> reflective;
@@ -67,6 +103,10 @@ struct Material {
     bool unlit = false;  // shading.md §3: lit = D_M
 };
 
+// Every texture reference of a material, for code that treats them alike.
+std::array<TextureReference*, 6> textureReferences(Material& material);
+std::array<const TextureReference*, 6> textureReferences(const Material& material);
+
 // An 8-bit sRGB-encoded RGBA picture, row 0 at the top (v = 0, shading.md §3a).
 struct TextureImage {
     std::string name;  // the file or glTF image it came from, for messages
@@ -80,6 +120,7 @@ struct Texture {
     int image = 0;  // index into Scene::images
     Wrap wrapS = Wrap::Repeat;
     Wrap wrapT = Wrap::Repeat;
+    Filter filter = Filter::Linear;  // glTF's magFilter (minFilter: no mipmaps)
 };
 
 struct Light {
@@ -118,6 +159,9 @@ struct Triangle {
     std::optional<std::array<vec2, 3>> texcoords[kTexCoordSets] = {};
     std::optional<std::array<vec3, 3>> colors = {};  // linear vertex colours; absent: white
     std::optional<std::array<float, 3>> alphas = {};  // their alpha (shading.md §2a); absent: 1
+    // glTF TANGENT per corner (shading.md §3b): xyz the tangent, w the bitangent's sign.
+    // Absent: a normal map derives the tangent from the triangle and its uvs.
+    std::optional<std::array<vec4, 3>> tangents = {};
 };
 
 struct Scene {

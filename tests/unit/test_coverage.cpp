@@ -67,7 +67,7 @@ TEST_P(Coverage, VertexAndTextureAlphaMultiplyTheMaterialAlpha) {
     Material m = glowing(kRed);
     m.alphaMode = AlphaMode::Mask;
     m.alpha = 0.8f;
-    m.diffuseTexture = 0;
+    m.diffuseTexture.texture = 0;
     Scene scene = triangleOverWall(m);
     scene.images.push_back(TextureImage{"alpha", 1, 1, {255, 255, 255, 128}});
     scene.textures.push_back(Texture{0});

@@ -524,10 +524,10 @@ TEST_F(Gltf, TexcoordsColoursAndTexturesReachTheMesh) {
     EXPECT_EQ(model.mesh.textures[1].wrapS, Wrap::Repeat);
     EXPECT_EQ(model.mesh.textures[1].wrapT, Wrap::Repeat);
     const Material& m = model.mesh.materials[0];
-    EXPECT_EQ(m.diffuseTexture, 0);
-    EXPECT_EQ(m.diffuseTexCoord, 0);
-    EXPECT_EQ(m.emissiveTexture, 1);
-    EXPECT_EQ(m.emissiveTexCoord, 1);
+    EXPECT_EQ(m.diffuseTexture.texture, 0);
+    EXPECT_EQ(m.diffuseTexture.texCoord, 0);
+    EXPECT_EQ(m.emissiveTexture.texture, 1);
+    EXPECT_EQ(m.emissiveTexture.texCoord, 1);
     EXPECT_TRUE(near(m.diffuse, vec3(1.0f)));  // the default baseColorFactor
     EXPECT_TRUE(warnings.empty()) << warnings[0];
 }
@@ -627,7 +627,7 @@ TEST_F(Gltf, BadImagesAreOneLineErrorsNamingThem) {
 TEST_F(Gltf, TexcoordSetsBeyondOneAreIgnoredWithAWarning) {
     write("tex.png", test::encodePng(2, 1, 4, kTwoTexels));
     const GltfModel model = load(texturedModel("tex.png", R"({"index":0,"texCoord":2})"));
-    EXPECT_EQ(model.mesh.materials[0].diffuseTexture, -1);
+    EXPECT_EQ(model.mesh.materials[0].diffuseTexture.texture, -1);
     ASSERT_EQ(warnings.size(), 1u);
     EXPECT_NE(warnings[0].find("TEXCOORD_2"), std::string::npos) << warnings[0];
 }

@@ -374,8 +374,8 @@ TEST_F(Obj, MissingTextureFilesAreOneWarningEachAndKeepTheColour) {
         << warnings[0];
     EXPECT_NE(warnings[1].find("e.png"), std::string::npos) << warnings[1];
     EXPECT_TRUE(same(mesh.materials[0].diffuse, vec3(1.0f, 0.0f, 0.0f)));
-    EXPECT_EQ(mesh.materials[0].diffuseTexture, -1);
-    EXPECT_EQ(mesh.materials[0].emissiveTexture, -1);
+    EXPECT_EQ(mesh.materials[0].diffuseTexture.texture, -1);
+    EXPECT_EQ(mesh.materials[0].emissiveTexture.texture, -1);
     EXPECT_TRUE(mesh.textures.empty());
 }
 
@@ -393,11 +393,11 @@ TEST_F(Obj, MapKdAndMapKeAreDecodedOnceEachRelativeToTheMtlFile) {
     ASSERT_EQ(mesh.textures.size(), 2u);  // clamped for a, repeating for b
     const Material& a = mesh.materials[0];
     const Material& b = mesh.materials[1];
-    EXPECT_EQ(mesh.textures[a.diffuseTexture].wrapS, Wrap::Clamp);
-    EXPECT_EQ(mesh.textures[a.diffuseTexture].wrapT, Wrap::Clamp);
-    EXPECT_EQ(a.emissiveTexture, -1);
-    EXPECT_EQ(mesh.textures[b.diffuseTexture].wrapS, Wrap::Repeat);
-    EXPECT_EQ(b.emissiveTexture, b.diffuseTexture);
+    EXPECT_EQ(mesh.textures[a.diffuseTexture.texture].wrapS, Wrap::Clamp);
+    EXPECT_EQ(mesh.textures[a.diffuseTexture.texture].wrapT, Wrap::Clamp);
+    EXPECT_EQ(a.emissiveTexture.texture, -1);
+    EXPECT_EQ(mesh.textures[b.diffuseTexture.texture].wrapS, Wrap::Repeat);
+    EXPECT_EQ(b.emissiveTexture.texture, b.diffuseTexture.texture);
     EXPECT_TRUE(same(a.diffuse, vec3(0.5f)));  // Kd multiplies the texture
     ASSERT_EQ(warnings.size(), 1u);            // -s is ignored
     EXPECT_NE(warnings[0].find("ignoring texture map options other than -clamp"), std::string::npos)
@@ -412,8 +412,8 @@ TEST_F(Obj, EachMapKeepsItsOwnClampOption) {
     const Material& m = mesh.materials[0];
     EXPECT_EQ(mesh.images.size(), 1u);
     ASSERT_EQ(mesh.textures.size(), 2u);
-    EXPECT_EQ(mesh.textures[m.diffuseTexture].wrapS, Wrap::Clamp);
-    EXPECT_EQ(mesh.textures[m.emissiveTexture].wrapS, Wrap::Repeat);
+    EXPECT_EQ(mesh.textures[m.diffuseTexture.texture].wrapS, Wrap::Clamp);
+    EXPECT_EQ(mesh.textures[m.emissiveTexture.texture].wrapS, Wrap::Repeat);
 }
 
 TEST_F(Obj, TextureThatDoesNotDecodeIsAnErrorNamingIt) {

@@ -115,7 +115,7 @@ protected:
         scene.textures.push_back(Texture{0, wrapS, wrapT});
         Material m = test::material(vec3(0.0f));
         m.ambient = vec3(1.0f);
-        m.diffuseTexture = 0;
+        m.diffuseTexture.texture = 0;
         scene.materials.push_back(m);
         Triangle triangle{{vec3(-1, -1, 0), vec3(1, -1, 0), vec3(0, 1, 0)}, std::nullopt, 0};
         triangle.texcoords[0] = std::array{uv, uv, uv};
@@ -233,7 +233,7 @@ Scene triangleScene(Material m) {
 TEST_P(TexturedTriangle, PixelsSeeTheirTexelsTimesTheVertexColour) {
     Material m = test::material(vec3(0.0f));
     m.ambient = vec3(1.0f);
-    m.diffuseTexture = 0;
+    m.diffuseTexture.texture = 0;
     const Image image = render(triangleScene(m));
     expectVec(image.at(0, 0), kRed, kEps);
     expectVec(image.at(1, 0), {0.0f, 0.625f, 0.0f}, kEps);
@@ -244,8 +244,8 @@ TEST_P(TexturedTriangle, PixelsSeeTheirTexelsTimesTheVertexColour) {
 TEST_P(TexturedTriangle, EmissiveTextureReadsItsOwnCoordinateSetWithoutVertexColour) {
     Material m = test::material(vec3(0.0f));
     m.emissive = vec3(0.5f);
-    m.emissiveTexture = 0;
-    m.emissiveTexCoord = 1;  // constant (0.75, 0.75): the white texel
+    m.emissiveTexture.texture = 0;
+    m.emissiveTexture.texCoord = 1;  // constant (0.75, 0.75): the white texel
     const Image image = render(triangleScene(m));
     for (int y = 0; y < 2; ++y) {
         for (int x = 0; x < 2; ++x) expectVec(image.at(x, y), vec3(0.5f), kEps);
@@ -254,7 +254,7 @@ TEST_P(TexturedTriangle, EmissiveTextureReadsItsOwnCoordinateSetWithoutVertexCol
 
 TEST_P(TexturedTriangle, DiffuseTextureIsLitLikeTheDiffuseColour) {
     Material m = test::material(vec3(0.5f));
-    m.diffuseTexture = 0;
+    m.diffuseTexture.texture = 0;
     Scene scene = triangleScene(m);
     scene.ambient = vec3(0.0f);
     scene.lights.push_back(test::directionalLight({0, 0, -1}));
@@ -267,8 +267,8 @@ TEST_P(TexturedTriangle, DiffuseTextureIsLitLikeTheDiffuseColour) {
 
 TEST(PackTextures, ImagesAreStoredOnceAndTrianglesWithoutAttributesCarryNone) {
     Material m = test::material(vec3(1.0f));
-    m.diffuseTexture = 1;
-    m.emissiveTexture = 0;
+    m.diffuseTexture.texture = 1;
+    m.emissiveTexture.texture = 0;
     Scene scene = triangleScene(m);
     scene.textures.push_back(Texture{0, Wrap::Mirror, Wrap::Repeat});  // the same image
     scene.triangles.push_back({{vec3(5, 0, 0), vec3(6, 0, 0), vec3(5, 1, 0)}, std::nullopt, 0});
