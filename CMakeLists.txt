@@ -96,6 +96,7 @@ add_library(umbra_reference STATIC
   host/reference/bvh.cpp
   host/reference/camera.cpp
   host/reference/intersect.cpp
+  host/reference/material.cpp
   host/reference/shade.cpp
   host/reference/texture.cpp
   host/reference/raytrace.cpp)

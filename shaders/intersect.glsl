@@ -3,10 +3,11 @@
 #define UMBRA_INTERSECT_GLSL
 
 #include "layout.h"
+#include "material.glsl"
 #include "texture.glsl"
 
 // Reads the scene through what raytrace.comp declares: `scene`, sceneSurfaceTests, sphereAt,
-// planeAt, triangleAt, triangleAttributesAt and materialAt.
+// planeAt, triangleAt, triangleAttributesAt, triangleTangentsAt, materialAt and textureAt.
 
 struct Ray {
     vec3 origin;
@@ -122,18 +123,13 @@ int materialOf(int primitive, out int attributes) {
 // sceneSurfaceTests is a specialization constant, so the others compile to nothing.
 int surfaceTestsNeeded(int tests) { return tests & sceneSurfaceTests; }
 
-// --- shading.md §2a: the coverage α at a point of a surface, before its alphaMode: the
-// material's alpha, the vertex colour's and the base colour texture's ---
-precise float coverage(Material material, int attributes, vec2 barycentrics) {
+// --- shading.md §3a, §2a: the base colour at a point of a primitive's surface (w: the coverage
+// α before its alphaMode), from its attributes ---
+precise vec4 baseColorOf(Material material, int attributes, vec2 barycentrics) {
     precise vec4 texcoords = vec4(0.0);
     precise vec4 color = vec4(1.0);
     if (attributes != kNoAttributes) interpolateAttributes(attributes, barycentrics, texcoords, color);
-    precise float alpha = material.diffuse.w * color.w;
-    if (material.textures.x != kNoTexture) {
-        alpha = alpha *
-                sampleTexture(material.textures.x, texcoordSet(texcoords, material.textures.y)).w;
-    }
-    return alpha;
+    return baseColor(material, texcoords, color);
 }
 
 // --- shading.md §2a: whether a candidate intersection counts as a hit: not the back of a
@@ -150,20 +146,33 @@ bool surfaceCounts(int primitive, int tests, Ray ray, vec2 barycentrics) {
     if ((tests & kSurfaceMasked) != 0) {
         int attributes;
         Material material = materialAt(materialOf(primitive, attributes));
-        if (coverage(material, attributes, barycentrics) < material.emissive.w) return false;
+        if (baseColorOf(material, attributes, barycentrics).w < material.emissive.w) return false;
     }
     return true;
 }
 
 // --- shading.md §4: the light a surface met by a shadow ray lets through,
-// τ = (1 - α) + α k_t: nothing unless it is translucent ---
+// τ = (1 - α) + α k_t: nothing unless it is translucent; a glTF material's k_t varies ---
 precise vec3 lightThrough(int primitive, int tests, vec2 barycentrics) {
     if ((surfaceTestsNeeded(tests) & kSurfaceTranslucent) == 0) return vec3(0.0);
     int attributes;
     Material material = materialAt(materialOf(primitive, attributes));
+    bool metallicRoughness = (material.info.z & kMaterialMetallicRoughness) != 0;
     precise float alpha = 1.0;
-    if (material.info.y == kAlphaBlend) alpha = coverage(material, attributes, barycentrics);
-    return vec3(1.0 - alpha) + alpha * vec3(material.transmissive);
+    precise vec3 transmissive = vec3(material.transmissive);
+    if (material.info.y == kAlphaBlend || metallicRoughness) {
+        precise vec4 texcoords = vec4(0.0);
+        precise vec4 color = vec4(1.0);
+        if (attributes != kNoAttributes) {
+            interpolateAttributes(attributes, barycentrics, texcoords, color);
+        }
+        precise vec4 base = baseColor(material, texcoords, color);
+        if (material.info.y == kAlphaBlend) alpha = base.w;
+        if (metallicRoughness) {
+            transmissive = transmittedColor(vec3(base), metallicRoughnessAt(material, texcoords));
+        }
+    }
+    return vec3(1.0 - alpha) + alpha * transmissive;
 }
 
 // --- shading.md §4: a shadow ray meets a candidate surface; its τ multiplies `through`
@@ -247,7 +256,56 @@ precise vec3 transmittanceBruteForce(Ray ray, float tMax) {
     return through;
 }
 
-// --- shading.md §2: normals; two-sided — flip both when Ng · D > 0 ---
+// --- shading.md §3b: the tangent T and its sign w at a hit of a normal-mapped triangle, from
+// its glTF TANGENTs or else from its corners and the uvs of `set`; false where it has none ---
+bool tangentFrame(Triangle triangle, vec2 barycentrics, int set, vec3 N, out vec3 T,
+                  out float w) {
+    precise float b1 = barycentrics.x;
+    precise float b2 = barycentrics.y;
+    if ((triangle.info.y & kTriangleTangents) != 0) {
+        TriangleTangents corners = triangleTangentsAt(triangle.info.z);
+        T = (1.0 - b1 - b2) * vec3(corners.tangent0) + b1 * vec3(corners.tangent1) +
+            b2 * vec3(corners.tangent2);
+        w = corners.tangent0.w;
+        return true;
+    }
+    if (triangle.info.z == kNoAttributes) return false;  // every uv is (0, 0)
+    TriangleAttributes corners = triangleAttributesAt(triangle.info.z);
+    precise vec3 v0 = vec3(triangle.vertex0);
+    precise vec3 e1 = vec3(triangle.vertex1) - v0;
+    precise vec3 e2 = vec3(triangle.vertex2) - v0;
+    precise vec2 uv0 = texcoordSet(corners.texcoords0, set);
+    precise vec2 d1 = texcoordSet(corners.texcoords1, set) - uv0;
+    precise vec2 d2 = texcoordSet(corners.texcoords2, set) - uv0;
+    precise float r = d1.x * d2.y - d2.x * d1.y;
+    if (!(abs(r) >= kSmallestTangentUvArea)) return false;
+    precise vec3 tangent = (e1 * d2.y - e2 * d1.y) / r;
+    precise vec3 towardsV = (e2 * d1.x - e1 * d2.x) / r;
+    T = tangent;
+    w = dot(cross(N, tangent), -towardsV) < 0.0 ? -1.0 : 1.0;
+    return true;
+}
+
+// --- shading.md §3b: the shading normal N (before the two-sided flip) of a normal-mapped
+// triangle, tilted by its material's normal map ---
+precise vec3 mappedNormal(Triangle triangle, vec2 barycentrics, vec3 N, vec4 texcoords) {
+    Material material = materialAt(triangle.info.x);
+    int normalTexture = material.textures.z;
+    precise vec3 T;
+    precise float w;
+    if (!tangentFrame(triangle, barycentrics, textureAt(normalTexture).image.w, N, T, w)) return N;
+    precise vec3 projected = T - N * dot(N, T);
+    if (!(length(projected) >= kSmallestTangent)) return N;
+    precise vec3 tangent = normalize(projected);
+    precise vec3 bitangent = w * cross(N, tangent);
+    precise float scale = material.ambient.w;
+    precise vec3 t = vec3(sampleTexture(normalTexture, texcoords));
+    precise vec3 n = (2.0 * t - 1.0) * vec3(scale, scale, 1.0);
+    return normalize(n.x * tangent + n.y * bitangent + n.z * N);
+}
+
+// --- shading.md §2, §3b: normals (a normal map's too); two-sided — flip both when
+// Ng · D > 0 ---
 Surface hitSurface(Ray ray, Hit hit) {
     ivec4 counts = scene.counts;
     precise Surface surface;
@@ -270,7 +328,7 @@ Surface hitSurface(Ray ray, Hit hit) {
         precise vec3 v0 = vec3(triangle.vertex0);
         surface.geometricNormal =
             normalize(cross(vec3(triangle.vertex1) - v0, vec3(triangle.vertex2) - v0));
-        if (triangle.info.y == 1) {
+        if ((triangle.info.y & kTriangleVertexNormals) != 0) {
             precise float b1 = hit.barycentrics.x;
             precise float b2 = hit.barycentrics.y;
             surface.normal = normalize((1.0 - b1 - b2) * vec3(triangle.normal0) +
@@ -283,6 +341,10 @@ Surface hitSurface(Ray ray, Hit hit) {
         if (triangle.info.z != kNoAttributes) {
             interpolateAttributes(triangle.info.z, hit.barycentrics, surface.texcoords,
                                   surface.color);
+        }
+        if ((triangle.info.y & kTriangleNormalMapped) != 0) {
+            surface.normal =
+                mappedNormal(triangle, hit.barycentrics, surface.normal, surface.texcoords);
         }
     }
     surface.front = !(dot(surface.geometricNormal, ray.direction) > 0.0);

@@ -23,7 +23,7 @@ using uvec4 = glm::uvec4;
 #define UMBRA_CACHE_LINE
 #endif
 
-// Descriptor bindings of set 0. The scene's arrays (1-5, 7-11) are read-only uniform texel
+// Descriptor bindings of set 0. The scene's arrays (1-5, 7-11, 13) are read-only uniform texel
 // buffers of 32-bit words: an array of structs in RGBA32UI, one texel per vec4 slot (each
 // struct below is k...Words slots), an array of 32-bit values in R32UI. raytrace.comp
 // reads them back into the structs, floats by uintBitsToFloat, so every bit is kept.
@@ -40,6 +40,7 @@ UMBRA_CONST int kBindingTriangleAttributes = 9;
 UMBRA_CONST int kBindingTextures = 10;
 UMBRA_CONST int kBindingTexels = 11;  // uint per texel: RGBA8, red in the lowest byte
 UMBRA_CONST int kBindingRayCounter = 12;  // storage buffer: RayCounter
+UMBRA_CONST int kBindingTriangleTangents = 13;
 
 // The traversal stack of bvh.glsl / bvh.cpp; the builder keeps every tree shallower.
 UMBRA_CONST int kBvhStackSize = 64;
@@ -63,6 +64,14 @@ UMBRA_CONST int kAlphaBlend = 2;
 UMBRA_CONST int kMaterialThin = 1;     // §7: transmits without bending
 UMBRA_CONST int kMaterialFresnel = 2;  // §7: Schlick-weighted reflection and transmission
 UMBRA_CONST int kMaterialUnlit = 4;    // §3: lit = D_M
+// §8: a glTF metallic-roughness material, whose Phong and §7 terms are derived at each hit
+// (Material.metallicRoughness).
+UMBRA_CONST int kMaterialMetallicRoughness = 8;
+
+// Triangle.info.y, bits.
+UMBRA_CONST int kTriangleVertexNormals = 1;  // normal0-2 hold its vertex normals
+UMBRA_CONST int kTriangleTangents = 2;       // its TriangleTangents hold glTF TANGENTs (§3b)
+UMBRA_CONST int kTriangleNormalMapped = 4;   // its material has a normal map (§3b)
 
 // What a candidate intersection with a primitive must be tested for before it counts (§2a,
 // §4), from its material: Sphere.info.y, Plane.info.y, Triangle.info.w, bits. A primitive
@@ -94,7 +103,14 @@ UMBRA_CONST int kWrapRepeat = 0;
 UMBRA_CONST int kWrapClamp = 1;
 UMBRA_CONST int kWrapMirror = 2;
 
-UMBRA_CONST int kNoTexture = -1;     // Material.textures.x, .z
+// shading.md §3a: Texture.sampling.z, how a texture is filtered, and .w, how its 8-bit
+// channels decode.
+UMBRA_CONST int kFilterLinear = 0;
+UMBRA_CONST int kFilterNearest = 1;
+UMBRA_CONST int kTexelsSrgb = 0;    // colour textures: RGB sRGB-encoded, alpha linear
+UMBRA_CONST int kTexelsLinear = 1;  // data textures (§3b): every channel linear
+
+UMBRA_CONST int kNoTexture = -1;     // Material.textures, .dataTextures
 UMBRA_CONST int kNoAttributes = -1;  // Triangle.info.z
 
 // Debug outputs (cli.md --aov); kAovNone is the lit colour.
@@ -128,6 +144,11 @@ UMBRA_CONST float kTriangleParallelLimit = 1e-12f;
 // shading.md §3a: a texture coordinate beyond this (or NaN) reads as 0, as floor() would
 // give no index.
 UMBRA_CONST float kLargestTextureCoordinate = 1e30f;
+
+// shading.md §3b: no normal mapping where a triangle's uv area |r| is below this, or where
+// the tangent, made perpendicular to N, is shorter than this.
+UMBRA_CONST float kSmallestTangentUvArea = 1e-20f;
+UMBRA_CONST float kSmallestTangent = 1e-12f;
 
 // The slab test (bvh.glsl boxEntry): 1 + 2 gamma(3) (PBRT), the most its rounding can make
 // the exit too early, so a box that a ray touches is never missed.
@@ -214,11 +235,12 @@ struct Triangle {
     vec4 vertex0;  // xyz, counter-clockwise seen from the front
     vec4 vertex1;
     vec4 vertex2;
-    vec4 normal0;  // xyz vertex normals, when info.y == 1
+    vec4 normal0;  // xyz vertex normals, with kTriangleVertexNormals
     vec4 normal1;
     vec4 normal2;
-    ivec4 info;    // x = material, y = 1 if it has vertex normals, z = its attributes
-                   // (index into the TriangleAttributes, or kNoAttributes), w = kSurface* bits
+    ivec4 info;    // x = material, y = kTriangle* bits, z = its attributes (index into the
+                   // TriangleAttributes and TriangleTangents, or kNoAttributes),
+                   // w = kSurface* bits
 };
 UMBRA_CONST int kTriangleWords = 7;
 #ifdef __cplusplus
@@ -255,21 +277,43 @@ static_assert(offsetof(TriangleAttributes, color1) == 64);
 static_assert(offsetof(TriangleAttributes, color2) == 80);
 #endif
 
+// The glTF tangents of a triangle's corners (shading.md §3b), beside its TriangleAttributes
+// (same index). Only a scene with some TANGENT has them, one for every triangle with
+// attributes; a triangle without kTriangleTangents ignores its own.
+struct TriangleTangents {
+    vec4 tangent0;  // corner 0: xyz = T, w = the bitangent's sign
+    vec4 tangent1;
+    vec4 tangent2;
+};
+UMBRA_CONST int kTriangleTangentsWords = 3;
+#ifdef __cplusplus
+static_assert(sizeof(TriangleTangents) == 48);
+static_assert(sizeof(TriangleTangents) == 16 * kTriangleTangentsWords);
+static_assert(offsetof(TriangleTangents, tangent0) == 0);
+static_assert(offsetof(TriangleTangents, tangent1) == 16);
+static_assert(offsetof(TriangleTangents, tangent2) == 32);
+#endif
+
+// A material's parameters. Textures are named by their index in the Texture array (a texture
+// there is one use of an image: its coordinate set and transform come with it).
 struct Material {
-    vec4 ambient;       // xyz = A_M
-    vec4 diffuse;       // xyz = D_M, w = alpha (shading.md §2a)
+    vec4 ambient;       // xyz = A_M, w = the normal map's scale (§3b)
+    vec4 diffuse;       // xyz = D_M (or glTF's base colour factor, §8), w = alpha (§2a)
     vec4 specular;      // xyz = S_M, w = shininess
     vec4 emissive;      // xyz = E_M, w = alphaCutoff
     vec4 reflective;    // xyz = k_r, or F0 with kMaterialFresnel (§7); w = f90
     vec4 transmissive;  // xyz = k_t, w = ior
+    vec4 metallicRoughness;  // kMaterialMetallicRoughness (§8): x = metallic, y = roughness,
+                             // z = transmission factors; w = the occlusion strength (§3b)
     ivec4 info;         // x = model (kModelPhong, kModelBlinn), y = alphaMode (kAlpha*),
                         // z = kMaterial* bits
-    ivec4 textures;     // x = diffuse texture (index, or kNoTexture), y = its coordinate set,
-                        // z = emissive texture, w = its coordinate set
+    ivec4 textures;     // x = diffuse (base colour), y = emissive, z = normal, w = occlusion
+                        // texture (an index, or kNoTexture)
+    ivec4 dataTextures;  // x = metallic-roughness, y = transmission texture (§8)
 };
-UMBRA_CONST int kMaterialWords = 8;
+UMBRA_CONST int kMaterialWords = 10;
 #ifdef __cplusplus
-static_assert(sizeof(Material) == 128);
+static_assert(sizeof(Material) == 160);
 static_assert(sizeof(Material) == 16 * kMaterialWords);
 static_assert(offsetof(Material, ambient) == 0);
 static_assert(offsetof(Material, diffuse) == 16);
@@ -277,21 +321,31 @@ static_assert(offsetof(Material, specular) == 32);
 static_assert(offsetof(Material, emissive) == 48);
 static_assert(offsetof(Material, reflective) == 64);
 static_assert(offsetof(Material, transmissive) == 80);
-static_assert(offsetof(Material, info) == 96);
-static_assert(offsetof(Material, textures) == 112);
+static_assert(offsetof(Material, metallicRoughness) == 96);
+static_assert(offsetof(Material, info) == 112);
+static_assert(offsetof(Material, textures) == 128);
+static_assert(offsetof(Material, dataTextures) == 144);
 #endif
 
-// A texture: an image in the texel buffer and its wrap modes.
+// A use of an image by materials (shading.md §3a): where its texels are, how they are
+// sampled, and which texture coordinates reach it, after KHR_texture_transform:
+// uv' = (dot(transformU.xy, uv) + transformU.z, dot(transformV.xy, uv) + transformV.z).
 struct Texture {
-    ivec4 image;  // x = width, y = height, z = its first texel in the texel buffer
-    ivec4 wrap;   // x = along u (kWrapRepeat, kWrapClamp, kWrapMirror), y = along v
+    ivec4 image;       // x = width, y = height, z = its first texel in the texel buffer,
+                       // w = the texture coordinate set it reads (0 or 1)
+    ivec4 sampling;    // x = wrap along u (kWrapRepeat, kWrapClamp, kWrapMirror), y = along v,
+                       // z = kFilterLinear or kFilterNearest, w = kTexelsSrgb or kTexelsLinear
+    vec4 transformU;   // xy = (cos(r) sx, sin(r) sy), z = offset x
+    vec4 transformV;   // xy = (-sin(r) sx, cos(r) sy), z = offset y
 };
-UMBRA_CONST int kTextureWords = 2;
+UMBRA_CONST int kTextureWords = 4;
 #ifdef __cplusplus
-static_assert(sizeof(Texture) == 32);
+static_assert(sizeof(Texture) == 64);
 static_assert(sizeof(Texture) == 16 * kTextureWords);
 static_assert(offsetof(Texture, image) == 0);
-static_assert(offsetof(Texture, wrap) == 16);
+static_assert(offsetof(Texture, sampling) == 16);
+static_assert(offsetof(Texture, transformU) == 32);
+static_assert(offsetof(Texture, transformV) == 48);
 #endif
 
 struct Light {

@@ -27,6 +27,7 @@ layout(set = 0, binding = kBindingBvhPrimitives) uniform usamplerBuffer bvhPrimi
 layout(set = 0, binding = kBindingTriangleAttributes) uniform usamplerBuffer triangleAttributeWords;
 layout(set = 0, binding = kBindingTextures) uniform usamplerBuffer textureWords;
 layout(set = 0, binding = kBindingTexels) uniform usamplerBuffer texelWords;
+layout(set = 0, binding = kBindingTriangleTangents) uniform usamplerBuffer triangleTangentWords;
 layout(std430, set = 0, binding = kBindingImage) writeonly buffer ImageBuffer { vec4 pixels[]; };
 layout(std430, set = 0, binding = kBindingRayCounter) buffer RayCounterBuffer { RayCounter counter; };
 layout(push_constant) uniform TilePush { TileConstants tile; };
@@ -64,6 +65,11 @@ TriangleAttributes triangleAttributesAt(int i) {
                               floatSlot(triangleAttributeWords, i, kTriangleAttributesWords, 4),
                               floatSlot(triangleAttributeWords, i, kTriangleAttributesWords, 5));
 }
+TriangleTangents triangleTangentsAt(int i) {
+    return TriangleTangents(floatSlot(triangleTangentWords, i, kTriangleTangentsWords, 0),
+                            floatSlot(triangleTangentWords, i, kTriangleTangentsWords, 1),
+                            floatSlot(triangleTangentWords, i, kTriangleTangentsWords, 2));
+}
 Material materialAt(int i) {
     return Material(floatSlot(materialWords, i, kMaterialWords, 0),
                     floatSlot(materialWords, i, kMaterialWords, 1),
@@ -71,12 +77,16 @@ Material materialAt(int i) {
                     floatSlot(materialWords, i, kMaterialWords, 3),
                     floatSlot(materialWords, i, kMaterialWords, 4),
                     floatSlot(materialWords, i, kMaterialWords, 5),
-                    intSlot(materialWords, i, kMaterialWords, 6),
-                    intSlot(materialWords, i, kMaterialWords, 7));
+                    floatSlot(materialWords, i, kMaterialWords, 6),
+                    intSlot(materialWords, i, kMaterialWords, 7),
+                    intSlot(materialWords, i, kMaterialWords, 8),
+                    intSlot(materialWords, i, kMaterialWords, 9));
 }
 Texture textureAt(int i) {
     return Texture(intSlot(textureWords, i, kTextureWords, 0),
-                   intSlot(textureWords, i, kTextureWords, 1));
+                   intSlot(textureWords, i, kTextureWords, 1),
+                   floatSlot(textureWords, i, kTextureWords, 2),
+                   floatSlot(textureWords, i, kTextureWords, 3));
 }
 Light lightAt(int i) {
     return Light(floatSlot(lightWords, i, kLightWords, 0), floatSlot(lightWords, i, kLightWords, 1),
@@ -218,13 +228,9 @@ precise vec3 traceRay(TreeRay tree, out TreeRay children[3], out int count) {
     precise Hit hit;
     if (!closestHit(tree.ray, 0.0, hit)) return tree.weight * vec3(scene.background);
     precise Surface surface = hitSurface(tree.ray, hit);
-    Material material = materialAt(surface.material);
-    precise float alpha = 1.0;
-    if (material.info.y == kAlphaBlend) {
-        int attributes;
-        materialOf(hit.primitive, attributes);
-        alpha = coverage(material, attributes, hit.barycentrics);
-    }
+    Material material =
+        materialAtSurface(materialAt(surface.material), surface.texcoords, surface.color);
+    precise float alpha = material.info.y == kAlphaBlend ? material.diffuse.w : 1.0;
     float shadow;
     precise vec3 lit = shade(tree.ray, surface, material, shadow);
     count = childRays(tree, surface, material, alpha, children);
@@ -267,7 +273,9 @@ precise vec3 sampleAov(Ray ray, int aov) {
 
     // kAovShadow
     float shadow;
-    shade(ray, surface, materialAt(surface.material), shadow);
+    shade(ray, surface,
+          materialAtSurface(materialAt(surface.material), surface.texcoords, surface.color),
+          shadow);
     int lights = scene.counts.w;
     return vec3(lights == 0 ? 0.0 : shadow / float(lights));
 }

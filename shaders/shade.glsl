@@ -5,7 +5,6 @@
 #include "layout.h"
 #include "bvh.glsl"
 #include "intersect.glsl"
-#include "texture.glsl"
 
 // Reads the scene through what raytrace.comp declares: `scene` and lightAt.
 
@@ -40,8 +39,9 @@ precise float spotFactor(Light light, vec3 L) {
 }
 
 // --- shading.md §3: lit = E_M + A_L ⊗ A_M + Σ T_i ⊗ (att_i * spot_i * (diff_i + spec_i)),
-// or D_M for an unlit material. `shadow` is the sum over the lights of the mean of T_i's
-// channels, a light behind the surface counting 0 (cli.md --aov shadow) ---
+// or D_M for an unlit material, with the material's terms at the surface (materialAtSurface).
+// `shadow` is the sum over the lights of the mean of T_i's channels, a light behind the
+// surface counting 0 (cli.md --aov shadow) ---
 precise vec3 shade(Ray ray, Surface surface, Material material, out float shadow) {
     precise vec3 P = surface.position;
     precise vec3 N = surface.normal;
@@ -49,24 +49,11 @@ precise vec3 shade(Ray ray, Surface surface, Material material, out float shadow
     precise float shininess = material.specular.w;
     precise float offset = rayOffset(P);
 
-    // shading.md §3a: D_M, A_M and E_M with the vertex colour and the textures.
-    precise vec3 texel = vec3(1.0);
-    if (material.textures.x != kNoTexture) {
-        texel = vec3(sampleTexture(material.textures.x,
-                                   texcoordSet(surface.texcoords, material.textures.y)));
-    }
-    precise vec3 ambientColor = vec3(material.ambient) * vec3(surface.color) * texel;
-    precise vec3 diffuseColor = vec3(material.diffuse) * vec3(surface.color) * texel;
+    precise vec3 diffuseColor = vec3(material.diffuse);
     shadow = 0.0;
     if ((material.info.z & kMaterialUnlit) != 0) return diffuseColor;
-    precise vec3 emissiveColor = vec3(material.emissive);
-    if (material.textures.z != kNoTexture) {
-        emissiveColor = emissiveColor * vec3(sampleTexture(material.textures.z,
-                                                           texcoordSet(surface.texcoords,
-                                                                       material.textures.w)));
-    }
 
-    precise vec3 lit = emissiveColor + vec3(scene.ambient) * ambientColor;
+    precise vec3 lit = vec3(material.emissive) + vec3(scene.ambient) * vec3(material.ambient);
     for (int i = 0; i < scene.counts.w; ++i) {
         Light light = lightAt(i);
         int type = light.info.x;

@@ -29,32 +29,51 @@ int wrapIndex(int i, int size, int mode) {
     return i;
 }
 
-// --- shading.md §3a: one texel, its colour decoded from 8-bit sRGB to linear by the shared
-// table, its alpha linear ---
+// --- shading.md §3a: one texel, decoded to linear: a colour texture's RGB from 8-bit sRGB by
+// the shared table, everything else as c / 255 ---
 float decodeSrgb(uint code) { return scene.srgbToLinear[code >> 2u][code & 3u]; }
 
 vec4 fetchTexel(Texture map, int i, int j) {
     uint texel = texelAt(map.image.z + j * map.image.x + i);
-    return vec4(decodeSrgb(texel & 0xffu), decodeSrgb((texel >> 8u) & 0xffu),
-                decodeSrgb((texel >> 16u) & 0xffu), float(texel >> 24u) / 255.0);
+    uvec4 codes = uvec4(texel & 0xffu, (texel >> 8u) & 0xffu, (texel >> 16u) & 0xffu, texel >> 24u);
+    if (map.sampling.w == kTexelsLinear) return vec4(codes) / 255.0;
+    return vec4(decodeSrgb(codes.x), decodeSrgb(codes.y), decodeSrgb(codes.z),
+                float(codes.w) / 255.0);
 }
 
-// --- shading.md §3a: bilinear filtering of linear texels, texel centres at (i + 0.5) / w,
-// no mipmaps ---
-precise vec4 sampleTexture(int index, vec2 uv) {
+// --- shading.md §3a: the texture coordinates a texture reads at a surface: its set (a
+// coordinate that is not finite, or beyond ±1e30, reads as 0), then its transform ---
+precise vec2 transformTexcoords(Texture map, vec4 texcoords) {
+    precise vec2 uv = map.image.w == 0 ? texcoords.xy : texcoords.zw;
+    if (!(abs(uv.x) <= kLargestTextureCoordinate)) uv.x = 0.0;
+    if (!(abs(uv.y) <= kLargestTextureCoordinate)) uv.y = 0.0;
+    return vec2(map.transformU.x * uv.x + map.transformU.y * uv.y + map.transformU.z,
+                map.transformV.x * uv.x + map.transformV.y * uv.y + map.transformV.z);
+}
+
+// --- shading.md §3a: texture `index` at a surface, filtered bilinearly (texel centres at
+// (i + 0.5) / w) or nearest, no mipmaps ---
+precise vec4 sampleTexture(int index, vec4 texcoords) {
     Texture map = textureAt(index);
     int width = map.image.x;
     int height = map.image.y;
-    precise float x = wrapCoordinate(uv.x, map.wrap.x) * float(width) - 0.5;
-    precise float y = wrapCoordinate(uv.y, map.wrap.y) * float(height) - 0.5;
+    precise vec2 uv = transformTexcoords(map, texcoords);
+    precise float u = wrapCoordinate(uv.x, map.sampling.x) * float(width);
+    precise float v = wrapCoordinate(uv.y, map.sampling.y) * float(height);
+    if (map.sampling.z == kFilterNearest) {
+        return fetchTexel(map, wrapIndex(int(floor(u)), width, map.sampling.x),
+                          wrapIndex(int(floor(v)), height, map.sampling.y));
+    }
+    precise float x = u - 0.5;
+    precise float y = v - 0.5;
     precise float x0 = floor(x);
     precise float y0 = floor(y);
     precise float fx = x - x0;
     precise float fy = y - y0;
-    int i0 = wrapIndex(int(x0), width, map.wrap.x);
-    int i1 = wrapIndex(int(x0) + 1, width, map.wrap.x);
-    int j0 = wrapIndex(int(y0), height, map.wrap.y);
-    int j1 = wrapIndex(int(y0) + 1, height, map.wrap.y);
+    int i0 = wrapIndex(int(x0), width, map.sampling.x);
+    int i1 = wrapIndex(int(x0) + 1, width, map.sampling.x);
+    int j0 = wrapIndex(int(y0), height, map.sampling.y);
+    int j1 = wrapIndex(int(y0) + 1, height, map.sampling.y);
     precise vec4 top = fetchTexel(map, i0, j0) * (1.0 - fx) + fetchTexel(map, i1, j0) * fx;
     precise vec4 bottom = fetchTexel(map, i0, j1) * (1.0 - fx) + fetchTexel(map, i1, j1) * fx;
     return top * (1.0 - fy) + bottom * fy;

@@ -46,6 +46,7 @@ add_executable(umbra_unit_tests
   unit/test_validation.cpp
   unit/test_bvh.cpp
   unit/test_texture.cpp
+  unit/test_material_maps.cpp
   unit/encode_image.cpp
   unit/test_ray_count.cpp
   unit/test_backend.cpp

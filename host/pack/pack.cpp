@@ -1,8 +1,11 @@
 #include "pack/pack.h"
 
+#include <array>
 #include <cmath>
 #include <cstddef>
+#include <map>
 #include <string>
+#include <tuple>
 
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
@@ -34,13 +37,27 @@ int packToneMap(ToneMap toneMap) {
     return gpu::kToneMapClamp;
 }
 
+// shading.md §8: a glTF material reflects unless it is fully rough (k_r and f90 are 0 at
+// roughness 1, which a texture can only lower), and transmits with a transmission factor.
+bool reflects(const Material& material) {
+    if (material.metallicRoughness) {
+        return material.metallicRoughness->roughness < 1.0f ||
+               material.metallicRoughnessTexture.used();
+    }
+    // With fresnel even F0 = 0 reflects, towards f90 at grazing angles.
+    return material.fresnel || material.reflective.value_or(vec3(0.0f)) != vec3(0.0f);
+}
+
+bool transmits(const Material& material) {
+    if (material.metallicRoughness) return material.metallicRoughness->transmission > 0.0f;
+    return material.transmissive != vec3(0.0f);
+}
+
 // shading.md §7: whether any hit of the scene can have a child ray.
 int spawnsRays(const Scene& scene) {
     for (const Material& material : scene.materials) {
-        // With fresnel even F0 = 0 reflects, towards f90 at grazing angles.
-        const bool reflects =
-            material.fresnel || material.reflective.value_or(vec3(0.0f)) != vec3(0.0f);
-        const bool transmits = material.transmissive != vec3(0.0f);
+        const bool reflects = umbra::reflects(material);
+        const bool transmits = umbra::transmits(material);
         if (material.alphaMode == AlphaMode::Blend) return 1;
         if (!material.unlit && (reflects || transmits) && scene.maxDepth > 0) return 1;
     }
@@ -85,7 +102,14 @@ gpu::SceneUniforms packUniforms(const Scene& scene) {
 }
 
 bool hasAttributes(const Triangle& triangle) {
-    return triangle.colors || triangle.alphas || triangle.texcoords[0] || triangle.texcoords[1];
+    return triangle.colors || triangle.alphas || triangle.texcoords[0] || triangle.texcoords[1] ||
+           triangle.tangents;
+}
+
+gpu::TriangleTangents packTangents(const Triangle& triangle) {
+    if (!triangle.tangents) return {};
+    const std::array<vec4, 3>& t = *triangle.tangents;
+    return {t[0], t[1], t[2]};
 }
 
 gpu::TriangleAttributes packAttributes(const Triangle& triangle) {
@@ -110,13 +134,14 @@ int surfaceTests(const Material& material, bool triangle) {
     int tests = 0;
     if (triangle && !material.doubleSided) tests |= gpu::kSurfaceSingleSided;
     if (material.alphaMode == AlphaMode::Mask) tests |= gpu::kSurfaceMasked;
-    if (material.alphaMode == AlphaMode::Blend || material.transmissive != vec3(0.0f)) {
+    if (material.alphaMode == AlphaMode::Blend || transmits(material)) {
         tests |= gpu::kSurfaceTranslucent;
     }
     return tests;
 }
 
-gpu::Triangle packTriangle(const Triangle& triangle, int attributes, int tests) {
+gpu::Triangle packTriangle(const Triangle& triangle, const Material& material, int attributes,
+                           int tests) {
     gpu::Triangle packed{};
     packed.vertex0 = vec4(triangle.vertices[0], 0.0f);
     packed.vertex1 = vec4(triangle.vertices[1], 0.0f);
@@ -127,7 +152,10 @@ gpu::Triangle packTriangle(const Triangle& triangle, int attributes, int tests) 
         packed.normal1 = vec4((*triangle.normals)[1], 0.0f);
         packed.normal2 = vec4((*triangle.normals)[2], 0.0f);
     }
-    packed.info = ivec4(triangle.material, triangle.normals ? 1 : 0, attributes, tests);
+    const int flags = (triangle.normals ? gpu::kTriangleVertexNormals : 0) |
+                      (triangle.tangents ? gpu::kTriangleTangents : 0) |
+                      (material.normalTexture.used() ? gpu::kTriangleNormalMapped : 0);
+    packed.info = ivec4(triangle.material, flags, attributes, tests);
     return packed;
 }
 
@@ -143,8 +171,12 @@ int packWrap(Wrap wrap) {
     return gpu::kWrapRepeat;
 }
 
-// Every image once, texel after texel, and each texture's place in them.
-void packTextures(const Scene& scene, PackedScene& packed) {
+int packFilter(Filter filter) {
+    return filter == Filter::Nearest ? gpu::kFilterNearest : gpu::kFilterLinear;
+}
+
+// Every image once, texel after texel; their first texels.
+std::vector<int> packTexels(const Scene& scene, PackedScene& packed) {
     // Texel offsets travel as int.
     constexpr std::size_t kMaxTexels = std::size_t{1} << 30;
     std::size_t total = 0;
@@ -163,13 +195,51 @@ void packTextures(const Scene& scene, PackedScene& packed) {
                 std::uint32_t{image.rgba[i + 2]} << 16 | std::uint32_t{image.rgba[i + 3]} << 24);
         }
     }
-    for (const Texture& texture : scene.textures) {
-        const TextureImage& image = scene.images[static_cast<std::size_t>(texture.image)];
-        packed.textures.push_back({ivec4(image.width, image.height,
-                                         firstTexel[static_cast<std::size_t>(texture.image)], 0),
-                                   ivec4(packWrap(texture.wrapS), packWrap(texture.wrapT), 0, 0)});
-    }
+    return firstTexel;
 }
+
+// The GPU Textures: one per distinct use of a texture by the materials (its coordinate set,
+// transform and decoding come with it, layout.h), each packed once.
+class TextureUses {
+public:
+    TextureUses(const Scene& scene, PackedScene& packed)
+        : scene(scene), packed(packed), firstTexel(packTexels(scene, packed)) {}
+
+    // The index of this use in packed.textures, or kNoTexture; `decoding` is kTexelsSrgb for
+    // colour textures, kTexelsLinear for data (shading.md §3a).
+    int index(const TextureReference& reference, int decoding) {
+        if (!reference.used()) return gpu::kNoTexture;
+        const TextureTransform& t = reference.transform;
+        const auto key = std::make_tuple(reference.texture, reference.texCoord, t.offset.x,
+                                         t.offset.y, t.rotation, t.scale.x, t.scale.y, decoding);
+        const auto [slot, added] = uses.emplace(key, static_cast<int>(packed.textures.size()));
+        if (added) packed.textures.push_back(packTexture(reference, decoding));
+        return slot->second;
+    }
+
+private:
+    gpu::Texture packTexture(const TextureReference& reference, int decoding) const {
+        const Texture& texture = scene.textures[static_cast<std::size_t>(reference.texture)];
+        const auto image = static_cast<std::size_t>(texture.image);
+        const TextureImage& pixels = scene.images[image];
+        // shading.md §3a's transform, its coefficients in double, rounded once.
+        const TextureTransform& t = reference.transform;
+        const double c = std::cos(static_cast<double>(t.rotation));
+        const double s = std::sin(static_cast<double>(t.rotation));
+        const double sx = t.scale.x;
+        const double sy = t.scale.y;
+        return {ivec4(pixels.width, pixels.height, firstTexel[image], reference.texCoord),
+                ivec4(packWrap(texture.wrapS), packWrap(texture.wrapT),
+                      packFilter(texture.filter), decoding),
+                vec4(static_cast<float>(c * sx), static_cast<float>(s * sy), t.offset.x, 0.0f),
+                vec4(static_cast<float>(-s * sx), static_cast<float>(c * sy), t.offset.y, 0.0f)};
+    }
+
+    const Scene& scene;
+    PackedScene& packed;
+    std::vector<int> firstTexel;  // per image
+    std::map<std::tuple<int, int, float, float, float, float, float, int>, int> uses;
+};
 
 int packAlphaMode(AlphaMode mode) {
     switch (mode) {
@@ -191,25 +261,36 @@ vec3 reflectance(const Material& material) {
     return vec3(r * r);
 }
 
-gpu::Material packMaterial(const Material& material) {
+gpu::Material packMaterial(const Material& material, TextureUses& textures) {
     gpu::Material packed{};
-    packed.ambient = vec4(material.ambient, 0.0f);
+    packed.ambient = vec4(material.ambient, material.normalScale);
     packed.diffuse = vec4(material.diffuse, material.alpha);
     packed.specular = vec4(material.specular, material.shininess);
     packed.emissive = vec4(material.emissive, material.alphaCutoff);
     packed.reflective = vec4(reflectance(material), material.f90);
     packed.transmissive = vec4(material.transmissive, material.ior);
+    // shading.md §8: a glTF material is Blinn, with Fresnel, whatever its other fields say.
+    const bool metallicRoughness = material.metallicRoughness.has_value();
+    const MetallicRoughness factors = material.metallicRoughness.value_or(
+        MetallicRoughness{0.0f, 0.0f, 0.0f});
+    packed.metallicRoughness = vec4(factors.metallic, factors.roughness, factors.transmission,
+                                    material.occlusionStrength);
     const int flags = (material.thin ? gpu::kMaterialThin : 0) |
-                      (material.fresnel ? gpu::kMaterialFresnel : 0) |
-                      (material.unlit ? gpu::kMaterialUnlit : 0);
-    packed.info =
-        ivec4(material.model == ShadingModel::Blinn ? gpu::kModelBlinn : gpu::kModelPhong,
-              packAlphaMode(material.alphaMode), flags, 0);
-    packed.textures =
-        ivec4(material.diffuseTexture.used() ? material.diffuseTexture.texture : gpu::kNoTexture,
-              material.diffuseTexture.texCoord,
-              material.emissiveTexture.used() ? material.emissiveTexture.texture : gpu::kNoTexture,
-              material.emissiveTexture.texCoord);
+                      (material.fresnel || metallicRoughness ? gpu::kMaterialFresnel : 0) |
+                      (material.unlit ? gpu::kMaterialUnlit : 0) |
+                      (metallicRoughness ? gpu::kMaterialMetallicRoughness : 0);
+    const bool blinn = material.model == ShadingModel::Blinn || metallicRoughness;
+    packed.info = ivec4(blinn ? gpu::kModelBlinn : gpu::kModelPhong,
+                        packAlphaMode(material.alphaMode), flags, 0);
+    // One at a time, so that the uses are numbered in this order.
+    packed.textures.x = textures.index(material.diffuseTexture, gpu::kTexelsSrgb);
+    packed.textures.y = textures.index(material.emissiveTexture, gpu::kTexelsSrgb);
+    packed.textures.z = textures.index(material.normalTexture, gpu::kTexelsLinear);
+    packed.textures.w = textures.index(material.occlusionTexture, gpu::kTexelsLinear);
+    packed.dataTextures.x = textures.index(material.metallicRoughnessTexture, gpu::kTexelsLinear);
+    packed.dataTextures.y = textures.index(material.transmissionTexture, gpu::kTexelsLinear);
+    packed.dataTextures.z = gpu::kNoTexture;
+    packed.dataTextures.w = gpu::kNoTexture;
     return packed;
 }
 
@@ -262,6 +343,8 @@ void packBvh(const Scene& scene, PackedScene& packed) {
     const int firstTriangleId = static_cast<int>(sphereCount + scene.planes.size());
     packed.bvhPrimitives.reserve(bvh.order.size());
     packed.triangles.reserve(scene.triangles.size());
+    bool tangents = false;
+    for (const Triangle& triangle : scene.triangles) tangents = tangents || triangle.tangents;
     for (std::uint32_t primitive : bvh.order) {
         if (primitive < sphereCount) {
             packed.bvhPrimitives.push_back(static_cast<std::int32_t>(primitive));
@@ -273,11 +356,13 @@ void packBvh(const Scene& scene, PackedScene& packed) {
             if (hasAttributes(triangle)) {
                 attributes = static_cast<int>(packed.triangleAttributes.size());
                 packed.triangleAttributes.push_back(packAttributes(triangle));
+                if (tangents) packed.triangleTangents.push_back(packTangents(triangle));
             }
-            const int tests =
-                surfaceTests(scene.materials[static_cast<std::size_t>(triangle.material)], true);
+            const Material& material =
+                scene.materials[static_cast<std::size_t>(triangle.material)];
+            const int tests = surfaceTests(material, true);
             packed.uniforms.tracing.z |= tests;
-            packed.triangles.push_back(packTriangle(triangle, attributes, tests));
+            packed.triangles.push_back(packTriangle(triangle, material, attributes, tests));
         }
     }
     packed.bvhNodes = std::move(bvh.nodes);
@@ -312,13 +397,13 @@ PackedScene pack(const Scene& scene) {
         packed.planes.push_back({vec4(plane.point, 0.0f), vec4(plane.normal, 0.0f),
                                  ivec4(plane.material, testsOf(plane.material), 0, 0)});
     }
+    TextureUses textures(scene, packed);
     for (const Material& material : scene.materials) {
-        packed.materials.push_back(packMaterial(material));
+        packed.materials.push_back(packMaterial(material, textures));
     }
     for (const Light& light : scene.lights) {
         packed.lights.push_back(packLight(light));
     }
-    packTextures(scene, packed);
     packBvh(scene, packed);
     return packed;
 }

@@ -16,6 +16,8 @@ struct PackedScene {
     std::vector<gpu::Plane> planes;
     std::vector<gpu::Triangle> triangles;
     std::vector<gpu::TriangleAttributes> triangleAttributes;
+    // Beside triangleAttributes when some triangle has glTF tangents, else empty.
+    std::vector<gpu::TriangleTangents> triangleTangents;
     std::vector<gpu::Material> materials;
     std::vector<gpu::Texture> textures;
     std::vector<std::uint32_t> texels;  // every image, RGBA8 with red in the lowest byte

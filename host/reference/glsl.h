@@ -15,6 +15,7 @@ namespace umbra::reference {
 
 using glm::ivec2;
 using glm::ivec4;
+using glm::uvec4;
 using glm::vec2;
 using glm::vec3;
 using glm::vec4;
@@ -40,6 +41,7 @@ using gpu::Sphere;
 using gpu::Texture;
 using gpu::Triangle;
 using gpu::TriangleAttributes;
+using gpu::TriangleTangents;
 
 struct Ray {
     vec3 origin;

@@ -2,6 +2,7 @@
 #include "reference/intersect.h"
 
 #include "pack/pack.h"
+#include "reference/material.h"
 #include "reference/texture.h"
 
 namespace umbra::reference {
@@ -100,22 +101,16 @@ int surfaceTestsNeeded(const PackedScene& scene, int tests) {
     return tests & scene.uniforms.tracing.z;
 }
 
-// --- shading.md §2a: the coverage α at a point of a surface, before its alphaMode: the
-// material's alpha, the vertex colour's and the base colour texture's ---
-float coverage(const PackedScene& scene, const Material& material, int attributes,
-               vec2 barycentrics) {
+// --- shading.md §3a, §2a: the base colour at a point of a primitive's surface (w: the coverage
+// α before its alphaMode), from its attributes ---
+vec4 baseColorOf(const PackedScene& scene, const Material& material, int attributes,
+                 vec2 barycentrics) {
     vec4 texcoords = vec4(0.0f);
     vec4 color = vec4(1.0f);
     if (attributes != gpu::kNoAttributes) {
         interpolateAttributes(scene, attributes, barycentrics, texcoords, color);
     }
-    float alpha = material.diffuse.w * color.w;
-    if (material.textures.x != gpu::kNoTexture) {
-        alpha = alpha * sampleTexture(scene, material.textures.x,
-                                      texcoordSet(texcoords, material.textures.y))
-                            .w;
-    }
-    return alpha;
+    return baseColor(scene, material, texcoords, color);
 }
 
 // --- shading.md §2a: whether a candidate intersection counts as a hit: not the back of a
@@ -134,22 +129,36 @@ bool surfaceCounts(const PackedScene& scene, int primitive, int tests, const Ray
     if ((tests & gpu::kSurfaceMasked) != 0) {
         int attributes;
         const Material& material = scene.materials[materialOf(scene, primitive, attributes)];
-        if (coverage(scene, material, attributes, barycentrics) < material.emissive.w) return false;
+        if (baseColorOf(scene, material, attributes, barycentrics).w < material.emissive.w) {
+            return false;
+        }
     }
     return true;
 }
 
 // --- shading.md §4: the light a surface met by a shadow ray lets through,
-// τ = (1 - α) + α k_t: nothing unless it is translucent ---
+// τ = (1 - α) + α k_t: nothing unless it is translucent; a glTF material's k_t varies ---
 vec3 lightThrough(const PackedScene& scene, int primitive, int tests, vec2 barycentrics) {
     if ((surfaceTestsNeeded(scene, tests) & gpu::kSurfaceTranslucent) == 0) return vec3(0.0f);
     int attributes;
     const Material& material = scene.materials[materialOf(scene, primitive, attributes)];
+    const bool metallicRoughness = (material.info.z & gpu::kMaterialMetallicRoughness) != 0;
     float alpha = 1.0f;
-    if (material.info.y == gpu::kAlphaBlend) {
-        alpha = coverage(scene, material, attributes, barycentrics);
+    vec3 transmissive = vec3(material.transmissive);
+    if (material.info.y == gpu::kAlphaBlend || metallicRoughness) {
+        vec4 texcoords = vec4(0.0f);
+        vec4 color = vec4(1.0f);
+        if (attributes != gpu::kNoAttributes) {
+            interpolateAttributes(scene, attributes, barycentrics, texcoords, color);
+        }
+        const vec4 base = baseColor(scene, material, texcoords, color);
+        if (material.info.y == gpu::kAlphaBlend) alpha = base.w;
+        if (metallicRoughness) {
+            transmissive =
+                transmittedColor(vec3(base), metallicRoughnessAt(scene, material, texcoords));
+        }
     }
-    return vec3(1.0f - alpha) + alpha * vec3(material.transmissive);
+    return vec3(1.0f - alpha) + alpha * transmissive;
 }
 
 // --- shading.md §4: a shadow ray meets a candidate surface; its τ multiplies `through`
@@ -237,7 +246,58 @@ vec3 transmittanceBruteForce(const PackedScene& scene, const Ray& ray, float tMa
     return through;
 }
 
-// --- shading.md §2: normals; two-sided — flip both when Ng · D > 0 ---
+// --- shading.md §3b: the tangent T and its sign w at a hit of a normal-mapped triangle, from
+// its glTF TANGENTs or else from its corners and the uvs of `set`; false where it has none ---
+bool tangentFrame(const PackedScene& scene, const Triangle& triangle, vec2 barycentrics, int set,
+                  vec3 N, vec3& T, float& w) {
+    const float b1 = barycentrics.x;
+    const float b2 = barycentrics.y;
+    if ((triangle.info.y & gpu::kTriangleTangents) != 0) {
+        const TriangleTangents corners = scene.triangleTangents[triangle.info.z];
+        T = (1.0f - b1 - b2) * vec3(corners.tangent0) + b1 * vec3(corners.tangent1) +
+            b2 * vec3(corners.tangent2);
+        w = corners.tangent0.w;
+        return true;
+    }
+    if (triangle.info.z == gpu::kNoAttributes) return false;  // every uv is (0, 0)
+    const TriangleAttributes corners = scene.triangleAttributes[triangle.info.z];
+    const vec3 v0 = vec3(triangle.vertex0);
+    const vec3 e1 = vec3(triangle.vertex1) - v0;
+    const vec3 e2 = vec3(triangle.vertex2) - v0;
+    const vec2 uv0 = texcoordSet(corners.texcoords0, set);
+    const vec2 d1 = texcoordSet(corners.texcoords1, set) - uv0;
+    const vec2 d2 = texcoordSet(corners.texcoords2, set) - uv0;
+    const float r = d1.x * d2.y - d2.x * d1.y;
+    if (!(abs(r) >= gpu::kSmallestTangentUvArea)) return false;
+    const vec3 tangent = (e1 * d2.y - e2 * d1.y) / r;
+    const vec3 towardsV = (e2 * d1.x - e1 * d2.x) / r;
+    T = tangent;
+    w = dot(cross(N, tangent), -towardsV) < 0.0f ? -1.0f : 1.0f;
+    return true;
+}
+
+// --- shading.md §3b: the shading normal N (before the two-sided flip) of a normal-mapped
+// triangle, tilted by its material's normal map ---
+vec3 mappedNormal(const PackedScene& scene, const Triangle& triangle, vec2 barycentrics, vec3 N,
+                  vec4 texcoords) {
+    const Material& material = scene.materials[triangle.info.x];
+    const int normalTexture = material.textures.z;
+    vec3 T;
+    float w;
+    const int set = scene.textures[normalTexture].image.w;
+    if (!tangentFrame(scene, triangle, barycentrics, set, N, T, w)) return N;
+    const vec3 projected = T - N * dot(N, T);
+    if (!(length(projected) >= gpu::kSmallestTangent)) return N;
+    const vec3 tangent = normalize(projected);
+    const vec3 bitangent = w * cross(N, tangent);
+    const float scale = material.ambient.w;
+    const vec3 t = vec3(sampleTexture(scene, normalTexture, texcoords));
+    const vec3 n = (2.0f * t - 1.0f) * vec3(scale, scale, 1.0f);
+    return normalize(n.x * tangent + n.y * bitangent + n.z * N);
+}
+
+// --- shading.md §2, §3b: normals (a normal map's too); two-sided — flip both when
+// Ng · D > 0 ---
 Surface hitSurface(const PackedScene& scene, const Ray& ray, const Hit& hit) {
     const ivec4 counts = scene.uniforms.counts;
     Surface surface;
@@ -260,7 +320,7 @@ Surface hitSurface(const PackedScene& scene, const Ray& ray, const Hit& hit) {
         const vec3 v0 = vec3(triangle.vertex0);
         surface.geometricNormal =
             normalize(cross(vec3(triangle.vertex1) - v0, vec3(triangle.vertex2) - v0));
-        if (triangle.info.y == 1) {
+        if ((triangle.info.y & gpu::kTriangleVertexNormals) != 0) {
             const float b1 = hit.barycentrics.x;
             const float b2 = hit.barycentrics.y;
             surface.normal = normalize((1.0f - b1 - b2) * vec3(triangle.normal0) +
@@ -272,6 +332,10 @@ Surface hitSurface(const PackedScene& scene, const Ray& ray, const Hit& hit) {
         if (triangle.info.z != gpu::kNoAttributes) {
             interpolateAttributes(scene, triangle.info.z, hit.barycentrics, surface.texcoords,
                                   surface.color);
+        }
+        if ((triangle.info.y & gpu::kTriangleNormalMapped) != 0) {
+            surface.normal =
+                mappedNormal(scene, triangle, hit.barycentrics, surface.normal, surface.texcoords);
         }
     }
     surface.front = !(dot(surface.geometricNormal, ray.direction) > 0.0f);

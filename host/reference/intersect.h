@@ -44,9 +44,10 @@ int materialOf(const PackedScene& scene, int primitive, int& attributes);
 // The kSurface* bits of `tests` that some primitive of the scene has.
 int surfaceTestsNeeded(const PackedScene& scene, int tests);
 
-// α of shading.md §2a before the alphaMode, at a point of a surface with that material.
-float coverage(const PackedScene& scene, const Material& material, int attributes,
-               vec2 barycentrics);
+// The base colour at a point of a primitive with that material and attributes; w is the
+// coverage α of shading.md §2a before the alphaMode.
+vec4 baseColorOf(const PackedScene& scene, const Material& material, int attributes,
+                 vec2 barycentrics);
 
 // Whether a candidate intersection counts as a hit (shading.md §2a).
 bool surfaceCounts(const PackedScene& scene, int primitive, int tests, const Ray& ray,
@@ -65,6 +66,15 @@ bool closestHitBruteForce(const PackedScene& scene, const Ray& ray, float tMin, 
 
 // The shadow transmittance T along a ray to tMax (shading.md §4), testing every primitive.
 vec3 transmittanceBruteForce(const PackedScene& scene, const Ray& ray, float tMax);
+
+// The tangent and its sign at a point of a normal-mapped triangle (shading.md §3b), from its
+// TANGENTs or its corners and the uvs of `set`; false where it has none.
+bool tangentFrame(const PackedScene& scene, const Triangle& triangle, vec2 barycentrics, int set,
+                  vec3 N, vec3& T, float& w);
+
+// N tilted by the triangle's normal map (shading.md §3b), before the two-sided flip.
+vec3 mappedNormal(const PackedScene& scene, const Triangle& triangle, vec2 barycentrics, vec3 N,
+                  vec4 texcoords);
 
 // The surface at a hit: position, normals (two-sided, shading.md §2), material, and the
 // interpolated texture coordinates and vertex colour (§3a).

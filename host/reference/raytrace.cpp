@@ -10,6 +10,7 @@
 
 #include "reference/bvh.h"
 #include "reference/camera.h"
+#include "reference/material.h"
 #include "reference/shade.h"
 
 namespace umbra {
@@ -131,13 +132,9 @@ vec3 traceRay(const PackedScene& scene, const TreeRay& tree, TreeRay (&children)
         return tree.weight * vec3(scene.uniforms.background);
     }
     const Surface surface = hitSurface(scene, tree.ray, hit);
-    const Material& material = scene.materials[surface.material];
-    float alpha = 1.0f;
-    if (material.info.y == gpu::kAlphaBlend) {
-        int attributes;
-        materialOf(scene, hit.primitive, attributes);
-        alpha = coverage(scene, material, attributes, hit.barycentrics);
-    }
+    const Material material = materialAtSurface(scene, scene.materials[surface.material],
+                                                surface.texcoords, surface.color);
+    const float alpha = material.info.y == gpu::kAlphaBlend ? material.diffuse.w : 1.0f;
     float shadow;
     const vec3 lit = shade(scene, tree.ray, surface, material, shadow);
     count = childRays(scene, tree, surface, material, alpha, children);
@@ -182,7 +179,10 @@ vec3 sampleAov(const PackedScene& scene, const Ray& ray, int aov) {
 
     // kAovShadow
     float shadow;
-    shade(scene, ray, surface, scene.materials[surface.material], shadow);
+    shade(scene, ray, surface,
+          materialAtSurface(scene, scene.materials[surface.material], surface.texcoords,
+                            surface.color),
+          shadow);
     const int lights = scene.uniforms.counts.w;
     return vec3(lights == 0 ? 0.0f : shadow / float(lights));
 }

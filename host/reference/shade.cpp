@@ -3,7 +3,6 @@
 
 #include "pack/pack.h"
 #include "reference/bvh.h"
-#include "reference/texture.h"
 
 namespace umbra::reference {
 
@@ -39,8 +38,9 @@ float spotFactor(const Light& light, vec3 L) {
 }
 
 // --- shading.md §3: lit = E_M + A_L ⊗ A_M + Σ T_i ⊗ (att_i * spot_i * (diff_i + spec_i)),
-// or D_M for an unlit material. `shadow` is the sum over the lights of the mean of T_i's
-// channels, a light behind the surface counting 0 (cli.md --aov shadow) ---
+// or D_M for an unlit material, with the material's terms at the surface (materialAtSurface).
+// `shadow` is the sum over the lights of the mean of T_i's channels, a light behind the
+// surface counting 0 (cli.md --aov shadow) ---
 vec3 shade(const PackedScene& scene, const Ray& ray, const Surface& surface,
            const Material& material, float& shadow) {
     const vec3 P = surface.position;
@@ -49,24 +49,11 @@ vec3 shade(const PackedScene& scene, const Ray& ray, const Surface& surface,
     const float shininess = material.specular.w;
     const float offset = rayOffset(scene, P);
 
-    // shading.md §3a: D_M, A_M and E_M with the vertex colour and the textures.
-    vec3 texel = vec3(1.0f);
-    if (material.textures.x != gpu::kNoTexture) {
-        texel = vec3(sampleTexture(scene, material.textures.x,
-                                   texcoordSet(surface.texcoords, material.textures.y)));
-    }
-    const vec3 ambientColor = vec3(material.ambient) * vec3(surface.color) * texel;
-    const vec3 diffuseColor = vec3(material.diffuse) * vec3(surface.color) * texel;
+    const vec3 diffuseColor = vec3(material.diffuse);
     shadow = 0.0f;
     if ((material.info.z & gpu::kMaterialUnlit) != 0) return diffuseColor;
-    vec3 emissiveColor = vec3(material.emissive);
-    if (material.textures.z != gpu::kNoTexture) {
-        emissiveColor = emissiveColor * vec3(sampleTexture(scene, material.textures.z,
-                                                           texcoordSet(surface.texcoords,
-                                                                       material.textures.w)));
-    }
 
-    vec3 lit = emissiveColor + vec3(scene.uniforms.ambient) * ambientColor;
+    vec3 lit = vec3(material.emissive) + vec3(scene.uniforms.ambient) * vec3(material.ambient);
     for (int i = 0; i < scene.uniforms.counts.w; ++i) {
         const Light light = scene.lights[i];
         const int type = light.info.x;

@@ -28,8 +28,8 @@ int wrapIndex(int i, int size, int mode) {
     return i;
 }
 
-// --- shading.md §3a: one texel, its colour decoded from 8-bit sRGB to linear by the shared
-// table, its alpha linear ---
+// --- shading.md §3a: one texel, decoded to linear: a colour texture's RGB from 8-bit sRGB by
+// the shared table, everything else as c / 255 ---
 float decodeSrgb(const PackedScene& scene, std::uint32_t code) {
     return scene.uniforms.srgbToLinear[code >> 2u][static_cast<int>(code & 3u)];
 }
@@ -37,26 +37,46 @@ float decodeSrgb(const PackedScene& scene, std::uint32_t code) {
 vec4 fetchTexel(const PackedScene& scene, const Texture& map, int i, int j) {
     const std::uint32_t texel =
         scene.texels[static_cast<std::size_t>(map.image.z + j * map.image.x + i)];
-    return vec4(decodeSrgb(scene, texel & 0xffu), decodeSrgb(scene, (texel >> 8u) & 0xffu),
-                decodeSrgb(scene, (texel >> 16u) & 0xffu), float(texel >> 24u) / 255.0f);
+    const uvec4 codes(texel & 0xffu, (texel >> 8u) & 0xffu, (texel >> 16u) & 0xffu,
+                           texel >> 24u);
+    if (map.sampling.w == gpu::kTexelsLinear) return vec4(codes) / 255.0f;
+    return vec4(decodeSrgb(scene, codes.x), decodeSrgb(scene, codes.y),
+                decodeSrgb(scene, codes.z), float(codes.w) / 255.0f);
 }
 
-// --- shading.md §3a: bilinear filtering of linear texels, texel centres at (i + 0.5) / w,
-// no mipmaps ---
-vec4 sampleTexture(const PackedScene& scene, int index, vec2 uv) {
+// --- shading.md §3a: the texture coordinates a texture reads at a surface: its set (a
+// coordinate that is not finite, or beyond ±1e30, reads as 0), then its transform ---
+vec2 transformTexcoords(const Texture& map, vec4 texcoords) {
+    vec2 uv = map.image.w == 0 ? vec2(texcoords.x, texcoords.y) : vec2(texcoords.z, texcoords.w);
+    if (!(abs(uv.x) <= gpu::kLargestTextureCoordinate)) uv.x = 0.0f;
+    if (!(abs(uv.y) <= gpu::kLargestTextureCoordinate)) uv.y = 0.0f;
+    return vec2(map.transformU.x * uv.x + map.transformU.y * uv.y + map.transformU.z,
+                map.transformV.x * uv.x + map.transformV.y * uv.y + map.transformV.z);
+}
+
+// --- shading.md §3a: texture `index` at a surface, filtered bilinearly (texel centres at
+// (i + 0.5) / w) or nearest, no mipmaps ---
+vec4 sampleTexture(const PackedScene& scene, int index, vec4 texcoords) {
     const Texture map = scene.textures[static_cast<std::size_t>(index)];
     const int width = map.image.x;
     const int height = map.image.y;
-    const float x = wrapCoordinate(uv.x, map.wrap.x) * float(width) - 0.5f;
-    const float y = wrapCoordinate(uv.y, map.wrap.y) * float(height) - 0.5f;
+    const vec2 uv = transformTexcoords(map, texcoords);
+    const float u = wrapCoordinate(uv.x, map.sampling.x) * float(width);
+    const float v = wrapCoordinate(uv.y, map.sampling.y) * float(height);
+    if (map.sampling.z == gpu::kFilterNearest) {
+        return fetchTexel(scene, map, wrapIndex(int(floor(u)), width, map.sampling.x),
+                          wrapIndex(int(floor(v)), height, map.sampling.y));
+    }
+    const float x = u - 0.5f;
+    const float y = v - 0.5f;
     const float x0 = floor(x);
     const float y0 = floor(y);
     const float fx = x - x0;
     const float fy = y - y0;
-    const int i0 = wrapIndex(int(x0), width, map.wrap.x);
-    const int i1 = wrapIndex(int(x0) + 1, width, map.wrap.x);
-    const int j0 = wrapIndex(int(y0), height, map.wrap.y);
-    const int j1 = wrapIndex(int(y0) + 1, height, map.wrap.y);
+    const int i0 = wrapIndex(int(x0), width, map.sampling.x);
+    const int i1 = wrapIndex(int(x0) + 1, width, map.sampling.x);
+    const int j0 = wrapIndex(int(y0), height, map.sampling.y);
+    const int j1 = wrapIndex(int(y0) + 1, height, map.sampling.y);
     const vec4 top =
         fetchTexel(scene, map, i0, j0) * (1.0f - fx) + fetchTexel(scene, map, i1, j0) * fx;
     const vec4 bottom =

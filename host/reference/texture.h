@@ -22,8 +22,11 @@ float decodeSrgb(const PackedScene& scene, std::uint32_t code);
 // Texel (i, j) of a texture, decoded to linear RGB and alpha.
 vec4 fetchTexel(const PackedScene& scene, const Texture& map, int i, int j);
 
-// The bilinearly filtered linear colour and alpha of texture `index` at uv.
-vec4 sampleTexture(const PackedScene& scene, int index, vec2 uv);
+// The uv that a texture reads from a surface's texture coordinates (xy = set 0, zw = set 1).
+vec2 transformTexcoords(const Texture& map, vec4 texcoords);
+
+// The filtered linear colour and alpha of texture `index` at a surface's texture coordinates.
+vec4 sampleTexture(const PackedScene& scene, int index, vec4 texcoords);
 
 // The texture coordinates of set 0 or 1 (Surface::texcoords).
 vec2 texcoordSet(vec4 texcoords, int set);

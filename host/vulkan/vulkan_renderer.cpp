@@ -157,6 +157,8 @@ constexpr Binding kBindings[] = {
      &arrayOf<&PackedScene::textures>},
     {gpu::kBindingTexels, Contents::SceneArray, "umbra texels", &arrayOf<&PackedScene::texels>},
     {gpu::kBindingRayCounter, Contents::RayCounter, "umbra ray counter"},
+    {gpu::kBindingTriangleTangents, Contents::SceneArray, "umbra triangle tangents",
+     &arrayOf<&PackedScene::triangleTangents>},
 };
 constexpr std::size_t kBindingCount = std::size(kBindings);
 

@@ -6,6 +6,7 @@
 
 #include "reference/bvh.h"
 #include "reference/camera.h"
+#include "reference/material.h"
 #include "reference/raytrace.h"
 
 namespace umbra::test {
@@ -34,13 +35,9 @@ void traceTree(const PackedScene& scene, const Ray& cameraRay, RayTreeExtremes& 
         Hit hit;
         if (!reference::closestHit(scene, tree.ray, 0.0f, hit)) continue;
         const Surface surface = reference::hitSurface(scene, tree.ray, hit);
-        const gpu::Material& material = scene.materials[surface.material];
-        float alpha = 1.0f;
-        if (material.info.y == gpu::kAlphaBlend) {
-            int attributes;
-            reference::materialOf(scene, hit.primitive, attributes);
-            alpha = reference::coverage(scene, material, attributes, hit.barycentrics);
-        }
+        const gpu::Material material = reference::materialAtSurface(
+            scene, scene.materials[surface.material], surface.texcoords, surface.color);
+        const float alpha = material.info.y == gpu::kAlphaBlend ? material.diffuse.w : 1.0f;
 
         // Every child that step 3 considers, traced or not.
         if ((material.info.z & gpu::kMaterialUnlit) == 0 && tree.depth < scene.uniforms.tracing.y) {

@@ -208,11 +208,13 @@ std::vector<MirrorPair> mirrorPairs() {
         {"bvh.glsl", "bvh.cpp", {}, {}},
         {"shade.glsl", "shade.cpp", {}, {}},
         {"texture.glsl", "texture.cpp", {}, {}},
+        {"material.glsl", "material.cpp", {}, {}},
         {"raytrace.comp",
          "raytrace.cpp",
          // The scene's arrays are texel buffers on the GPU (layout.h): these read a struct
          // back from its words. The reference reads PackedScene's vectors directly.
          {"floatSlot", "intSlot", "sphereAt", "planeAt", "triangleAt", "triangleAttributesAt",
+          "triangleTangentsAt",
           "materialAt", "textureAt", "lightAt", "bvhNodeAt", "bvhPrimitiveAt", "texelAt",
           // The dispatch: one invocation per pixel, its rays summed per workgroup into the
           // 64-bit counter. The reference's is ReferenceRenderer::renderImage, below.

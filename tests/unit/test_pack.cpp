@@ -96,7 +96,7 @@ TEST(Pack, MaterialsAndTriangles) {
     scene.triangles.push_back({{vec3(1, 0, 0), vec3(0, 1, 0), vec3(0, 0, 1)}, normals, 0});
     const PackedScene packed = pack(scene);
     EXPECT_EQ(packed.materials[0].specular, glm::vec4(0.4f, 0.5f, 0.6f, 32.0f));
-    EXPECT_EQ(packed.materials[0].ambient, glm::vec4(0.7f, 0.8f, 0.9f, 0.0f));
+    EXPECT_EQ(packed.materials[0].ambient, glm::vec4(0.7f, 0.8f, 0.9f, 1.0f));  // w: normal scale
     EXPECT_EQ(packed.materials[0].emissive, glm::vec4(1.0f, 0.0f, 0.5f, 0.5f));  // w: alphaCutoff
     EXPECT_EQ(packed.materials[0].info.x, gpu::kModelBlinn);
     EXPECT_EQ(packed.triangles[0].vertex2, glm::vec4(0, 0, 1, 0));

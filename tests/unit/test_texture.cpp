@@ -269,6 +269,7 @@ TEST(PackTextures, ImagesAreStoredOnceAndTrianglesWithoutAttributesCarryNone) {
     Material m = test::material(vec3(1.0f));
     m.diffuseTexture.texture = 1;
     m.emissiveTexture.texture = 0;
+    m.occlusionTexture.texture = 0;  // the same texture as data: one more use
     Scene scene = triangleScene(m);
     scene.textures.push_back(Texture{0, Wrap::Mirror, Wrap::Repeat});  // the same image
     scene.triangles.push_back({{vec3(5, 0, 0), vec3(6, 0, 0), vec3(5, 1, 0)}, std::nullopt, 0});
@@ -276,10 +277,20 @@ TEST(PackTextures, ImagesAreStoredOnceAndTrianglesWithoutAttributesCarryNone) {
     ASSERT_EQ(packed.texels.size(), 4u);
     EXPECT_EQ(packed.texels[0], 0xff0000ffu);  // red: R in the lowest byte
     EXPECT_EQ(packed.texels[3], 0xffffffffu);
-    ASSERT_EQ(packed.textures.size(), 2u);
-    EXPECT_EQ(packed.textures[1].image, glm::ivec4(2, 2, 0, 0));
-    EXPECT_EQ(packed.textures[1].wrap, glm::ivec4(gpu::kWrapMirror, gpu::kWrapRepeat, 0, 0));
-    EXPECT_EQ(packed.materials[0].textures, glm::ivec4(1, 0, 0, 0));
+    // One GPU texture per use, in the order the material meets them: diffuse, emissive,
+    // normal, occlusion; both images start at texel 0.
+    ASSERT_EQ(packed.textures.size(), 3u);
+    EXPECT_EQ(packed.textures[0].image, glm::ivec4(2, 2, 0, 0));
+    EXPECT_EQ(packed.textures[0].sampling,
+              glm::ivec4(gpu::kWrapMirror, gpu::kWrapRepeat, gpu::kFilterLinear, gpu::kTexelsSrgb));
+    EXPECT_EQ(packed.textures[0].transformU, glm::vec4(1, 0, 0, 0));
+    EXPECT_EQ(packed.textures[0].transformV, glm::vec4(0, 1, 0, 0));
+    EXPECT_EQ(packed.textures[1].sampling,
+              glm::ivec4(gpu::kWrapClamp, gpu::kWrapClamp, gpu::kFilterLinear, gpu::kTexelsSrgb));
+    EXPECT_EQ(packed.textures[2].sampling.w, gpu::kTexelsLinear);
+    EXPECT_EQ(packed.materials[0].textures, glm::ivec4(0, 1, gpu::kNoTexture, 2));
+    EXPECT_EQ(packed.materials[0].dataTextures,
+              glm::ivec4(gpu::kNoTexture, gpu::kNoTexture, gpu::kNoTexture, gpu::kNoTexture));
     EXPECT_EQ(packed.triangleAttributes.size(), 1u);
     int plain = 0;
     for (const gpu::Triangle& t : packed.triangles) plain += t.info.z == gpu::kNoAttributes;

@@ -1,0 +1,269 @@
+// shading.md §3a (texture transforms, nearest filtering, linear data textures), §3b (normal,
+// occlusion and metallic-roughness maps) and §8 (glTF materials derived at the hit), on both
+// backends, against values worked out here from the formulas.
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "pack/pack.h"
+#include "support/both_backends.h"
+
+namespace umbra {
+namespace {
+
+using test::expectVec;
+
+// A 1x1 texture of one RGBA8 texel.
+TextureImage oneTexel(std::uint8_t r, std::uint8_t g, std::uint8_t b, std::uint8_t a = 255) {
+    TextureImage image;
+    image.name = "texel";
+    image.width = 1;
+    image.height = 1;
+    image.rgba = {r, g, b, a};
+    return image;
+}
+
+// A glTF metallic-roughness material (§8) with base colour `base`.
+Material metallicRoughness(vec3 base, float metallic, float roughness) {
+    Material m;
+    m.diffuse = base;
+    m.ambient = base;
+    m.metallicRoughness = MetallicRoughness{metallic, roughness, 0.0f};
+    m.model = ShadingModel::Blinn;
+    m.fresnel = true;
+    return m;
+}
+
+// The texture `image` as the scene's next texture, read by `reference`.
+TextureReference addTexture(Scene& scene, const TextureImage& image,
+                            Filter filter = Filter::Linear) {
+    scene.images.push_back(image);
+    scene.textures.push_back(Texture{static_cast<int>(scene.images.size()) - 1, Wrap::Repeat,
+                                     Wrap::Repeat, filter});
+    TextureReference reference;
+    reference.texture = static_cast<int>(scene.textures.size()) - 1;
+    return reference;
+}
+
+// The one-pixel camera's ray meets this triangle at the origin, at barycentrics (0.5, 0.5):
+// corners (-1, -1), (1, -1), (-1, 1) in z = 0, facing +z, with uvs `uv`.
+Triangle quadCorner(std::array<vec2, 3> uv) {
+    Triangle t{{vec3(-1, -1, 0), vec3(1, -1, 0), vec3(-1, 1, 0)}, std::nullopt, 0};
+    t.texcoords[0] = uv;
+    return t;
+}
+
+// u grows along +x, v along -y (glTF: v = 0 at the top of the image).
+constexpr std::array<vec2, 3> kUpright = {vec2(0, 1), vec2(1, 1), vec2(0, 0)};
+// The same with u mirrored: it grows along -x.
+constexpr std::array<vec2, 3> kMirrored = {vec2(1, 1), vec2(0, 1), vec2(1, 0)};
+
+class MaterialMaps : public test::BothBackends {
+protected:
+    // The shading normal at the origin of a triangle whose material's normal map is one
+    // texel (255, 128, 255): n = (1, 1/255, 1) before the scale, 45° from N about the tangent.
+    vec3 mappedNormal(Triangle triangle, float scale = 1.0f) const {
+        Scene scene = test::onePixelScene();
+        Material m = test::material(vec3(0.5f));
+        m.normalTexture = addTexture(scene, oneTexel(255, 128, 255));
+        m.normalScale = scale;
+        scene.materials.push_back(m);
+        scene.triangles.push_back(triangle);
+        return 2.0f * render(scene, Aov::Normal).at(0, 0) - 1.0f;
+    }
+};
+UMBRA_ON_BOTH_BACKENDS(MaterialMaps);
+
+const float kOneStep = 2.0f * 128.0f / 255.0f - 1.0f;  // 1/255, the texel's green
+
+// ---- §3b: normal maps ----------------------------------------------------------------------
+
+TEST_P(MaterialMaps, NormalMapTiltsNTowardsTheTangentDerivedFromTheUvs) {
+    // T = +x (u grows along x), B' = +y (towards -v): N = normalize(1, 1/255, 1), 45°.
+    const vec3 n = mappedNormal(quadCorner(kUpright));
+    expectVec(n, glm::normalize(vec3(1.0f, kOneStep, 1.0f)), 1e-5f);
+    EXPECT_NEAR(std::acos(n.z), std::numbers::pi / 4.0, 1e-3);
+}
+
+TEST_P(MaterialMaps, MirroredUvsFlipTheTangentButNotTheBitangent) {
+    // u grows along -x: T = -x and w = -1, so B' = -cross(N, T) = +y still.
+    expectVec(mappedNormal(quadCorner(kMirrored)),
+              glm::normalize(vec3(-1.0f, kOneStep, 1.0f)), 1e-5f);
+}
+
+TEST_P(MaterialMaps, GltfTangentsAreUsedWhenTheTriangleHasThem) {
+    // TANGENT along +y with w = 1: B' = cross(z, y) = -x, whatever the uvs say.
+    Triangle t = quadCorner(kUpright);
+    t.tangents = std::array{vec4(0, 1, 0, 1), vec4(0, 1, 0, 1), vec4(0, 1, 0, 1)};
+    expectVec(mappedNormal(t), glm::normalize(vec3(-kOneStep, 1.0f, 1.0f)), 1e-5f);
+    // w = -1 (the first corner's) turns B' to +x.
+    t.tangents = std::array{vec4(0, 1, 0, -1), vec4(0, 1, 0, 1), vec4(0, 1, 0, 1)};
+    expectVec(mappedNormal(t), glm::normalize(vec3(kOneStep, 1.0f, 1.0f)), 1e-5f);
+}
+
+TEST_P(MaterialMaps, NormalScaleScalesTheTextureNormalsXAndY) {
+    expectVec(mappedNormal(quadCorner(kUpright), 0.5f),
+              glm::normalize(vec3(0.5f, 0.5f * kOneStep, 1.0f)), 1e-5f);
+}
+
+TEST_P(MaterialMaps, NoNormalMappingWhereTheUvsHaveNoArea) {
+    expectVec(mappedNormal(quadCorner({vec2(0.5f), vec2(0.5f), vec2(0.5f)})), vec3(0, 0, 1),
+              1e-6f);
+}
+
+// ---- §3b, §8: occlusion and metallic-roughness ----------------------------------------------
+
+TEST_P(MaterialMaps, OcclusionDarkensTheAmbientTermByItsLinearRedChannel) {
+    Scene scene = test::onePixelScene();
+    scene.ambient = vec3(1.0f);
+    Material m = metallicRoughness(vec3(0.5f), 0.0f, 1.0f);
+    m.occlusionTexture = addTexture(scene, oneTexel(128, 0, 0));  // 128 / 255, not sRGB 0.216
+    m.occlusionStrength = 0.5f;
+    scene.materials.push_back(m);
+    scene.triangles.push_back(quadCorner(kUpright));
+    const float expected = 0.5f * (1.0f + 0.5f * (128.0f / 255.0f - 1.0f));
+    expectVec(renderOnePixel(scene), vec3(expected), 1e-6f);
+}
+
+TEST_P(MaterialMaps, MetallicIsBlueAndRoughnessIsGreenOfTheirTexture) {
+    // Head-on, F = F0 = k_r: the pixel is A_L A_M + k_r * background, with metallic 0.2
+    // (51 / 255) and roughness 128 / 255, both linear.
+    Scene scene = test::onePixelScene();
+    scene.ambient = vec3(1.0f);
+    scene.background = vec3(1.0f);
+    scene.maxDepth = 1;
+    Material m = metallicRoughness(vec3(0.5f), 1.0f, 1.0f);
+    m.metallicRoughnessTexture = addTexture(scene, oneTexel(0, 128, 51));
+    scene.materials.push_back(m);
+    scene.triangles.push_back(quadCorner(kUpright));
+    const double metallic = 51.0 / 255.0;
+    const double roughness = 128.0 / 255.0;
+    const double diffuse = 0.5 * (1.0 - metallic);
+    const double specular = 0.04 * (1.0 - metallic) + 0.5 * metallic;
+    const double reflected = specular * (1.0 - roughness) * (1.0 - roughness);
+    expectVec(renderOnePixel(scene), vec3(static_cast<float>(diffuse + reflected)), 1e-6f);
+}
+
+TEST_P(MaterialMaps, MetalsHaveNoDiffuseColour) {
+    Scene scene = test::onePixelScene();
+    scene.ambient = vec3(1.0f);
+    scene.materials.push_back(metallicRoughness(vec3(0.9f, 0.5f, 0.1f), 1.0f, 1.0f));
+    scene.triangles.push_back(quadCorner(kUpright));
+    expectVec(renderOnePixel(scene), vec3(0.0f), 0.0f);
+}
+
+TEST_P(MaterialMaps, UnlitGltfMaterialIsItsBaseColour) {
+    Scene scene = test::onePixelScene();
+    scene.ambient = vec3(1.0f);
+    scene.lights.push_back(test::directionalLight({0, 0, -1}));
+    Material m = metallicRoughness(vec3(0.2f, 0.4f, 0.6f), 1.0f, 0.0f);
+    m.unlit = true;
+    scene.materials.push_back(m);
+    scene.triangles.push_back(quadCorner(kUpright));
+    expectVec(renderOnePixel(scene), {0.2f, 0.4f, 0.6f}, 0.0f);
+}
+
+TEST_P(MaterialMaps, TransmissionLetsTheBaseColourThroughToTheShadow) {
+    // A floor at z = 0 lit from (1, 0, 1); a transmissive pane in x = 0.5 crosses the shadow
+    // ray but not the camera ray. T = k_t = base * transmission * (1 - metallic).
+    Scene scene = test::onePixelScene();
+    scene.maxDepth = 0;
+    scene.lights.push_back(test::directionalLight({-1, 0, -1}));
+    scene.materials.push_back(test::material(vec3(1.0f)));
+    Material glass = metallicRoughness(vec3(1.0f, 0.5f, 0.25f), 0.0f, 1.0f);
+    glass.metallicRoughness->transmission = 1.0f;
+    scene.materials.push_back(glass);
+    scene.planes.push_back(test::facingPlane());
+    Triangle pane{{vec3(0.5f, -2, -1), vec3(0.5f, 2, -1), vec3(0.5f, 0, 3)}, std::nullopt, 1};
+    scene.triangles.push_back(pane);
+    const float dStr = 1.0f / std::sqrt(2.0f);
+    expectVec(renderOnePixel(scene), vec3(1.0f, 0.5f, 0.25f) * dStr, 1e-6f);
+    glass.metallicRoughness->transmission = 0.0f;  // opaque: the floor is in shadow
+    scene.materials[1] = glass;
+    expectVec(renderOnePixel(scene), vec3(0.0f), 0.0f);
+}
+
+// ---- §3a: texture transforms and nearest filtering -----------------------------------------
+
+// A 2x2 texture of codes 0 and 255 only: red, green in the top row, blue, white below.
+TextureImage fourColours() {
+    TextureImage image;
+    image.width = 2;
+    image.height = 2;
+    image.rgba = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255};
+    return image;
+}
+const vec3 kRed(1, 0, 0), kGreen(0, 1, 0), kBlue(0, 0, 1), kWhite(1, 1, 1);
+
+// What the camera ray sees of a triangle whose corners all have uv (set 0) and `uv1` (set
+// 1): the base colour texel through `transform` (ambient 1 x ambient colour 1 x texel).
+class TextureTransforms : public test::BothBackends {
+protected:
+    vec3 sample(vec2 uv, TextureTransform transform, Filter filter = Filter::Linear,
+                int texCoord = 0, vec2 uv1 = vec2(0.0f)) const {
+        Scene scene = test::onePixelScene();
+        scene.ambient = vec3(1.0f);
+        Material m = test::material(vec3(0.0f));
+        m.ambient = vec3(1.0f);
+        m.diffuseTexture = addTexture(scene, fourColours(), filter);
+        m.diffuseTexture.transform = transform;
+        m.diffuseTexture.texCoord = texCoord;
+        scene.materials.push_back(m);
+        Triangle t{{vec3(-1, -1, 0), vec3(1, -1, 0), vec3(0, 1, 0)}, std::nullopt, 0};
+        t.texcoords[0] = std::array{uv, uv, uv};
+        t.texcoords[1] = std::array{uv1, uv1, uv1};
+        scene.triangles.push_back(t);
+        return renderOnePixel(scene);
+    }
+};
+UMBRA_ON_BOTH_BACKENDS(TextureTransforms);
+
+constexpr float kEps = 1e-4f;  // interpolating three equal corners may move uv by an ulp
+
+TEST_P(TextureTransforms, OffsetMovesTheCoordinates) {
+    expectVec(sample({0.25f, 0.25f}, {}), kRed, kEps);
+    expectVec(sample({0.25f, 0.25f}, {{0.5f, 0.0f}, 0.0f, {1.0f, 1.0f}}), kGreen, kEps);
+    expectVec(sample({0.25f, 0.25f}, {{0.0f, 0.5f}, 0.0f, {1.0f, 1.0f}}), kBlue, kEps);
+}
+
+TEST_P(TextureTransforms, RotationTurnsUvClockwiseOnTheImage) {
+    // r = π/2: u' = v, v' = -u; (0.25, 0.75) reads (0.75, -0.25) = (0.75, 0.75): white.
+    const float quarter = static_cast<float>(std::numbers::pi / 2.0);
+    expectVec(sample({0.25f, 0.75f}, {}), kBlue, kEps);
+    expectVec(sample({0.25f, 0.75f}, {{0.0f, 0.0f}, quarter, {1.0f, 1.0f}}), kWhite, kEps);
+    // (0.75, 0.25) reads (0.25, -0.75) = (0.25, 0.25): red.
+    expectVec(sample({0.75f, 0.25f}, {{0.0f, 0.0f}, quarter, {1.0f, 1.0f}}), kRed, kEps);
+}
+
+TEST_P(TextureTransforms, ScaleStretchesEachAxis) {
+    expectVec(sample({0.375f, 0.25f}, {{0.0f, 0.0f}, 0.0f, {2.0f, 1.0f}}), kGreen, kEps);
+    expectVec(sample({0.25f, 0.375f}, {{0.0f, 0.0f}, 0.0f, {1.0f, 2.0f}}), kBlue, kEps);
+}
+
+TEST_P(TextureTransforms, AllThreeComposeAsTheFormulaSays) {
+    // u' = cos(r) sx u + sin(r) sy v + ox, v' = -sin(r) sx u + cos(r) sy v + oy with r = π,
+    // s = (0.5, 2), o = (0.5, 1): (0.5, 0.375) reads (0.25, 0.25): red.
+    const float half = static_cast<float>(std::numbers::pi);
+    expectVec(sample({0.5f, 0.375f}, {{0.5f, 1.0f}, half, {0.5f, 2.0f}}), kRed, kEps);
+    expectVec(sample({-0.5f, 0.375f}, {{0.5f, 1.0f}, half, {0.5f, 2.0f}}), kGreen, kEps);
+}
+
+TEST_P(TextureTransforms, AReferenceReadsItsOwnCoordinateSet) {
+    expectVec(sample({0.25f, 0.25f}, {}, Filter::Linear, 1, {0.75f, 0.75f}), kWhite, kEps);
+}
+
+TEST_P(TextureTransforms, NearestTakesTheTexelAroundTheCoordinateLinearBlends) {
+    // u = 0.49 is just left of the texel edge at 0.5: red; bilinear mixes 0.48 / 0.52 ... of
+    // red and green (x = 0.49 * 2 - 0.5 = 0.48).
+    expectVec(sample({0.49f, 0.25f}, {}, Filter::Nearest), kRed, kEps);
+    expectVec(sample({0.51f, 0.25f}, {}, Filter::Nearest), kGreen, kEps);
+    expectVec(sample({0.49f, 0.25f}, {}, Filter::Linear), {0.52f, 0.48f, 0.0f}, kEps);
+    // Wrapping applies to the nearest texel too.
+    expectVec(sample({1.9f, -0.1f}, {}, Filter::Nearest), kWhite, kEps);
+}
+
+}  // namespace
+}  // namespace umbra
