@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <vector>
 
 #include <jerror.h>
 #include <jpeglib.h>
@@ -19,32 +20,114 @@ namespace {
     failInput(name, "cannot decode the texture: " + why);
 }
 
-void checkSize(std::uint64_t width, std::uint64_t height, const std::string& name) {
-    if (width == 0 || height == 0) refuse(name, "it has no pixels");
-    if (width > kMaxTextureSide || height > kMaxTextureSide || width * height > kMaxTextureTexels) {
-        refuse(name, std::to_string(width) + "x" + std::to_string(height) +
-                         " is larger than umbra's limit of " + std::to_string(kMaxTextureSide) +
-                         " per side and 2^26 texels");
+// Whether a texture of width x height is within scene_files.h's bounds; if not, why.
+bool sizeAllowed(std::uint64_t width, std::uint64_t height, char* why, std::size_t size) {
+    if (width == 0 || height == 0) {
+        std::snprintf(why, size, "it has no pixels");
+        return false;
     }
+    if (width > kMaxTextureSide || height > kMaxTextureSide || width * height > kMaxTextureTexels) {
+        std::snprintf(why, size,
+                      "%llux%llu is larger than umbra's limit of %d per side and 2^26 texels",
+                      static_cast<unsigned long long>(width),
+                      static_cast<unsigned long long>(height), kMaxTextureSide);
+        return false;
+    }
+    return true;
+}
+
+// libpng reports fatal errors through its error function, which must not return: it jumps
+// back to decodePngInto, whose frame holds nothing that needs destroying (what does lives
+// here, in the caller's frame).
+struct PngSource {
+    std::string_view bytes;
+    std::size_t offset = 0;
+    std::vector<unsigned char*> rows;  // here, not in decodePngInto's frame that longjmp returns to
+    char message[256] = {};
+};
+
+void pngError(png_structp png, png_const_charp message) {
+    auto* source = static_cast<PngSource*>(png_get_error_ptr(png));
+    std::snprintf(source->message, sizeof source->message, "%s", message);
+    png_longjmp(png, 1);
+}
+
+void pngWarning(png_structp, png_const_charp) {}
+
+void pngRead(png_structp png, png_bytep out, png_size_t size) {
+    auto* source = static_cast<PngSource*>(png_get_io_ptr(png));
+    if (size > source->bytes.size() - source->offset) png_error(png, "the data ends early");
+    std::memcpy(out, source->bytes.data() + source->offset, size);
+    source->offset += size;
+}
+
+// False with `source.message` set when the data is malformed or too large. The samples are
+// taken as they are stored: glTF 2.0 (§3.8.4.3) says a PNG's colour-space chunks (gAMA, sRGB,
+// iCCP) must be ignored, and shading.md §3a decodes every 8-bit channel itself. 16-bit
+// channels are reduced to 8 bits first, rounding, (c * 255 + 32767) / 65535, which is what
+// png_set_scale_16 computes; palettes, low bit depths, grey and tRNS expand to RGBA.
+bool decodePngInto(PngSource& source, TextureImage& image) {
+    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &source, pngError, pngWarning);
+    if (png == nullptr) {
+        std::snprintf(source.message, sizeof source.message, "not enough memory");
+        return false;
+    }
+    png_infop info = png_create_info_struct(png);
+    if (info == nullptr) {
+        png_destroy_read_struct(&png, nullptr, nullptr);
+        std::snprintf(source.message, sizeof source.message, "not enough memory");
+        return false;
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_read_struct(&png, &info, nullptr);
+        return false;
+    }
+    png_set_read_fn(png, &source, pngRead);
+    png_read_info(png, info);
+    const png_uint_32 width = png_get_image_width(png, info);
+    const png_uint_32 height = png_get_image_height(png, info);
+    // Checked from the header, before libpng allocates its row buffers.
+    if (!sizeAllowed(width, height, source.message, sizeof source.message)) {
+        png_destroy_read_struct(&png, &info, nullptr);
+        return false;
+    }
+    const int colourType = png_get_color_type(png, info);
+    png_set_expand(png);  // palette to RGB, grey below 8 bits to 8, tRNS to alpha
+    png_set_scale_16(png);
+    if (colourType == PNG_COLOR_TYPE_GRAY || colourType == PNG_COLOR_TYPE_GRAY_ALPHA)
+        png_set_gray_to_rgb(png);
+    if ((colourType & PNG_COLOR_MASK_ALPHA) == 0) png_set_add_alpha(png, 0xff, PNG_FILLER_AFTER);
+    png_set_interlace_handling(png);
+    png_read_update_info(png, info);
+    if (png_get_rowbytes(png, info) != std::size_t{width} * 4) {
+        png_error(png, "unexpected row layout");
+    }
+    image.width = static_cast<int>(width);
+    image.height = static_cast<int>(height);
+    try {
+        image.rgba.resize(std::size_t{width} * height * 4);
+    } catch (...) {
+        png_error(png, "not enough memory");
+    }
+    try {
+        source.rows.resize(height);
+    } catch (...) {
+        png_error(png, "not enough memory");
+    }
+    for (png_uint_32 y = 0; y < height; ++y)
+        source.rows[y] = image.rgba.data() + std::size_t{y} * width * 4;
+    png_read_image(png, source.rows.data());
+    png_read_end(png, nullptr);
+    png_destroy_read_struct(&png, &info, nullptr);
+    return true;
 }
 
 TextureImage decodePng(std::string_view bytes, const std::string& name) {
-    png_image png;
-    std::memset(&png, 0, sizeof png);
-    png.version = PNG_IMAGE_VERSION;
-    // The simplified API never longjmps out: it reports through png.message.
-    if (!png_image_begin_read_from_memory(&png, bytes.data(), bytes.size()))
-        refuse(name, png.message);
-    const std::unique_ptr<png_image, void (*)(png_imagep)> release(&png, png_image_free);
-    checkSize(png.width, png.height, name);
-    png.format = PNG_FORMAT_RGBA;  // 8-bit sRGB, palette and grey expanded, alpha 255 if none
+    PngSource source;
+    source.bytes = bytes;
     TextureImage image;
     image.name = name;
-    image.width = static_cast<int>(png.width);
-    image.height = static_cast<int>(png.height);
-    image.rgba.resize(std::size_t{png.width} * png.height * 4);
-    if (!png_image_finish_read(&png, nullptr, image.rgba.data(), 0, nullptr))
-        refuse(name, png.message);
+    if (!decodePngInto(source, image)) refuse(name, source.message);
     return image;
 }
 
