@@ -28,10 +28,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Extensions that change nothing umbra would get wrong: a file that requires any other is
-// refused.
+// The extensions umbra implements (README "glTF conformance"; KHR_materials_volume for its
+// thin-or-thick meaning only, its attenuation warned): a file that requires any other is
+// refused, one that uses any other is warned about (gltf_materials.cpp).
 const std::set<std::string> kImplementedExtensions = {
-    "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_mesh_quantization"};
+    "KHR_lights_punctual",        "KHR_materials_emissive_strength",
+    "KHR_mesh_quantization",      "KHR_texture_transform",
+    "KHR_materials_transmission", "KHR_materials_ior",
+    "KHR_materials_unlit",        "KHR_materials_volume"};
 
 // The refusal of a file named by the model that would bring more than the model's budget.
 constexpr std::string_view kOverModelBudget =
@@ -244,6 +248,10 @@ void precheck(const std::string& json, const std::string& fileName) {
 }
 
 }  // namespace
+
+bool implementsGltfExtension(const std::string& name) {
+    return kImplementedExtensions.count(name) != 0;
+}
 
 GltfModel loadGltf(const std::filesystem::path& file, const Warnings& warn) {
     const std::string fileName = file.string();

@@ -3,6 +3,7 @@
 // checked by hand before any byte is used (README "Meshes").
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "scene/mesh.h"
@@ -25,7 +26,12 @@ struct GltfModel {
 GltfModel loadGltf(const std::filesystem::path& file, const Warnings& warn = printWarning);
 
 // A glTF file rendered on its own (cli.md): its camera, else framing.h's; its lights, else
-// framing.h's rig; framing.h's ambient, background, samples and encoding.
+// framing.h's rig; framing.h's ambient, background, samples and encoding; shading.md §8's
+// pbrNeutral tone map at exposure 0 (the command line's flags apply after).
 Scene gltfScene(const GltfModel& model, const std::string& fileName);
+
+// Whether umbra implements the glTF extension `name`: a file may require it, and using it
+// gives no warning.
+bool implementsGltfExtension(const std::string& name);
 
 }  // namespace umbra

@@ -1,15 +1,18 @@
-// glTF 2.0 materials (§3.9) in umbra's Phong terms (README "Meshes"), and their base colour
-// and emissive textures: each texture and image is checked and decoded once, when a
-// material first uses it.
+// glTF 2.0 materials (§3.9) as shading.md §8's inputs (README "Meshes"): the factors and
+// texture references of the metallic-roughness model and the extensions umbra implements; the
+// backends derive the Phong and §7 parameters from them at every hit. Each texture and image
+// is checked and decoded once, when a material first uses it.
 #include "scene/gltf_materials.h"
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <optional>
+#include <set>
 #include <tuple>
 #include <utility>
 
-#include <glm/common.hpp>
-
+#include "scene/gltf.h"
 #include "scene/image_decode.h"
 #include "scene/scene_files.h"
 
@@ -20,28 +23,98 @@ float clamp01(double value) {
     return static_cast<float>(std::clamp(value, 0.0, 1.0));
 }
 
-Material gltfMaterial(const std::vector<double>& baseColor, double metallic, double roughness,
-                      const std::vector<double>& emissive, double emissiveStrength,
-                      const std::string& name) {
-    Material m;
-    m.name = name;
-    const vec3 base(clamp01(numberOr(baseColor, 0, 1.0)), clamp01(numberOr(baseColor, 1, 1.0)),
-                    clamp01(numberOr(baseColor, 2, 1.0)));
-    const float metal = clamp01(std::isfinite(metallic) ? metallic : 1.0);
-    m.diffuse = base;
-    m.ambient = base;
-    // README "Meshes": the Phong reading of metallic/roughness.
-    m.specular = glm::mix(vec3(0.04f), base, metal);
-    const double r = std::clamp(std::isfinite(roughness) ? roughness : 1.0, 0.0, 1.0);
-    const double r4 = r * r * r * r;
-    m.shininess =
-        r4 <= 2.0 / 1002.0 ? 1000.0f : static_cast<float>(std::clamp(2.0 / r4 - 2.0, 1.0, 1000.0));
-    const double strength =
-        std::isfinite(emissiveStrength) && emissiveStrength >= 0.0 ? emissiveStrength : 1.0;
-    m.emissive = vec3(static_cast<float>(std::max(0.0, numberOr(emissive, 0, 0.0)) * strength),
-                      static_cast<float>(std::max(0.0, numberOr(emissive, 1, 0.0)) * strength),
-                      static_cast<float>(std::max(0.0, numberOr(emissive, 2, 0.0)) * strength));
-    return m;
+// What a file loses when umbra ignores an extension it uses, for the warning.
+const std::map<std::string, std::string> kIgnoredExtensionEffects = {
+    {"KHR_materials_anisotropy", "highlights are not stretched"},
+    {"KHR_materials_clearcoat", "no clearcoat layer"},
+    {"KHR_materials_diffuse_transmission", "no diffuse transmission"},
+    {"KHR_materials_dispersion", "no dispersion"},
+    {"KHR_materials_iridescence", "no thin-film colours"},
+    {"KHR_materials_pbrSpecularGlossiness",
+     "the material's metallic-roughness values are used instead"},
+    {"KHR_materials_sheen", "no sheen"},
+    {"KHR_materials_specular", "the specular strength and colour are the metallic-roughness ones"},
+    {"KHR_materials_variants", "every primitive keeps its default material"},
+    {"KHR_texture_basisu", "KTX2 images are not read; a texture's PNG or JPEG source is used"},
+    {"EXT_texture_webp", "WebP images are not read; a texture's PNG or JPEG source is used"},
+    {"EXT_texture_avif", "AVIF images are not read; a texture's PNG or JPEG source is used"},
+    {"KHR_draco_mesh_compression", "compressed data is not decoded; the plain accessors are read"},
+    {"EXT_meshopt_compression",
+     "compressed buffer views are not decoded; their fallbacks are read"},
+    {"EXT_mesh_gpu_instancing", "each mesh is drawn once, without its instances"},
+    {"KHR_animation_pointer", "its animation channels are not applied"},
+    {"KHR_xmp_json_ld", "metadata, not drawn"},
+};
+
+// The extensions named anywhere a file may use them: extensionsUsed, and the extension
+// objects of every top-level property (in case a file forgets to list one).
+// Extensions nested in an extension's object (a texture reference of KHR_materials_transmission
+// with its own KHR_texture_transform).
+void addNestedExtensions(const tinygltf::Value& value, std::set<std::string>& names) {
+    if (value.IsArray()) {
+        for (int i = 0; i < static_cast<int>(value.ArrayLen()); ++i)
+            addNestedExtensions(value.Get(i), names);
+    }
+    if (!value.IsObject()) return;
+    for (const std::string& key : value.Keys()) {
+        const tinygltf::Value& member = value.Get(key);
+        if (key == "extensions" && member.IsObject()) {
+            for (const std::string& name : member.Keys()) names.insert(name);
+        }
+        addNestedExtensions(member, names);
+    }
+}
+
+std::set<std::string> usedExtensions(const tinygltf::Model& model) {
+    std::set<std::string> names(model.extensionsUsed.begin(), model.extensionsUsed.end());
+    const auto add = [&](const tinygltf::ExtensionMap& extensions) {
+        for (const auto& [name, value] : extensions) {
+            names.insert(name);
+            addNestedExtensions(value, names);
+        }
+    };
+    const auto addTexture = [&](const auto& info) { add(info.extensions); };
+    add(model.extensions);
+    for (const auto& m : model.materials) {
+        add(m.extensions);
+        add(m.pbrMetallicRoughness.extensions);
+        addTexture(m.pbrMetallicRoughness.baseColorTexture);
+        addTexture(m.pbrMetallicRoughness.metallicRoughnessTexture);
+        addTexture(m.normalTexture);
+        addTexture(m.occlusionTexture);
+        addTexture(m.emissiveTexture);
+    }
+    for (const auto& t : model.textures) add(t.extensions);
+    for (const auto& s : model.samplers) add(s.extensions);
+    for (const auto& i : model.images) add(i.extensions);
+    for (const auto& n : model.nodes) add(n.extensions);
+    for (const auto& mesh : model.meshes) {
+        add(mesh.extensions);
+        for (const auto& p : mesh.primitives) add(p.extensions);
+    }
+    for (const auto& a : model.accessors) add(a.extensions);
+    for (const auto& v : model.bufferViews) add(v.extensions);
+    for (const auto& b : model.buffers) add(b.extensions);
+    for (const auto& c : model.cameras) add(c.extensions);
+    for (const auto& s : model.scenes) add(s.extensions);
+    for (const auto& s : model.skins) add(s.extensions);
+    for (const auto& a : model.animations) add(a.extensions);
+    return names;
+}
+
+// A texture reference as written: glTF's textureInfo, or one inside a material extension.
+struct TextureInfoText {
+    int index = -1;
+    int texCoord = 0;
+    const tinygltf::Value* transform = nullptr;  // its KHR_texture_transform object
+};
+
+template <typename Info>
+TextureInfoText textureInfoText(const Info& info) {
+    TextureInfoText text{info.index, info.texCoord, nullptr};
+    const auto it = info.extensions.find("KHR_texture_transform");
+    if (it != info.extensions.end()) text.transform = &it->second;
+    return text;
 }
 
 class MaterialReader {
@@ -51,51 +124,227 @@ public:
         : model(model), fileName(fileName), warn(warn), readImageFile(readImageFile), mesh(mesh) {}
 
     void readAll() {
-        for (const auto& m : model.materials) mesh.materials.push_back(material(m));
+        // One warning per extension that the file uses and umbra does not implement.
+        for (const std::string& name : usedExtensions(model)) {
+            if (implementsGltfExtension(name)) continue;
+            const auto effect = kIgnoredExtensionEffects.find(name);
+            warn(fileName + ": ignoring the glTF extension " + quotedText(name) + " (" +
+                 (effect == kIgnoredExtensionEffects.end() ? std::string("not implemented")
+                                                           : effect->second) +
+                 ")");
+        }
+        for (std::size_t i = 0; i < model.materials.size(); ++i)
+            mesh.materials.push_back(material(model.materials[i], i));
     }
 
 private:
     [[noreturn]] void fail(const std::string& what) const { failInput(fileName, what); }
 
-    Material material(const tinygltf::Material& m) {
-        double strength = 1.0;
-        const auto it = m.extensions.find("KHR_materials_emissive_strength");
-        if (it != m.extensions.end() && it->second.Has("emissiveStrength") &&
-            it->second.Get("emissiveStrength").IsNumber()) {
-            strength = it->second.Get("emissiveStrength").GetNumberAsDouble();
+    // A material extension's object, or nullptr.
+    static const tinygltf::Value* extension(const tinygltf::Material& m, const char* name) {
+        const auto it = m.extensions.find(name);
+        return it == m.extensions.end() ? nullptr : &it->second;
+    }
+
+    // The finite number `key` of an extension object, else `fallback`; a value that is not a
+    // number is an error.
+    double number(const tinygltf::Value* object, const char* key, double fallback,
+                  const std::string& where) const {
+        if (object == nullptr || !object->IsObject() || !object->Has(key)) return fallback;
+        const tinygltf::Value& value = object->Get(key);
+        if (!value.IsNumber() || !std::isfinite(value.GetNumberAsDouble()))
+            fail(where + "." + key + " must be a number");
+        return value.GetNumberAsDouble();
+    }
+
+    // A texture reference inside an extension object (KHR_materials_transmission's), or none.
+    TextureInfoText extensionTexture(const tinygltf::Value* object, const char* key,
+                                     const std::string& where) const {
+        if (object == nullptr || !object->IsObject() || !object->Has(key)) return {};
+        const tinygltf::Value& info = object->Get(key);
+        const std::string name = where + "." + key;
+        if (!info.IsObject() || !info.Has("index") || !info.Get("index").IsNumber())
+            fail(name + " must be a texture reference with an index");
+        TextureInfoText text;
+        text.index = info.Get("index").GetNumberAsInt();
+        if (info.Has("texCoord")) {
+            if (!info.Get("texCoord").IsNumber()) fail(name + ".texCoord must be a number");
+            text.texCoord = info.Get("texCoord").GetNumberAsInt();
         }
-        const auto& pbr = m.pbrMetallicRoughness;
-        Material material = gltfMaterial(pbr.baseColorFactor, pbr.metallicFactor,
-                                         pbr.roughnessFactor, m.emissiveFactor, strength, m.name);
+        if (info.Has("extensions") && info.Get("extensions").IsObject()) {
+            const tinygltf::Value& extensions = info.Get("extensions");
+            if (extensions.Has("KHR_texture_transform"))
+                text.transform = &extensions.Get("KHR_texture_transform");
+        }
+        return text;
+    }
+
+    Material material(const tinygltf::Material& m, std::size_t index) {
         const std::string name = "material " + quotedText(m.name);
-        material.diffuseTexture = texture(pbr.baseColorTexture, name + " baseColorTexture");
-        material.emissiveTexture = texture(m.emissiveTexture, name + " emissiveTexture");
-        if (!warnedMaps && (m.normalTexture.index >= 0 || m.occlusionTexture.index >= 0 ||
-                            pbr.metallicRoughnessTexture.index >= 0)) {
-            warn(fileName + ": umbra reads base colour and emissive textures only: ignoring " +
-                 "normal, occlusion and metallic-roughness textures");
-            warnedMaps = true;
+        const std::string where = "materials[" + std::to_string(index) + "]";
+        const auto& pbr = m.pbrMetallicRoughness;
+        Material material;
+        material.name = m.name;
+        // shading.md §8: the factors, clamped to glTF's ranges; the backends derive the rest.
+        material.diffuse = vec3(clamp01(numberOr(pbr.baseColorFactor, 0, 1.0)),
+                                clamp01(numberOr(pbr.baseColorFactor, 1, 1.0)),
+                                clamp01(numberOr(pbr.baseColorFactor, 2, 1.0)));
+        material.alpha = clamp01(numberOr(pbr.baseColorFactor, 3, 1.0));
+        MetallicRoughness factors;
+        factors.metallic = clamp01(std::isfinite(pbr.metallicFactor) ? pbr.metallicFactor : 1.0);
+        factors.roughness = clamp01(std::isfinite(pbr.roughnessFactor) ? pbr.roughnessFactor : 1.0);
+        material.model = ShadingModel::Blinn;
+        material.fresnel = true;
+
+        const tinygltf::Value* strength = extension(m, "KHR_materials_emissive_strength");
+        double emissiveStrength = number(strength, "emissiveStrength", 1.0,
+                                         where + ".extensions.KHR_materials_emissive_strength");
+        if (emissiveStrength < 0.0) emissiveStrength = 1.0;
+        material.emissive =
+            vec3(static_cast<float>(std::max(0.0, numberOr(m.emissiveFactor, 0, 0.0)) *
+                                    emissiveStrength),
+                 static_cast<float>(std::max(0.0, numberOr(m.emissiveFactor, 1, 0.0)) *
+                                    emissiveStrength),
+                 static_cast<float>(std::max(0.0, numberOr(m.emissiveFactor, 2, 0.0)) *
+                                    emissiveStrength));
+
+        material.diffuseTexture =
+            texture(textureInfoText(pbr.baseColorTexture), name + " baseColorTexture");
+        material.emissiveTexture =
+            texture(textureInfoText(m.emissiveTexture), name + " emissiveTexture");
+        material.metallicRoughnessTexture = texture(textureInfoText(pbr.metallicRoughnessTexture),
+                                                    name + " metallicRoughnessTexture");
+        material.normalTexture = texture(textureInfoText(m.normalTexture), name + " normalTexture");
+        material.normalScale =
+            std::isfinite(m.normalTexture.scale) ? static_cast<float>(m.normalTexture.scale) : 1.0f;
+        material.occlusionTexture =
+            texture(textureInfoText(m.occlusionTexture), name + " occlusionTexture");
+        material.occlusionStrength =
+            clamp01(std::isfinite(m.occlusionTexture.strength) ? m.occlusionTexture.strength : 1.0);
+
+        // KHR_materials_transmission: the factor times the texture's red channel.
+        const tinygltf::Value* transmission = extension(m, "KHR_materials_transmission");
+        const std::string transmissionWhere = where + ".extensions.KHR_materials_transmission";
+        factors.transmission =
+            clamp01(number(transmission, "transmissionFactor", 0.0, transmissionWhere));
+        material.transmissionTexture =
+            texture(extensionTexture(transmission, "transmissionTexture", transmissionWhere),
+                    name + " transmissionTexture");
+        material.metallicRoughness = factors;
+
+        // KHR_materials_ior: 0 is glTF's specular-glossiness compatibility mode (an infinite
+        // index whose Fresnel term is 1), which §8 has no place for: the default 1.5, warned.
+        const tinygltf::Value* ior = extension(m, "KHR_materials_ior");
+        const double iorValue = number(ior, "ior", 1.5, where + ".extensions.KHR_materials_ior");
+        if (iorValue == 0.0) {
+            if (!warnedIorZero) {
+                warn(fileName + ": " + name +
+                     " has KHR_materials_ior ior 0 (specular-glossiness compatibility), which " +
+                     "umbra does not implement: it uses ior 1.5, and so does any other such "
+                     "material");
+            }
+            warnedIorZero = true;
+        } else if (!(iorValue > 0.0) || iorValue > 1e6) {
+            fail(where + ".extensions.KHR_materials_ior.ior must be >= 1 (or 0)");
+        } else {
+            material.ior = static_cast<float>(iorValue);
         }
+
+        // KHR_materials_volume: only whether a transmissive surface bounds a volume (glTF: a
+        // transmissive material without one is thin-walled). Attenuation is not implemented.
+        const tinygltf::Value* volume = extension(m, "KHR_materials_volume");
+        const std::string volumeWhere = where + ".extensions.KHR_materials_volume";
+        const double thickness = number(volume, "thicknessFactor", 0.0, volumeWhere);
+        if (transmission != nullptr) material.thin = !(thickness > 0.0);
+        if (volume != nullptr && volume->IsObject() && !warnedAttenuation) {
+            const double distance =
+                volume->Has("attenuationDistance") && volume->Get("attenuationDistance").IsNumber()
+                    ? volume->Get("attenuationDistance").GetNumberAsDouble()
+                    : INFINITY;
+            bool coloured = false;
+            if (volume->Has("attenuationColor") && volume->Get("attenuationColor").IsArray()) {
+                const tinygltf::Value& colour = volume->Get("attenuationColor");
+                for (int c = 0; c < static_cast<int>(colour.ArrayLen()); ++c) {
+                    if (colour.Get(c).IsNumber() && colour.Get(c).GetNumberAsDouble() != 1.0)
+                        coloured = true;
+                }
+            }
+            if (std::isfinite(distance) || coloured) {
+                warn(fileName + ": ignoring KHR_materials_volume attenuationDistance and " +
+                     "attenuationColor (no absorption inside volumes)");
+                warnedAttenuation = true;
+            }
+        }
+
+        material.unlit = extension(m, "KHR_materials_unlit") != nullptr;
+
+        // glTF's alpha and sides (defaults OPAQUE, 0.5, single-sided).
+        if (m.alphaMode == "OPAQUE" || m.alphaMode.empty()) {
+            material.alphaMode = AlphaMode::Opaque;
+        } else if (m.alphaMode == "MASK") {
+            material.alphaMode = AlphaMode::Mask;
+        } else if (m.alphaMode == "BLEND") {
+            material.alphaMode = AlphaMode::Blend;
+        } else {
+            fail(where + ".alphaMode " + quotedText(m.alphaMode) + " is not OPAQUE, MASK or BLEND");
+        }
+        material.alphaCutoff = clamp01(std::isfinite(m.alphaCutoff) ? m.alphaCutoff : 0.5);
+        material.doubleSided = m.doubleSided;
+
         return material;
     }
 
-    // A material's texture: its index in mesh.textures (-1: none) and texture
-    // coordinate set. Each image is decoded once, when a material first uses it.
-    TextureReference texture(const tinygltf::TextureInfo& info, const std::string& name) {
+    // KHR_texture_transform of a texture reference: offset, rotation, scale, and the
+    // coordinate set it overrides with (shading.md §3a).
+    TextureTransform transform(const tinygltf::Value& object, const std::string& name,
+                               int& texCoord) const {
+        const std::string where = name + " KHR_texture_transform";
+        if (!object.IsObject()) fail(where + " must be an object");
+        TextureTransform t;
+        const auto pair = [&](const char* key, vec2 fallback) {
+            if (!object.Has(key)) return fallback;
+            const tinygltf::Value& value = object.Get(key);
+            if (!value.IsArray() || value.ArrayLen() != 2 || !value.Get(0).IsNumber() ||
+                !value.Get(1).IsNumber()) {
+                fail(where + " " + key + " must be 2 numbers");
+            }
+            const vec2 v(static_cast<float>(value.Get(0).GetNumberAsDouble()),
+                         static_cast<float>(value.Get(1).GetNumberAsDouble()));
+            if (!std::isfinite(v.x) || !std::isfinite(v.y))
+                fail(where + " " + key + " is beyond float range");
+            return v;
+        };
+        t.offset = pair("offset", t.offset);
+        t.scale = pair("scale", t.scale);
+        if (object.Has("rotation")) {
+            const tinygltf::Value& value = object.Get("rotation");
+            if (!value.IsNumber() || !std::isfinite(value.GetNumberAsDouble()))
+                fail(where + " rotation must be a number");
+            t.rotation = static_cast<float>(value.GetNumberAsDouble());
+        }
+        if (object.Has("texCoord")) {
+            if (!object.Get("texCoord").IsNumber()) fail(where + " texCoord must be a number");
+            texCoord = object.Get("texCoord").GetNumberAsInt();
+        }
+        return t;
+    }
+
+    // A material's texture: its index in mesh.textures (-1: none), texture coordinate set and
+    // transform. Each image is decoded once, when a material first uses it.
+    TextureReference texture(const TextureInfoText& info, const std::string& name) {
         if (info.index < 0) return {};
         if (static_cast<std::size_t>(info.index) >= model.textures.size()) {
             fail(name + " names texture " + std::to_string(info.index) + ", but the file has " +
                  std::to_string(model.textures.size()));
         }
-        if (info.texCoord < 0 || info.texCoord >= kTexCoordSets) {
-            warn(fileName + ": " + name + " reads TEXCOORD_" + std::to_string(info.texCoord) +
+        int texCoord = info.texCoord;
+        TextureTransform textureTransform;
+        if (info.transform != nullptr)
+            textureTransform = transform(*info.transform, name, texCoord);
+        if (texCoord < 0 || texCoord >= kTexCoordSets) {
+            warn(fileName + ": " + name + " reads TEXCOORD_" + std::to_string(texCoord) +
                  "; umbra reads TEXCOORD_0 and TEXCOORD_1 only, so it is ignored");
             return {};
-        }
-        if (info.extensions.count("KHR_texture_transform") && !warnedTransform) {
-            warn(fileName + ": ignoring KHR_texture_transform (textures are not offset, " +
-                 "rotated or scaled)");
-            warnedTransform = true;
         }
         const auto key = static_cast<std::size_t>(info.index);
         if (textureSlots.empty()) textureSlots.assign(model.textures.size(), -1);
@@ -122,11 +371,15 @@ private:
                     model.samplers[static_cast<std::size_t>(t.sampler)];
                 texture.wrapS = wrap(sampler.wrapS, textureName);
                 texture.wrapT = wrap(sampler.wrapT, textureName);
+                // shading.md §3a: magFilter only; minFilter's mipmaps are not made.
+                texture.filter = sampler.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST
+                                     ? Filter::Nearest
+                                     : Filter::Linear;
             }
             textureSlots[key] = static_cast<int>(mesh.textures.size());
             mesh.textures.push_back(texture);
         }
-        return {textureSlots[key], info.texCoord, {}};
+        return {textureSlots[key], texCoord, textureTransform};
     }
 
     Wrap wrap(int mode, const std::string& name) const {
@@ -180,9 +433,9 @@ private:
     const Warnings& warn;
     const ImageFileReader& readImageFile;
     Mesh& mesh;
-    bool warnedMaps = false;
-    bool warnedTransform = false;
     bool warnedSourceless = false;
+    bool warnedIorZero = false;
+    bool warnedAttenuation = false;
     std::uint64_t decodedTexels = 0;
     std::vector<int> textureSlots;  // model.textures -> mesh.textures, -1: not yet
     std::vector<int> imageSlots;    // model.images -> mesh.images
@@ -200,7 +453,16 @@ void readMaterials(const tinygltf::Model& model, const std::string& fileName, co
 }
 
 Material defaultGltfMaterial() {
-    return gltfMaterial({}, 1.0, 1.0, {}, 1.0, "default");
+    // glTF 2.0 §3.9.6: base colour 1, metallic 1, roughness 1, opaque, single-sided.
+    Material material;
+    material.name = "default";
+    material.diffuse = vec3(1.0f);
+    material.alpha = 1.0f;
+    material.metallicRoughness = MetallicRoughness{1.0f, 1.0f, 0.0f};
+    material.model = ShadingModel::Blinn;
+    material.fresnel = true;
+    material.doubleSided = false;
+    return material;
 }
 
 }  // namespace umbra
