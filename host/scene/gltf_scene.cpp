@@ -204,10 +204,13 @@ private:
         } else {
             reader.fail(lightName + " has an unknown type " + quotedText(l.type));
         }
+        // shading.md §8: D_L = S_L = C * I / pi, I in candela (point, spot) or lux
+        // (directional).
         const double intensity = std::isfinite(l.intensity) ? std::max(0.0, l.intensity) : 1.0;
-        const vec3 colour(static_cast<float>(std::max(0.0, numberOr(l.color, 0, 1.0)) * intensity),
-                          static_cast<float>(std::max(0.0, numberOr(l.color, 1, 1.0)) * intensity),
-                          static_cast<float>(std::max(0.0, numberOr(l.color, 2, 1.0)) * intensity));
+        const double scale = intensity / std::acos(-1.0);
+        const vec3 colour(static_cast<float>(std::max(0.0, numberOr(l.color, 0, 1.0)) * scale),
+                          static_cast<float>(std::max(0.0, numberOr(l.color, 1, 1.0)) * scale),
+                          static_cast<float>(std::max(0.0, numberOr(l.color, 2, 1.0)) * scale));
         light.diffuse = colour;
         light.specular = colour;
         light.position = origin(world);
@@ -309,6 +312,10 @@ Scene gltfScene(const GltfModel& model, const std::string& fileName) {
     frameModel(scene, fileName);
     if (model.camera) scene.camera = *model.camera;
     if (!model.lights.empty()) scene.lights = model.lights;
+    // shading.md §8: a glTF file on its own is tone-mapped (a glTF mesh in a JSON scene is
+    // not: that scene's own output rules).
+    scene.toneMap = ToneMap::PbrNeutral;
+    scene.exposure = 0.0f;
     return scene;
 }
 
