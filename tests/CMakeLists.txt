@@ -32,6 +32,7 @@ add_executable(umbra_unit_tests
   unit/test_scene_json.cpp
   unit/test_obj.cpp
   unit/test_gltf.cpp
+  unit/test_gltf_materials.cpp
   unit/test_gltf_accessors.cpp
   unit/test_scene_files.cpp
   unit/test_image.cpp

@@ -152,12 +152,14 @@ TEST_F(Gltf, HierarchyComposesTrsAndMatrixFromTheRoot) {
     EXPECT_FALSE(a.normals.has_value());  // no NORMAL: face normals
     EXPECT_FALSE(model.camera.has_value());
     EXPECT_TRUE(model.lights.empty());
-    // No material: the glTF default (white, metallic 1, roughness 1).
+    // No material: the glTF default (white, metallic 1, roughness 1; shading.md §8).
     ASSERT_EQ(model.mesh.materials.size(), 1u);
     EXPECT_EQ(a.material, 0);
     EXPECT_TRUE(near(model.mesh.materials[0].diffuse, {1, 1, 1}));
-    EXPECT_TRUE(near(model.mesh.materials[0].specular, {1, 1, 1}));
-    EXPECT_EQ(model.mesh.materials[0].shininess, 1.0f);
+    ASSERT_TRUE(model.mesh.materials[0].metallicRoughness.has_value());
+    EXPECT_EQ(model.mesh.materials[0].metallicRoughness->metallic, 1.0f);
+    EXPECT_EQ(model.mesh.materials[0].metallicRoughness->roughness, 1.0f);
+    EXPECT_FALSE(model.mesh.materials[0].doubleSided);
     EXPECT_TRUE(warnings.empty());
 }
 
@@ -376,8 +378,10 @@ TEST_F(Gltf, PunctualLightsArePlacedByTheirNodes) {
     EXPECT_EQ(spot.type, LightType::Spot);
     EXPECT_TRUE(near(spot.position, {1, 2, 3}));
     EXPECT_TRUE(near(spot.direction, {0, 1, 0}));
-    EXPECT_TRUE(near(spot.diffuse, {2, 1, 0.5f}));
-    EXPECT_TRUE(near(spot.specular, {2, 1, 0.5f}));
+    // shading.md §8: colour x intensity / pi.
+    const float pi = 3.14159265358979f;
+    EXPECT_TRUE(near(spot.diffuse, vec3(2, 1, 0.5f) / pi));
+    EXPECT_TRUE(near(spot.specular, vec3(2, 1, 0.5f) / pi));
     EXPECT_TRUE(near(spot.attenuation, {0, 0, 1}));
     ASSERT_TRUE(spot.range.has_value());
     EXPECT_FLOAT_EQ(*spot.range, 10.0f);
@@ -387,11 +391,11 @@ TEST_F(Gltf, PunctualLightsArePlacedByTheirNodes) {
     EXPECT_EQ(point.type, LightType::Point);
     EXPECT_TRUE(near(point.position, {0, 5, 0}));
     EXPECT_FALSE(point.range.has_value());
-    EXPECT_TRUE(near(point.diffuse, {1, 1, 1}));
+    EXPECT_TRUE(near(point.diffuse, vec3(1.0f / pi)));
     const Light& sun = model.lights[2];
     EXPECT_EQ(sun.type, LightType::Directional);
     EXPECT_TRUE(near(sun.direction, {0, 0, -1}));
-    EXPECT_TRUE(near(sun.diffuse, {3, 3, 3}));
+    EXPECT_TRUE(near(sun.diffuse, vec3(3.0f / pi)));
     // Rendered on its own, the file's lights replace the default rig.
     const Scene scene = gltfScene(model, "model.gltf");
     EXPECT_EQ(scene.lights.size(), 3u);
@@ -436,7 +440,7 @@ TEST_F(Gltf, NoCameraIsFramed) {
     EXPECT_EQ(scene.triangles.size(), 1u);
 }
 
-TEST_F(Gltf, MaterialsMapMetallicRoughnessToPhong) {
+TEST_F(Gltf, MaterialsKeepTheirMetallicRoughnessFactors) {
     std::string text = triangleModel(
         R"({"mesh":0})", "0",
         R"(,"materials":[{"pbrMetallicRoughness":{"baseColorFactor":[0.5,0.25,1,1],"metallicFactor":0,)"
@@ -446,15 +450,19 @@ TEST_F(Gltf, MaterialsMapMetallicRoughnessToPhong) {
     text.replace(text.find("\"POSITION\":0}"), 13, "\"POSITION\":0},\"material\":0");
     const GltfModel model = load(text);
     ASSERT_EQ(model.mesh.materials.size(), 2u);
+    // shading.md §8 (v2): the backends derive D_M, S_M, shininess and k_r from these at every
+    // hit, so that textures can vary them; v1's precomputed Phong values are gone.
     const Material& m = model.mesh.materials[0];
     EXPECT_TRUE(near(m.diffuse, {0.5f, 0.25f, 1}));
-    EXPECT_TRUE(near(m.ambient, {0.5f, 0.25f, 1}));
-    EXPECT_TRUE(near(m.specular, {0.04f, 0.04f, 0.04f}));
-    EXPECT_FLOAT_EQ(m.shininess, 30.0f);  // 2 / 0.5^4 - 2
+    ASSERT_TRUE(m.metallicRoughness.has_value());
+    EXPECT_EQ(m.metallicRoughness->metallic, 0.0f);
+    EXPECT_EQ(m.metallicRoughness->roughness, 0.5f);
+    EXPECT_EQ(m.model, ShadingModel::Blinn);
     EXPECT_TRUE(near(m.emissive, {4, 2, 0}));
     const Material& metal = model.mesh.materials[1];
-    EXPECT_TRUE(near(metal.specular, {0.5f, 0.25f, 1}));
-    EXPECT_FLOAT_EQ(metal.shininess, 1000.0f);
+    EXPECT_TRUE(near(metal.diffuse, {0.5f, 0.25f, 1}));
+    EXPECT_EQ(metal.metallicRoughness->metallic, 1.0f);
+    EXPECT_EQ(metal.metallicRoughness->roughness, 0.0f);
     EXPECT_EQ(model.mesh.triangles[0].material, 0);
     EXPECT_TRUE(warnings.empty());
 }
