@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -244,8 +245,9 @@ private:
                      "material");
             }
             warnedIorZero = true;
-        } else if (!(iorValue > 0.0) || iorValue > 1e6) {
-            fail(where + ".extensions.KHR_materials_ior.ior must be >= 1 (or 0)");
+        } else if (!(iorValue > 0.0) || iorValue > std::numeric_limits<float>::max()) {
+            // glTF asks for >= 1; umbra's own rule (scene-format.md) is > 0, which §7 handles.
+            fail(where + ".extensions.KHR_materials_ior.ior must be 0 or a positive float");
         } else {
             material.ior = static_cast<float>(iorValue);
         }

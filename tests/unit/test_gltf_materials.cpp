@@ -442,9 +442,11 @@ TEST_F(GltfMaterials, TransmissionIsThinUnlessAVolumeHasThickness) {
 TEST_F(GltfMaterials, IorFromKhrMaterialsIor) {
     const GltfModel loaded = load(model(
         R"([{"extensions":{"KHR_materials_ior":{"ior":1.33}}},{"extensions":{"KHR_materials_ior":{}}},)"
-        R"({"extensions":{"KHR_materials_ior":{"ior":0}}},{"extensions":{"KHR_materials_ior":{"ior":0}}}])"));
+        R"({"extensions":{"KHR_materials_ior":{"ior":0}}},{"extensions":{"KHR_materials_ior":{"ior":0}}},)"
+        R"({"extensions":{"KHR_materials_ior":{"ior":0.8}}}])"));
     const auto& m = loaded.mesh.materials;
     EXPECT_FLOAT_EQ(m[0].ior, 1.33f);
+    EXPECT_FLOAT_EQ(m[4].ior, 0.8f);  // below glTF's 1, but within umbra's > 0 (shading.md §7)
     EXPECT_FLOAT_EQ(m[1].ior, 1.5f);
     // 0, glTF's specular-glossiness compatibility mode, is not implemented: 1.5, one warning.
     EXPECT_FLOAT_EQ(m[2].ior, 1.5f);
@@ -453,8 +455,9 @@ TEST_F(GltfMaterials, IorFromKhrMaterialsIor) {
     EXPECT_NE(warnings[0].find("KHR_materials_ior ior 0"), std::string::npos) << warnings[0];
     const std::string message =
         error(model(R"([{"extensions":{"KHR_materials_ior":{"ior":-1}}}])"));
-    EXPECT_NE(message.find("materials[0].extensions.KHR_materials_ior.ior must be >= 1 (or 0)"),
-              std::string::npos)
+    EXPECT_NE(
+        message.find("materials[0].extensions.KHR_materials_ior.ior must be 0 or a positive float"),
+        std::string::npos)
         << message;
 }
 
