@@ -104,16 +104,15 @@ bool decodePngInto(PngSource& source, TextureImage& image) {
     }
     image.width = static_cast<int>(width);
     image.height = static_cast<int>(height);
+    // png_error longjmps: never from inside a catch handler, whose exception would leak.
+    bool allocated = true;
     try {
         image.rgba.resize(std::size_t{width} * height * 4);
-    } catch (...) {
-        png_error(png, "not enough memory");
-    }
-    try {
         source.rows.resize(height);
     } catch (...) {
-        png_error(png, "not enough memory");
+        allocated = false;
     }
+    if (!allocated) png_error(png, "not enough memory");
     for (png_uint_32 y = 0; y < height; ++y)
         source.rows[y] = image.rgba.data() + std::size_t{y} * width * 4;
     png_read_image(png, source.rows.data());

@@ -98,8 +98,8 @@ std::uint8_t reduced(std::uint16_t c) {
 
 TEST(DecodeImage16, GreyIsReducedTo8BitsNotEncodedAsIfLinear) {
     // 16448 = 0.251 of 65535: 64 once reduced (the 8-bit code that is sRGB-decoded later), not
-    // 137, its sRGB encoding, which libpng's simplified API gave when it took 16-bit data for
-    // linear.
+    // 136, libpng's sRGB encoding of 0.251, which its simplified API gave when it took 16-bit
+    // data for linear light.
     const std::vector<std::uint16_t> values = {0, 16448, 32768, 65535, 1000, 40000, 128, 65406};
     std::string row;
     for (std::uint16_t v : values) row += samples16({v});
@@ -136,7 +136,7 @@ TEST(DecodeImage16, RgbRgbaAndGreyAlphaAreReducedChannelByChannel) {
 
 TEST(DecodeImage16, PngGammaChunksAreIgnored) {
     // glTF 2.0: colour-space chunks must be ignored; a gAMA of 1.0 (100000) would otherwise make
-    // libpng re-encode 64 as 137.
+    // libpng re-encode 64 as 136 (checked with its simplified API).
     const std::string gamma = chunk("gAMA", bigEndian32(100000));
     const TextureImage eight =
         decodeImage(pngFile(1, 1, 8, 2, {std::string("\x40\x80\xff", 3)}, gamma), "gamma8.png");
