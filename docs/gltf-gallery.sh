@@ -41,7 +41,7 @@ convert_bin=""
 find_convert() {
     local c
     for c in "$(command -v convert || true)" /usr/bin/convert; do
-        if [ -n "$c" ] && "$c" -version 2>/dev/null | grep -q ImageMagick; then
+        if [ -n "$c" ] && "$c" -version 2>/dev/null | grep -q "^Version: ImageMagick"; then
             convert_bin="$c"
             return 0
         fi
@@ -63,13 +63,13 @@ font=(-font DejaVu-Sans)
 # A grey tile of the given size saying why there is no picture.
 placeholder() {  # WIDTH HEIGHT TEXT OUT
     "$convert_bin" -size "$1x$2" -background '#3a1a1a' -fill '#f0d0d0' "${font[@]}" \
-        -pointsize 12 -gravity center caption:"$3" "$4"
+        -pointsize 12 -gravity center caption:"$(echo "$3" | fold -s -w $(($1 / 8)))" "$4"
 }
 
 model_file() {  # NAME: the glTF of the model's one copied variant
     local f
-    for f in "$models_dir/$1/glTF/$1.gltf" "$models_dir/$1/glTF-Binary/$1.glb"; do
-        if [ -f "$f" ]; then echo "$f"; return 0; fi
+    for f in "scenes/models/gltf/$1/glTF/$1.gltf" "scenes/models/gltf/$1/glTF-Binary/$1.glb"; do
+        if [ -f "$root/$f" ]; then echo "$f"; return 0; fi
     done
     return 1
 }
@@ -104,7 +104,7 @@ for name in "${models[@]}"; do
         status="no model"
     fi
     if [ "$rc" -ne 0 ]; then
-        reason="$(grep -v 'warning:' "$log" | tail -n 1 || true)"
+        reason="$(grep -v 'warning:' "$log" | tail -n 1 | sed "s|^umbra: ||; s|^$file: ||" || true)"
         [ "$rc" -eq 124 ] && reason="timed out after ${limit} s"
         [ -n "$reason" ] || reason="exit status $rc"
         rm -f "$render"
@@ -128,7 +128,8 @@ for name in "${models[@]}"; do
     if [ "$warnings" -gt 0 ]; then note=", $warnings warnings"; fi
     printf '%-32s %4d.%d s  %s%s\n' "$name" $((ms / 1000)) $((ms % 1000 / 100)) "$status" "$note"
 done
-total=$(du -cb "${models[@]/#/$out_dir/}" 2>/dev/null | tail -n 1 | cut -f 1)
+total=0
+for name in "${models[@]}"; do total=$((total + $(stat -c %s "$out_dir/$name.png"))); done
 echo "${#models[@]} models in $((SECONDS - start)) s (height $height, $samples samples," \
     "$backend backend), $((total / 1024)) KiB in $out_dir"
 if [ ${#failed[@]} -gt 0 ]; then
