@@ -9,10 +9,10 @@
 # binary, default build/default/umbra), HEIGHT (200), SAMPLES (4), BACKEND (gpu; cpu also
 # works), TIMEOUT (seconds per render, 180). A model that does not render (umbra refuses it,
 # crashes or times out) gets a tile with umbra's message instead, and the script goes on;
-# it exits 1 at the end if any did. Needs ImageMagick (montage, convert, identify), which
-# only these pictures use: installed here when missing, not by cmake/install-deps.sh.
-# Renders take the CPU: on a shared machine run it as
-# `flock /tmp/umbra-build.lock docs/gltf-gallery.sh`.
+# it exits 1 at the end if any did. It prints each model's time and umbra's warnings, and
+# the total. Needs ImageMagick (montage, convert, identify), which only these pictures use:
+# installed here when missing, not by cmake/install-deps.sh. Renders take the CPU: on a
+# shared machine run it as `flock /tmp/umbra-build.lock docs/gltf-gallery.sh`.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 umbra="${UMBRA:-$root/build/default/umbra}"
@@ -85,7 +85,7 @@ for name in "${models[@]}"; do
     # The render takes the screenshot's aspect ratio (even width, within 1:2 .. 2:1).
     width=$((height * 4 / 3))
     if [ -n "$shot" ]; then
-        read -r sw sh < <(identify -format '%w %h\n' "${shot}[0]" | head -n 1)
+        read -r sw sh < <(identify -quiet -format '%w %h\n' "${shot}[0]" | head -n 1)
         width=$(((height * sw / sh + 1) / 2 * 2))
         width=$((width < height / 2 ? height / 2 : width > height * 2 ? height * 2 : width))
     fi
@@ -98,7 +98,7 @@ for name in "${models[@]}"; do
     if file="$(model_file "$name")"; then
         (cd "$root" && timeout "$limit" "$umbra" render "$file" -o "$render" \
             --width "$width" --height "$height" --samples "$samples" --backend "$backend" \
-            --quiet) 2>"$log" || rc=$?
+            >/dev/null) 2>"$log" || rc=$?
     else
         placeholder "$width" "$height" "no model $name in scenes/models/gltf" "$render"
         status="no model"
@@ -112,21 +112,26 @@ for name in "${models[@]}"; do
         status="failed: $reason"
     fi
     if [ -n "$shot" ]; then
-        "$convert_bin" "${shot}[0]" -resize "x$height" "$reference"
+        "$convert_bin" -quiet "${shot}[0]" -resize "x$height" "$reference"
     else
         placeholder "$width" "$height" "no screenshot/ for $name" "$reference"
     fi
     [ "$status" = "ok" ] || failed+=("$name")
-    # One row: the two pictures at one height, labelled, the model's name above.
+    # One row: the two pictures at one height, labelled, the model's name above (as wide
+    # as it needs: a tall screenshot makes a narrow pair).
     montage -label umbra "$render" -label Khronos "$reference" "${font[@]}" -pointsize 12 \
-        -title "$name" -tile 2x1 -geometry "x$height+3+3" -background '#1a1a1a' \
-        -fill '#dddddd' -define png:compression-level=9 "$work/$name-row.png"
+        -tile 2x1 -geometry "x$height+3+3" -background '#1a1a1a' -fill '#dddddd' \
+        "$work/$name-pair.png"
+    "$convert_bin" -background '#1a1a1a' -fill '#dddddd' "${font[@]}" -pointsize 18 \
+        \( label:"$name" -bordercolor '#1a1a1a' -border 8x4 \) "$work/$name-pair.png" \
+        -gravity center -append -define png:compression-level=9 "$work/$name-row.png"
     mv "$work/$name-row.png" "$out_dir/$name.png"
     warnings=$(grep -c 'warning:' "$log" || true)
     ms=$((($(date +%s%N) - t0) / 1000000))
     note=""
     if [ "$warnings" -gt 0 ]; then note=", $warnings warnings"; fi
     printf '%-32s %4d.%d s  %s%s\n' "$name" $((ms / 1000)) $((ms % 1000 / 100)) "$status" "$note"
+    grep 'warning:' "$log" | sed "s|^umbra: warning: ||; s|^$file: ||; s|^|    |" || true
 done
 total=0
 for name in "${models[@]}"; do total=$((total + $(stat -c %s "$out_dir/$name.png"))); done
