@@ -124,7 +124,8 @@ for name in "${models[@]}"; do
         "$work/$name-pair.png"
     "$convert_bin" -background '#1a1a1a' -fill '#dddddd' "${font[@]}" -pointsize 18 \
         \( label:"$name" -bordercolor '#1a1a1a' -border 8x4 \) "$work/$name-pair.png" \
-        -gravity center -append -define png:compression-level=9 "$work/$name-row.png"
+        -gravity center -append -strip -define png:exclude-chunks=date,time \
+        -define png:compression-level=9 "$work/$name-row.png"
     mv "$work/$name-row.png" "$out_dir/$name.png"
     warnings=$(grep -c 'warning:' "$log" || true)
     ms=$((($(date +%s%N) - t0) / 1000000))
