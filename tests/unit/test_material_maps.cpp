@@ -1,14 +1,20 @@
 // shading.md §3a (texture transforms, nearest filtering, linear data textures), §3b (normal,
 // occlusion and metallic-roughness maps) and §8 (glTF materials derived at the hit), on both
 // backends, against values worked out here from the formulas.
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "pack/pack.h"
+#include "scene/scene.h"
 #include "support/both_backends.h"
 
 namespace umbra {
@@ -263,6 +269,57 @@ TEST_P(TextureTransforms, NearestTakesTheTexelAroundTheCoordinateLinearBlends) {
     expectVec(sample({0.49f, 0.25f}, {}, Filter::Linear), {0.52f, 0.48f, 0.0f}, kEps);
     // Wrapping applies to the nearest texel too.
     expectVec(sample({1.9f, -0.1f}, {}, Filter::Nearest), kWhite, kEps);
+}
+
+// ---- §8 through the glTF loader -----------------------------------------------------------
+
+// A glTF file of one triangle in z = 0 facing +z around the origin, without a material (so
+// glTF's default: white metal, roughness 1), a camera at (0, 0, 5) looking along -z, and a
+// point light of `candela` cd at (0, 0, d): loaded as a glTF on its own, one pixel and one
+// sample, no tone map.
+Scene gltfWithPointLight(float candela, float d) {
+    namespace fs = std::filesystem;
+    const fs::path folder = fs::temp_directory_path() /
+                            ("umbra-material-maps-" + std::to_string(getpid()));
+    fs::create_directories(folder);
+    const float positions[] = {-1, -1, 0, 1, -1, 0, 0, 1, 0};
+    std::ofstream(folder / "tri.bin", std::ios::binary)
+        .write(reinterpret_cast<const char*>(positions), sizeof positions);
+    std::ofstream(folder / "lit.gltf")
+        << R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0,1,2]}],)"
+        << R"("nodes":[{"mesh":0},{"camera":0,"translation":[0,0,5]},)"
+        << R"({"translation":[0,0,)" << d << R"(],"extensions":{"KHR_lights_punctual":{"light":0}}}],)"
+        << R"("cameras":[{"type":"perspective","perspective":{"yfov":0.5,"znear":0.1}}],)"
+        << R"("extensionsUsed":["KHR_lights_punctual"],)"
+        << R"("extensions":{"KHR_lights_punctual":{"lights":[{"type":"point","intensity":)"
+        << candela << R"(}]}},)"
+        << R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+        << R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3",)"
+        << R"("min":[-1,-1,0],"max":[1,1,0]}],)"
+        << R"("bufferViews":[{"buffer":0,"byteLength":36}],)"
+        << R"("buffers":[{"uri":"tri.bin","byteLength":36}]})";
+    Scene scene = loadScene(folder / "lit.gltf", [](const std::string&) {});
+    fs::remove_all(folder);
+    scene.camera.width = 1;
+    scene.camera.height = 1;
+    scene.samples = 1;  // the one ray through the pixel's centre, along -z
+    scene.toneMap = ToneMap::None;
+    return scene;
+}
+
+class GltfLighting : public test::BothBackends {};
+UMBRA_ON_BOTH_BACKENDS(GltfLighting);
+
+TEST_P(GltfLighting, ACandelaPointLightIsDividedByPiAndFallsOffWithDistanceSquared) {
+    // Head-on, H = N: the default material's highlight is S_L ⊗ S_M = I/π ⊗ 1 at 1/d², and
+    // as a metal it has no diffuse or ambient term (D_M = A_M = 0) and, fully rough, no
+    // reflection.
+    for (const float d : {2.0f, 4.0f}) {
+        const Scene scene = gltfWithPointLight(10.0f, d);
+        ASSERT_EQ(scene.lights.size(), 1u);
+        const double expected = 10.0 / std::numbers::pi / (d * d);
+        expectVec(renderOnePixel(scene), vec3(static_cast<float>(expected)), 1e-6f);
+    }
 }
 
 }  // namespace
