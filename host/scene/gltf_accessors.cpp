@@ -23,6 +23,8 @@ int componentsOf(int type) {
             return 3;
         case TINYGLTF_TYPE_VEC4:
             return 4;
+        case TINYGLTF_TYPE_MAT4:
+            return 16;  // columns of 4, never padded (§3.6.2.4 pads only MAT2, MAT3)
         default:
             return 0;
     }
@@ -69,12 +71,21 @@ std::vector<double> AccessorReader::floats(int index, int components,
     if (componentsOf(accessor.type) != components) {
         fail(name + " must have " + std::to_string(components) + " components");
     }
-    std::vector<double> values(accessor.count * static_cast<std::size_t>(components), 0.0);
+    if (accessor.count * static_cast<std::size_t>(components) > kMaxAccessorNumbers) {
+        fail(name + " has more than 2^28 numbers");
+    }
     const int size = componentSize(accessor.componentType, name);
     const std::size_t element = static_cast<std::size_t>(size * components);
+    // The view's range is checked before the values are allocated: a count that the buffer
+    // does not hold costs nothing.
+    std::pair<const unsigned char*, std::size_t> view{nullptr, 0};
     if (accessor.bufferView >= 0) {
-        const auto [data, stride] =
-            elements(accessor.bufferView, accessor.byteOffset, accessor.count, element, true, name);
+        view = elements(accessor.bufferView, accessor.byteOffset, accessor.count, element, true,
+                        name);
+    }
+    std::vector<double> values(accessor.count * static_cast<std::size_t>(components), 0.0);
+    if (accessor.bufferView >= 0) {
+        const auto [data, stride] = view;
         for (std::size_t i = 0; i < accessor.count; ++i) {
             for (int c = 0; c < components; ++c) {
                 values[i * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)] =

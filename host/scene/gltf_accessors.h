@@ -15,6 +15,9 @@ namespace umbra {
 
 // A bound on the elements of one accessor.
 inline constexpr std::size_t kMaxAccessorCount = std::size_t{1} << 26;
+// A bound on the numbers of one accessor read as floats (2 GiB of doubles): 2^26 VEC4s, or
+// 2^24 MAT4s.
+inline constexpr std::size_t kMaxAccessorNumbers = std::size_t{1} << 28;
 
 class AccessorReader {
 public:
@@ -24,19 +27,23 @@ public:
 
     [[noreturn]] void fail(const std::string& what) const;
 
-    // Accessor `index`'s elements as `components` numbers each, in order (normalized integers
-    // mapped to [0, 1] or [-1, 1]; byteStride and sparse substitution applied). `what` names
-    // it in messages ("POSITION").
+    // Accessor `index`'s elements as `components` numbers each (16 for MAT4), in order
+    // (normalized integers mapped to [0, 1] or [-1, 1]; byteStride and sparse substitution
+    // applied). `what` names it in messages ("POSITION").
     std::vector<double> floats(int index, int components, const std::string& what) const;
 
     // An index accessor: SCALAR of unsigned byte, short or int.
     std::vector<std::uint32_t> indices(int index) const;
 
-    // The components per element of accessor `index` (SCALAR 1 to VEC4 4; 0 for matrices).
+    // The components per element of accessor `index` (SCALAR 1 to VEC4 4, MAT4 16 in column
+    // order; 0 for MAT2 and MAT3).
     int components(int index, const std::string& what) const;
 
-private:
+    // Accessor `index` itself, its index and element count checked, for a caller's own checks
+    // of its componentType or count.
     const tinygltf::Accessor& checkedAccessor(int index, const std::string& what) const;
+
+private:
     int componentSize(int type, const std::string& name) const;
     std::pair<const unsigned char*, std::size_t> elements(int viewIndex, std::size_t offset,
                                                           std::size_t count, std::size_t element,
