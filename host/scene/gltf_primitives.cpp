@@ -1,14 +1,16 @@
 // The triangles of one glTF primitive (§3.7.2.1) from its accessors: positions, unit
-// normals, two texture coordinate sets and vertex colours (with their alpha) per corner, in
-// the primitive's index order.
+// normals and tangents, two texture coordinate sets and vertex colours (with their alpha) per
+// corner, in the primitive's index order.
 #include "scene/gltf_primitives.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include <glm/geometric.hpp>
 
+#include "scene/mesh.h"
 #include "scene/scene_files.h"
 
 namespace umbra {
@@ -23,19 +25,20 @@ float unitClamped(double value) {
 
 void appendTriangles(const tinygltf::Model& model, const AccessorReader& reader,
                      const tinygltf::Primitive& primitive, int mode, int material,
-                     const std::string& name, std::vector<Triangle>& triangles) {
+                     const std::string& name, std::vector<Triangle>& triangles,
+                     const VertexPose& pose) {
     const auto position = primitive.attributes.find("POSITION");
     if (position == primitive.attributes.end()) return;  // glTF: then it is not rendered
-    const std::vector<double> positions = reader.floats(position->second, 3, "POSITION");
-    const std::size_t vertices = positions.size() / 3;
-    for (double v : positions) {
+    PrimitiveVertices read;
+    read.positions = reader.floats(position->second, 3, "POSITION");
+    const std::size_t vertices = read.positions.size() / 3;
+    for (double v : read.positions) {
         if (!std::isfinite(v)) reader.fail(name + ": a POSITION is not a finite number");
     }
-    std::vector<double> normals;
     const auto normal = primitive.attributes.find("NORMAL");
     if (normal != primitive.attributes.end()) {
-        normals = reader.floats(normal->second, 3, "NORMAL");
-        if (normals.size() != positions.size()) {
+        read.normals = reader.floats(normal->second, 3, "NORMAL");
+        if (read.normals.size() != read.positions.size()) {
             reader.fail(name + ": NORMAL and POSITION have different counts");
         }
     }
@@ -78,6 +81,36 @@ void appendTriangles(const tinygltf::Model& model, const AccessorReader& reader,
     }
     const std::vector<double> colors =
         colorComponents ? perVertex("COLOR_0", colorComponents) : std::vector<double>();
+    // TANGENT (§3.7.2.1): xyz a unit tangent, w the bitangent's sign; float, or normalized
+    // signed byte or short (KHR_mesh_quantization).
+    if (const auto tangent = primitive.attributes.find("TANGENT");
+        tangent != primitive.attributes.end()) {
+        const tinygltf::Accessor& accessor = reader.checkedAccessor(tangent->second, "TANGENT");
+        const bool normalizedInteger =
+            accessor.normalized && (accessor.componentType == TINYGLTF_COMPONENT_TYPE_BYTE ||
+                                    accessor.componentType == TINYGLTF_COMPONENT_TYPE_SHORT);
+        if (accessor.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT && !normalizedInteger) {
+            reader.fail(name + ": TANGENT must be float or normalized signed byte or short");
+        }
+        read.tangents = perVertex("TANGENT", 4);
+    }
+    if (pose) {
+        pose(read);
+        if (read.positions.size() != 3 * vertices ||
+            (!read.normals.empty() && read.normals.size() != 3 * vertices) ||
+            (!read.tangents.empty() && read.tangents.size() != 4 * vertices) ||
+            (!read.mirrored.empty() && read.mirrored.size() != vertices)) {
+            reader.fail(name + ": the pose changed the vertex count");
+        }
+        for (double v : read.positions) {
+            if (!(std::fabs(v) <= std::numeric_limits<float>::max())) {
+                reader.fail(name + ": a skinned or morphed POSITION is out of float range");
+            }
+        }
+    }
+    const std::vector<double>& positions = read.positions;
+    const std::vector<double>& normals = read.normals;
+    const std::vector<double>& tangents = read.tangents;
     std::vector<std::uint32_t> order;
     if (primitive.indices >= 0) {
         order = reader.indices(primitive.indices);
@@ -116,6 +149,24 @@ void appendTriangles(const tinygltf::Model& model, const AccessorReader& reader,
             }
             if (usable) t.normals = n;
         }
+        if (!tangents.empty()) {
+            std::array<vec4, 3> tangent;
+            bool usable = true;
+            for (int k = 0; k < 3; ++k) {
+                const double* at = &tangents[4 * ids[k]];
+                const glm::dvec3 v(at[0], at[1], at[2]);
+                const double length = glm::length(v);
+                if (!(length > 0.0) || !std::isfinite(length)) {
+                    usable = false;
+                } else {
+                    // §3.7.2.1: w is the bitangent's sign, +1 or -1.
+                    tangent[static_cast<std::size_t>(k)] =
+                        vec4(vec3(v / length), at[3] < 0.0 ? -1.0f : 1.0f);
+                }
+            }
+            // Without a usable tangent a normal map derives one (shading.md §3b).
+            if (usable) t.tangents = tangent;
+        }
         for (int set = 0; set < kTexCoordSets; ++set) {
             if (texcoords[set].empty()) continue;
             std::array<glm::vec2, 3> uv;
@@ -140,6 +191,10 @@ void appendTriangles(const tinygltf::Model& model, const AccessorReader& reader,
             }
             t.colors = rgb;
             if (stride == 4) t.alphas = alpha;  // VEC3: no alpha, which reads as 1
+        }
+        if (!read.mirrored.empty() &&
+            int(read.mirrored[a]) + int(read.mirrored[b]) + int(read.mirrored[c]) >= 2) {
+            reverseWinding(t);  // as transformMesh does for a mirroring node (mesh.h)
         }
         triangles.push_back(t);
     };

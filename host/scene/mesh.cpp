@@ -70,6 +70,17 @@ bool transformMesh(Mesh& mesh, const glm::dmat4& matrix) {
                 normal = length > 0.0 ? vec3(n / length) : normal;
             }
         }
+        if (triangle.tangents) {
+            for (vec4& tangent : *triangle.tangents) {
+                // A tangent lies in the surface: it moves as a direction, by the matrix itself.
+                const glm::dvec3 t = linear * glm::dvec3(vec3(tangent));
+                const double length = glm::length(t);
+                if (length > 0.0) tangent = vec4(vec3(t / length), tangent.w);
+                // Mirrored, B = w cross(N, T) (shading.md §3b) must stay the image of the
+                // bitangent: cross(M^-T N, M T) turns the other way, so w does too.
+                if (mirrored) tangent.w = -tangent.w;
+            }
+        }
     }
     if (mirrored) {
         // Mirroring turns counter-clockwise into clockwise: swap corners 1 and 2 back.
@@ -87,6 +98,7 @@ void reverseWinding(Triangle& triangle) {
     }
     if (triangle.colors) std::swap((*triangle.colors)[1], (*triangle.colors)[2]);
     if (triangle.alphas) std::swap((*triangle.alphas)[1], (*triangle.alphas)[2]);
+    if (triangle.tangents) std::swap((*triangle.tangents)[1], (*triangle.tangents)[2]);
 }
 
 void addMesh(Scene& scene, const Mesh& mesh, std::optional<int> material) {

@@ -30,10 +30,11 @@ struct MeshTransform {
 // translate * Rz * Ry * Rx * scale. Multiples of 90 degrees rotate exactly.
 glm::dmat4 transformMatrix(const MeshTransform& transform);
 
-// Moves the mesh by `matrix`: positions by it, normals by its inverse transpose
-// (normalized); a negative determinant swaps two corners of every triangle so that the
-// front stays the counter-clockwise side. False, and the mesh unchanged, when a vertex would
-// leave float range.
+// Moves the mesh by `matrix`: positions by it, normals by its inverse transpose, tangents'
+// xyz by its upper 3x3 (each normalized); a negative determinant swaps two corners of every
+// triangle so that the front stays the counter-clockwise side, and negates each tangent's w
+// so that the bitangent w·cross(N, T) is the mirror image of the one before. False, and the
+// mesh unchanged, when a vertex would leave float range.
 bool transformMesh(Mesh& mesh, const glm::dmat4& matrix);
 
 // Swaps corners 1 and 2 with all they carry: the other side becomes the front.
