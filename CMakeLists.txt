@@ -66,6 +66,8 @@ add_library(umbra_scene STATIC
   host/scene/gltf.cpp
   host/scene/gltf_accessors.cpp
   host/scene/gltf_primitives.cpp
+  host/scene/gltf_skin.cpp
+  host/scene/gltf_animation.cpp
   host/scene/gltf_materials.cpp
   host/scene/gltf_scene.cpp
   host/scene/scene_files.cpp

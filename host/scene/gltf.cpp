@@ -245,7 +245,8 @@ void precheck(const std::string& json, const std::string& fileName) {
 
 }  // namespace
 
-GltfModel loadGltf(const std::filesystem::path& file, const Warnings& warn) {
+GltfModel loadGltf(const std::filesystem::path& file, const Warnings& warn,
+                   const GltfOptions& options) {
     const std::string fileName = file.string();
     const std::string extension = lowercaseExtension(file);
     const bool binary = extension == ".glb";
@@ -286,7 +287,8 @@ GltfModel loadGltf(const std::filesystem::path& file, const Warnings& warn) {
         }
     }
     return buildGltfModel(model, fileName, warn,
-                          [&folder](const std::string& uri) { return folder.readUri(uri); });
+                          [&folder](const std::string& uri) { return folder.readUri(uri); },
+                          options);
 }
 
 }  // namespace umbra

@@ -41,8 +41,26 @@ void printWarning(const std::string& message) {
     std::cerr << "umbra: warning: " << line << '\n';
 }
 
-Scene loadScene(const std::filesystem::path& file, const Warnings& warn) {
+namespace {
+
+// The flag that set the first of `gltf`'s choices, for a message.
+std::string firstGltfFlag(const GltfOptions& gltf) {
+    if (gltf.camera) return "--camera " + std::to_string(*gltf.camera);
+    if (gltf.scene) return "--scene " + std::to_string(*gltf.scene);
+    if (gltf.time) return "--time";
+    return "--animation " + std::to_string(gltf.animation.value_or(0));
+}
+
+}  // namespace
+
+Scene loadScene(const std::filesystem::path& file, const Warnings& warn,
+                const GltfOptions& gltf) {
     const std::string extension = lowercaseExtension(file);
+    if (!gltf.empty() && extension != ".gltf" && extension != ".glb") {
+        // cli.md: the glTF choices are for a glTF file rendered on its own.
+        throw InputError(firstGltfFlag(gltf) + ": only for a .gltf or .glb file rendered on " +
+                         "its own, not " + quotedText(file.filename().string()));
+    }
     if (extension == ".json") return loadSceneJson(file, warn);
     if (extension == ".obj") {
         // cli.md: a model on its own, with framing.h's camera and lights.
@@ -53,7 +71,7 @@ Scene loadScene(const std::filesystem::path& file, const Warnings& warn) {
     }
     if (extension == ".gltf" || extension == ".glb") {
         // Its own camera and KHR_lights_punctual lights where it has them (gltf.h).
-        return gltfScene(loadGltf(file, warn), file.string());
+        return gltfScene(loadGltf(file, warn, gltf), file.string());
     }
     failInput(file.string(), "unknown scene format " + quotedText(extension) +
                                  " (use .json, .gltf, .glb or .obj)");

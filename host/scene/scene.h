@@ -197,10 +197,22 @@ int samplesPerAxis(int samples);
 using Warnings = std::function<void(const std::string&)>;
 void printWarning(const std::string& message);
 
+// What to take from a glTF file rendered on its own (cli.md --scene, --camera; README
+// --time, --animation). Empty: its default scene, its first camera, the static pose.
+struct GltfOptions {
+    std::optional<int> scene;      // an index into its `scenes`
+    std::optional<int> camera;     // the N-th camera its scene meets, depth first
+    std::optional<double> time;    // seconds: sample an animation there before skinning
+    std::optional<int> animation;  // which one (default 0); only with `time`
+    bool empty() const { return !scene && !camera && !time && !animation; }
+};
+
 // Loads a scene file, choosing the loader by extension: a .json scene, or an .obj model
 // with the default framing and lights of framing.h. Throws InputError with one line
-// naming the file (and the JSON path, or the line, where there is one).
-Scene loadScene(const std::filesystem::path& file, const Warnings& warn = printWarning);
+// naming the file (and the JSON path, or the line, where there is one). `gltf` applies to
+// a .gltf / .glb file only: for any other it is an InputError naming the first flag set.
+Scene loadScene(const std::filesystem::path& file, const Warnings& warn = printWarning,
+                const GltfOptions& gltf = {});
 
 // The built-in default scene (scenes/default.json, embedded at build time).
 Scene defaultScene();
