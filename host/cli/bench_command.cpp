@@ -23,6 +23,7 @@ struct BenchOptions {
     int frames = 10;
     int warmup = 2;
     SceneOverrides overrides;
+    GltfFlags gltf;
     GpuFlags gpu;                       // the baseline variant, and the device of all
     std::vector<std::string> variants;  // "NAME: FLAGS", each
     unsigned threads = 0;
@@ -108,7 +109,7 @@ int runBench(const BenchOptions& options) {
     // Flags are checked before the scene is loaded and packed, which may take seconds.
     const std::vector<Variant> variants = gpu ? variantsOf(options) : std::vector<Variant>{};
 
-    Scene scene = loadSceneOrDefault(options.scene, options.quiet);
+    Scene scene = loadSceneOrDefault(options.scene, options.quiet, options.gltf.options);
     options.overrides.applyTo(scene);
     const PackedScene packed = pack(scene);
 
@@ -183,6 +184,7 @@ Command addBenchCommand(CLI::App& app) {
         ->check(CLI::Range(0, 100000))
         ->capture_default_str();
     options->overrides.addTo(*bench);
+    options->gltf.addTo(*bench);
     options->gpu.addTo(*bench);
     bench->add_option("--variant", options->variants,
                       "\"NAME: FLAGS\": another shader variant, run interleaved with the "

@@ -49,13 +49,22 @@ struct SceneOverrides {
     void applyTo(Scene& scene) const;  // throws InputError for a bad sample count
 };
 
+// The glTF choices of a model rendered on its own: --camera N and --scene N (cli.md), and
+// --time SECONDS with --animation N (README). Bad usage for any other input (scene.h).
+struct GltfFlags {
+    GltfOptions options;
+
+    void addTo(CLI::App& command);
+};
+
 // The backend that --backend names: "gpu", on the device and with the shader of `gpu`, or
 // "cpu", the CPU reference with `threads` threads (0: every core).
 std::unique_ptr<Backend> makeBackend(const std::string& name, const GpuFlags& gpu,
                                      unsigned threads = 0);
 
-// SCENE, or the built-in default scene when it is empty.
+// SCENE, or the built-in default scene when it is empty (then `gltf` must be empty).
 // `quiet` (cli.md --quiet) drops the loaders' warnings.
-Scene loadSceneOrDefault(const std::string& scene, bool quiet = false);
+Scene loadSceneOrDefault(const std::string& scene, bool quiet = false,
+                         const GltfOptions& gltf = {});
 
 }  // namespace umbra::cli

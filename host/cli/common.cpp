@@ -1,6 +1,7 @@
 // Flags and steps that several commands share.
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdlib>
 #include <utility>
 
@@ -106,6 +107,43 @@ void SceneOverrides::applyTo(Scene& scene) const {
     if (maxDepth) scene.maxDepth = *maxDepth;
 }
 
+namespace {
+
+// A finite number of seconds. Not CLI11's own double parse, which takes "nan" and "inf".
+const CLI::Validator kSeconds(
+    [](std::string& text) {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(value))
+            return text + " is not a finite number of seconds";
+        return std::string();
+    },
+    "SECONDS");
+
+}  // namespace
+
+void GltfFlags::addTo(CLI::App& command) {
+    command
+        .add_option("--camera", options.camera,
+                    "glTF on its own: the N-th camera of its scene, depth first (default 0)")
+        ->check(CLI::NonNegativeNumber);
+    command
+        .add_option("--scene", options.scene,
+                    "glTF on its own: scene N of its scenes (default: its default scene)")
+        ->check(CLI::NonNegativeNumber);
+    CLI::Option* time =
+        command
+            .add_option("--time", options.time,
+                        "glTF on its own: pose it as the animation has it at SECONDS (default: "
+                        "the static pose, no animation)")
+            ->check(kSeconds);
+    command
+        .add_option("--animation", options.animation,
+                    "glTF on its own, with --time: which animation (default 0)")
+        ->check(CLI::NonNegativeNumber)
+        ->needs(time);
+}
+
 std::unique_ptr<Backend> makeBackend(const std::string& name, const GpuFlags& gpu,
                                      unsigned threads) {
     if (name == "gpu") return std::make_unique<VulkanRenderer>(gpu.options());
@@ -113,9 +151,16 @@ std::unique_ptr<Backend> makeBackend(const std::string& name, const GpuFlags& gp
     throw InputError("--backend " + name + ": expected gpu or cpu");
 }
 
-Scene loadSceneOrDefault(const std::string& scene, bool quiet) {
-    if (scene.empty()) return defaultScene();
-    return loadScene(scene, quiet ? Warnings([](const std::string&) {}) : Warnings(printWarning));
+Scene loadSceneOrDefault(const std::string& scene, bool quiet, const GltfOptions& gltf) {
+    if (scene.empty()) {
+        if (!gltf.empty()) {
+            throw InputError("--camera, --scene, --time and --animation are for a .gltf or .glb "
+                             "file rendered on its own, not the built-in default scene");
+        }
+        return defaultScene();
+    }
+    return loadScene(scene, quiet ? Warnings([](const std::string&) {}) : Warnings(printWarning),
+                     gltf);
 }
 
 }  // namespace umbra::cli

@@ -21,6 +21,7 @@ struct CompareOptions {
     std::string scene;
     std::string report;
     SceneOverrides overrides;
+    GltfFlags gltf;
     GpuFlags gpu;
 };
 
@@ -40,7 +41,7 @@ BackendImages renderAll(Backend& backend, const PackedScene& packed) {
 }
 
 int runCompare(const CompareOptions& options) {
-    Scene scene = loadSceneOrDefault(options.scene);
+    Scene scene = loadSceneOrDefault(options.scene, false, options.gltf.options);
     options.overrides.applyTo(scene);
     const PackedScene packed = pack(scene);
 
@@ -103,6 +104,7 @@ Command addCompareCommand(CLI::App& app) {
     compare->add_option("SCENE", options->scene, "a .json scene (default: the built-in one)");
     compare->add_option("--report", options->report, "write gpu.png, cpu.png and diff.png here");
     options->overrides.addTo(*compare);
+    options->gltf.addTo(*compare);
     options->gpu.addTo(*compare);
     return [options] { return runCompare(*options); };
 }

@@ -22,6 +22,7 @@ struct RenderOptions {
     std::string output;
     std::string backend = "gpu";
     SceneOverrides overrides;
+    GltfFlags gltf;
     std::optional<std::string> encoding;
     std::optional<std::string> aov;
     GpuFlags gpu;
@@ -51,7 +52,7 @@ int runRender(const RenderOptions& options) {
         throw InputError("-o " + output.string() + ": unknown image format \"" +
                          output.extension().string() + "\" (use .png, .ppm or .pfm)");
     }
-    Scene scene = loadSceneOrDefault(options.scene, options.quiet);
+    Scene scene = loadSceneOrDefault(options.scene, options.quiet, options.gltf.options);
     options.overrides.applyTo(scene);
     if (options.encoding) {
         scene.encoding = *options.encoding == "srgb" ? Encoding::Srgb : Encoding::Linear;
@@ -110,6 +111,7 @@ Command addRenderCommand(CLI::App& app) {
         ->check(CLI::IsMember({"gpu", "cpu"}))
         ->capture_default_str();
     options->overrides.addTo(*render);
+    options->gltf.addTo(*render);
     render->add_option("--encoding", options->encoding, "8-bit encoding: linear or srgb")
         ->check(CLI::IsMember({"linear", "srgb"}));
     render
