@@ -33,6 +33,7 @@ add_executable(umbra_unit_tests
   unit/test_obj.cpp
   unit/test_gltf.cpp
   unit/test_gltf_accessors.cpp
+  unit/test_gltf_pose.cpp
   unit/test_scene_files.cpp
   unit/test_image.cpp
   unit/test_pack.cpp

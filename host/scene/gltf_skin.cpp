@@ -80,7 +80,8 @@ std::vector<glm::dmat4> jointMatrices(const tinygltf::Model& model, const Access
         }
         // §5.28: at least one matrix per joint; checked before anything is read.
         if (accessor.count < skin.joints.size()) {
-            reader.fail(what + " has " + std::to_string(accessor.count) + " matrices for " +
+            reader.fail(what + " has " + std::to_string(accessor.count) +
+                        (accessor.count == 1 ? " matrix" : " matrices") + " for " +
                         std::to_string(skin.joints.size()) + " joints");
         }
         inverseBind = reader.floats(skin.inverseBindMatrices, 16, what);

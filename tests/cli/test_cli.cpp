@@ -130,7 +130,8 @@ TEST_F(Cli, RenderHelpListsItsFlags) {
     const Result result = run({"render", "--help"});
     EXPECT_EQ(result.status, 0);
     for (const char* flag : {"--backend", "--width", "--samples", "--aov", "--encoding",
-                             "--exposure", "--tone-map", "--max-depth", "-o"}) {
+                             "--exposure", "--tone-map", "--max-depth", "--camera", "--scene",
+                             "--time", "--animation", "-o"}) {
         EXPECT_NE(result.out.find(flag), std::string::npos) << flag;
     }
 }
@@ -775,6 +776,115 @@ TEST_F(Cli, EveryShippedSceneRenders) {
                                    "32", "--height", "24", "-q", "--backend", "cpu"});
         EXPECT_EQ(result.status, 0) << entry.path() << ": " << result.err;
     }
+}
+
+// ---- glTF choices: --camera, --scene (cli.md), --time, --animation (README) ----------------
+
+std::string gltfModel(const std::string& path) {
+    return std::string(UMBRA_SOURCE_DIR) + "/scenes/models/gltf/" + path;
+}
+
+// The floats of a PFM after its header (three per pixel, bottom row first).
+std::vector<float> pfmValues(const std::string& pfm) {
+    std::size_t at = 0;
+    for (int lines = 0; lines < 3 && at != std::string::npos; ++lines) at = pfm.find('\n', at) + 1;
+    std::vector<float> values((pfm.size() - at) / sizeof(float));
+    std::memcpy(values.data(), pfm.data() + at, values.size() * sizeof(float));
+    return values;
+}
+
+TEST_F(Cli, GltfCameraChoiceReachesTheImage) {
+    // Cameras.gltf: camera 0 perspective, camera 1 orthographic, both at (0.5, 0.5, 3).
+    const std::string file = gltfModel("Cameras/glTF/Cameras.gltf");
+    const auto depth = [&](const std::vector<std::string>& choice) {
+        std::vector<std::string> args = {"render", file,      "--backend", "cpu", "--aov",
+                                         "depth",  "--width", "16",        "--height", "16",
+                                         "-o",     "d.pfm",   "-q"};
+        args.insert(args.end(), choice.begin(), choice.end());
+        const Result result = run(args);
+        EXPECT_EQ(result.status, 0) << result.err;
+        return readFile(folder_ / "d.pfm");
+    };
+    const std::string first = depth({});
+    ASSERT_FALSE(first.empty());
+    EXPECT_EQ(depth({"--camera", "0"}), first);
+    EXPECT_NE(depth({"--camera", "1"}), first);
+}
+
+TEST_F(Cli, GltfSceneChoiceReachesTheImage) {
+    // MultipleScenes.gltf: scene 0 is one triangle, scene 1 (the default) a quad of two.
+    const std::string file = gltfModel("MultipleScenes/glTF/MultipleScenes.gltf");
+    const auto largestPrimitive = [&](const std::vector<std::string>& choice) {
+        std::vector<std::string> args = {"render", file,      "--backend", "cpu", "--aov",
+                                         "primitive", "--width", "16", "--height", "16",
+                                         "-o",     "ids.pfm", "-q"};
+        args.insert(args.end(), choice.begin(), choice.end());
+        const Result result = run(args);
+        EXPECT_EQ(result.status, 0) << result.err;
+        const std::vector<float> ids = pfmValues(readFile(folder_ / "ids.pfm"));
+        return ids.empty() ? -2.0f : *std::max_element(ids.begin(), ids.end());
+    };
+    EXPECT_EQ(largestPrimitive({}), 1.0f);
+    EXPECT_EQ(largestPrimitive({"--scene", "1"}), 1.0f);
+    EXPECT_EQ(largestPrimitive({"--scene", "0"}), 0.0f);
+}
+
+TEST_F(Cli, GltfChoicesTheFileLacksAreBadUsageNamingHowMany) {
+    expectOneLineError(run({"render", gltfModel("Cameras/glTF/Cameras.gltf"), "--camera", "2"}), 2,
+                       "--camera 2: scene 0 has 2 cameras (0 to 1)");
+    expectOneLineError(
+        run({"render", gltfModel("MultipleScenes/glTF/MultipleScenes.gltf"), "--scene", "2"}), 2,
+        "--scene 2: the file has 2 scenes (0 to 1)");
+    expectOneLineError(run({"render", gltfModel("Fox/glTF/Fox.gltf"), "--time", "1",
+                            "--animation", "3"}),
+                       2, "--animation 3: the file has 3 animations (0 to 2)");
+    expectOneLineError(run({"render", gltfModel("Cameras/glTF/Cameras.gltf"), "--time", "0"}), 2,
+                       "--animation 0: the file has 0 animations");
+    expectOneLineError(run({"render", gltfModel("Cameras/glTF/Cameras.gltf"), "--camera", "-1"}),
+                       2, "--camera");
+    EXPECT_TRUE(files().empty());
+}
+
+TEST_F(Cli, GltfChoicesAreBadUsageForOtherInputs) {
+    write("tiny.json", kTinyScene);
+    write("quad.obj", kQuadObj);
+    expectOneLineError(run({"render", "tiny.json", "--camera", "0"}), 2,
+                       "--camera 0: only for a .gltf or .glb file rendered on its own");
+    expectOneLineError(run({"render", "quad.obj", "--scene", "0"}), 2,
+                       "--scene 0: only for a .gltf or .glb file");
+    expectOneLineError(run({"compare", "tiny.json", "--time", "1"}), 2, "--time: only for a .gltf");
+    expectOneLineError(run({"render", "--scene", "0"}), 2, "not the built-in default scene");
+    EXPECT_FALSE(fs::exists(folder_ / "tiny.png"));
+    EXPECT_FALSE(fs::exists(folder_ / "quad.png"));
+}
+
+TEST_F(Cli, TimeMustBeFiniteAndAnimationNeedsIt) {
+    const std::string fox = gltfModel("Fox/glTF/Fox.gltf");
+    for (const char* bad : {"nan", "inf", "-inf", "1e999", "soon", ""}) {
+        expectOneLineError(run({"render", fox, "--time", bad}), 2, "--time");
+    }
+    expectOneLineError(run({"render", fox, "--animation", "1"}), 2, "--animation requires --time");
+    EXPECT_TRUE(files().empty());
+}
+
+TEST_F(Cli, AnimationTimePosesTheFox) {
+    // Fox.gltf: a skinned fox; animation 2 ("Run") at 0.3 s is not its static pose, and two
+    // times clamped past the end of the animation give the same image.
+    const std::string fox = gltfModel("Fox/glTF/Fox.gltf");
+    const auto image = [&](const std::vector<std::string>& pose) {
+        std::vector<std::string> args = {"render",   fox, "--backend", "cpu", "--width", "24",
+                                         "--height", "18", "-o",       "fox.pfm", "-q"};
+        args.insert(args.end(), pose.begin(), pose.end());
+        const Result result = run(args);
+        EXPECT_EQ(result.status, 0) << result.err;
+        return readFile(folder_ / "fox.pfm");
+    };
+    const std::string still = image({});
+    ASSERT_FALSE(still.empty());
+    const std::string running = image({"--time", "0.3", "--animation", "2"});
+    EXPECT_NE(running, still);
+    EXPECT_EQ(image({"--time", "1000", "--animation", "2"}),
+              image({"--time", "2000", "--animation", "2"}));
 }
 
 }  // namespace
