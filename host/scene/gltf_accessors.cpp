@@ -71,9 +71,9 @@ std::vector<double> AccessorReader::floats(int index, int components,
     if (componentsOf(accessor.type) != components) {
         fail(name + " must have " + std::to_string(components) + " components");
     }
-    if (accessor.count * static_cast<std::size_t>(components) > kMaxAccessorNumbers) {
-        fail(name + " has more than 2^28 numbers");
-    }
+    const std::size_t numbers = accessor.count * static_cast<std::size_t>(components);
+    if (numbers > kMaxAccessorNumbers) fail(name + " has more than 2^28 numbers");
+    spend(numbers, name);
     const int size = componentSize(accessor.componentType, name);
     const std::size_t element = static_cast<std::size_t>(size * components);
     // The view's range is checked before the values are allocated: a count that the buffer
@@ -142,6 +142,17 @@ std::vector<std::uint32_t> AccessorReader::indices(int index) const {
     if (accessor.bufferView < 0) return std::vector<std::uint32_t>(accessor.count, 0);
     return integers(accessor.bufferView, accessor.byteOffset, accessor.count,
                     accessor.componentType, name);
+}
+
+// Reads are counted before they allocate, so that a file naming one large accessor many
+// times (from node instances, morph targets, animation channels) is refused in time.
+void AccessorReader::spend(std::size_t numbers, const std::string& name) const {
+    numbersRead += numbers;
+    if (numbersRead > budget) {
+        fail("the model reads more than " + std::to_string(budget) +
+             " numbers from its accessors (at " + name +
+             "; an accessor read for many node instances, morph targets or channels)");
+    }
 }
 
 int AccessorReader::components(int index, const std::string& what) const {
@@ -229,6 +240,7 @@ std::vector<std::uint32_t> AccessorReader::integers(int viewIndex, std::size_t o
         fail(name + " must be unsigned bytes, shorts or ints");
     }
     const auto size = static_cast<std::size_t>(componentSize(type, name));
+    spend(count, name);
     std::vector<std::uint32_t> result(count);
     if (count == 0) return result;
     const auto [data, stride] = elements(viewIndex, offset, count, size, true, name);

@@ -18,12 +18,18 @@ inline constexpr std::size_t kMaxAccessorCount = std::size_t{1} << 26;
 // A bound on the numbers of one accessor read as floats (2 GiB of doubles): 2^26 VEC4s, or
 // 2^24 MAT4s.
 inline constexpr std::size_t kMaxAccessorNumbers = std::size_t{1} << 28;
+// A bound on the numbers one reader reads in all: a file that names a large accessor from
+// many node instances, morph targets or animation channels is refused rather than read for
+// hours.
+inline constexpr std::size_t kMaxModelNumbers = std::size_t{1} << 31;
 
 class AccessorReader {
 public:
-    // `fileName` names the model in messages; `model` must outlive the reader.
-    AccessorReader(const tinygltf::Model& model, std::string fileName)
-        : model(model), fileName(std::move(fileName)) {}
+    // `fileName` names the model in messages; `model` must outlive the reader. All its reads
+    // together bring at most `budget` numbers (elements times components).
+    AccessorReader(const tinygltf::Model& model, std::string fileName,
+                   std::size_t budget = kMaxModelNumbers)
+        : model(model), fileName(std::move(fileName)), budget(budget) {}
 
     [[noreturn]] void fail(const std::string& what) const;
 
@@ -51,9 +57,12 @@ private:
                                                           const std::string& name) const;
     std::vector<std::uint32_t> integers(int viewIndex, std::size_t offset, std::size_t count,
                                         int type, const std::string& name) const;
+    void spend(std::size_t numbers, const std::string& name) const;
 
     const tinygltf::Model& model;
     std::string fileName;
+    std::size_t budget;
+    mutable std::size_t numbersRead = 0;  // against the budget, before each read allocates
 };
 
 }  // namespace umbra

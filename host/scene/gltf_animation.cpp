@@ -82,8 +82,8 @@ std::vector<double> sampleKeys(const std::vector<double>& times, const std::vect
         for (std::size_t i = 0; i < width; ++i) {
             const double outTangent = values[k * perKey + 2 * width + i];
             const double inTangent = values[(k + 1) * perKey + i];
-            result[i] = h00 * value(k, i) + h10 * interval * outTangent +
-                        h01 * value(k + 1, i) + h11 * interval * inTangent;
+            result[i] = h00 * value(k, i) + h10 * interval * outTangent + h01 * value(k + 1, i) +
+                        h11 * interval * inTangent;
         }
     }
     if (rotation && width == 4) {
@@ -154,8 +154,8 @@ std::vector<AnimatedNode> sampleAnimation(const tinygltf::Model& model,
         }
         const tinygltf::AnimationSampler& sampler =
             animation.samplers[static_cast<std::size_t>(channel.sampler)];
-        const std::string samplerName = "animation " + std::to_string(index) + " sampler " +
-                                        std::to_string(channel.sampler);
+        const std::string samplerName =
+            "animation " + std::to_string(index) + " sampler " + std::to_string(channel.sampler);
         const auto failSampler = [&](const std::string& what) {
             reader.fail(samplerName + ": " + what);
         };
@@ -188,9 +188,9 @@ std::vector<AnimatedNode> sampleAnimation(const tinygltf::Model& model,
         // and weights may be normalized integers (§5.23).
         const tinygltf::Accessor& output =
             reader.checkedAccessor(sampler.output, samplerName + " output");
-        const bool normalizedInteger =
-            output.normalized && output.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT &&
-            output.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+        const bool normalizedInteger = output.normalized &&
+                                       output.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT &&
+                                       output.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
         if (output.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT &&
             !(normalizedInteger && (path == Path::Rotation || path == Path::Weights))) {
             failSampler(path == Path::Rotation || path == Path::Weights

@@ -335,7 +335,8 @@ private:
                                     std::to_string(model.nodes.size()));
                     }
                     int& parent = parents[static_cast<std::size_t>(child)];
-                    parent = parent == -1 || parent == static_cast<int>(p) ? static_cast<int>(p) : -2;
+                    const int self = static_cast<int>(p);
+                    parent = parent == -1 || parent == self ? self : -2;
                 }
             }
         }
@@ -406,7 +407,8 @@ private:
                 reader.fail(name + " names skin " + std::to_string(skin) + ", but the file has " +
                             std::to_string(model.skins.size()));
             }
-            joints = jointMatrices(model, reader, skin, [this](int joint) { return worldOf(joint); });
+            joints =
+                jointMatrices(model, reader, skin, [this](int joint) { return worldOf(joint); });
         } else if (skin < -1) {
             reader.fail(name + " names skin " + std::to_string(skin) + ", not in the file");
         }
@@ -421,7 +423,8 @@ private:
                 pose = [&](PrimitiveVertices& vertices) {
                     // §3.7.2.2: morph targets first, then the skin.
                     applyMorphTargets(reader, primitive, weights, primitiveName, vertices);
-                    if (skin >= 0) applySkin(reader, primitive, joints, skin, primitiveName, vertices);
+                    if (skin >= 0)
+                        applySkin(reader, primitive, joints, skin, primitiveName, vertices);
                 };
             }
             addPrimitive(primitive, part, primitiveName, pose);

@@ -129,8 +129,8 @@ void applySkin(const AccessorReader& reader, const tinygltf::Primitive& primitiv
         const std::string weightsName = "WEIGHTS_" + std::to_string(set);
         if (!has(jointsName) && !has(weightsName)) break;
         if (!has(jointsName) || !has(weightsName)) {
-            reader.fail(name + ": " + (has(jointsName) ? jointsName : weightsName) +
-                        " has no " + (has(jointsName) ? weightsName : jointsName));
+            reader.fail(name + ": " + (has(jointsName) ? jointsName : weightsName) + " has no " +
+                        (has(jointsName) ? weightsName : jointsName));
         }
         // §3.7.3.1: joints are unsigned byte or short; weights float or normalized ones.
         const int jointsIndex = primitive.attributes.at(jointsName);
@@ -189,10 +189,11 @@ void applySkin(const AccessorReader& reader, const tinygltf::Primitive& primitiv
         }
         // Weights should sum to 1 (§3.7.3.1); quantized ones come close. Like common viewers,
         // umbra scales them to 1, and binds a vertex of no weight to its first joint.
-        const glm::dmat4 s = total > 0.0 ? blend / total
-                                         : joints[static_cast<std::size_t>(sets[0].first[4 * v])];
-        const glm::dvec4 p = s * glm::dvec4(vertices.positions[3 * v], vertices.positions[3 * v + 1],
-                                            vertices.positions[3 * v + 2], 1.0);
+        const glm::dmat4 s =
+            total > 0.0 ? blend / total : joints[static_cast<std::size_t>(sets[0].first[4 * v])];
+        const glm::dvec4 p =
+            s * glm::dvec4(vertices.positions[3 * v], vertices.positions[3 * v + 1],
+                           vertices.positions[3 * v + 2], 1.0);
         for (int k = 0; k < 3; ++k) vertices.positions[3 * v + static_cast<std::size_t>(k)] = p[k];
         const glm::dmat3 linear(s);
         const double determinant = glm::determinant(linear);
@@ -201,10 +202,10 @@ void applySkin(const AccessorReader& reader, const tinygltf::Primitive& primitiv
             double* n = &vertices.normals[3 * v];
             // A singular S flattens the surface: the normal becomes 0, and the face normal is
             // used (gltf_primitives.cpp).
-            const glm::dvec3 moved = determinant != 0.0 && std::isfinite(determinant)
-                                         ? glm::transpose(glm::inverse(linear)) *
-                                               glm::dvec3(n[0], n[1], n[2])
-                                         : glm::dvec3(0.0);
+            const glm::dvec3 moved =
+                determinant != 0.0 && std::isfinite(determinant)
+                    ? glm::transpose(glm::inverse(linear)) * glm::dvec3(n[0], n[1], n[2])
+                    : glm::dvec3(0.0);
             for (int k = 0; k < 3; ++k) n[k] = moved[k];
         }
         if (!vertices.tangents.empty()) {

@@ -63,10 +63,9 @@ public:
         }
         views.push_back(R"({"buffer":0,"byteOffset":)" + std::to_string(offset) +
                         R"(,"byteLength":)" + std::to_string(bytes.size() - offset) + "}");
-        return raw(R"({"bufferView":)" + std::to_string(views.size() - 1) +
-                   R"(,"componentType":)" + std::to_string(componentType) + R"(,"count":)" +
-                   std::to_string(count) + R"(,"type":")" + type + "\"" +
-                   (extra.empty() ? "" : "," + extra) + "}");
+        return raw(R"({"bufferView":)" + std::to_string(views.size() - 1) + R"(,"componentType":)" +
+                   std::to_string(componentType) + R"(,"count":)" + std::to_string(count) +
+                   R"(,"type":")" + type + "\"" + (extra.empty() ? "" : "," + extra) + "}");
     }
 
     // Appends the values as a buffer view only (for sparse indices and values); returns its

@@ -16,6 +16,7 @@
 
 #include "base/errors.h"
 #include "scene/gltf.h"
+#include "scene/gltf_accessors.h"
 #include "scene/gltf_animation.h"
 #include "scene/scene.h"
 #include "support/gltf_builder.h"
@@ -55,8 +56,9 @@ protected:
     }
 
     GltfModel load(const std::string& text, const GltfOptions& options = {}) {
-        return loadGltf(write("model.gltf", text),
-                        [this](const std::string& w) { warnings.push_back(w); }, options);
+        return loadGltf(
+            write("model.gltf", text), [this](const std::string& w) { warnings.push_back(w); },
+            options);
     }
 
     // The message of the InputError that loading gives, checked to be one line naming the
@@ -94,14 +96,15 @@ std::string tangentModel(std::initializer_list<T> tangents, int tangentType,
     b.accessor<float>({0, 0, 0, 1, 0, 0, 0, 1, 0}, kFloat, "VEC3", 3);
     b.accessor<float>({0, 0, 1, 0, 0, 1, 0, 0, 1}, kFloat, "VEC3", 3);
     b.accessor<T>(tangents, tangentType, type, count, tangentExtra);
-    return b.file(R"("scenes":[{"nodes":[)" + roots + R"(]}],"nodes":[)" + nodes +
-                  R"(],"meshes":[{"primitives":[{"attributes":{"POSITION":0,"NORMAL":1,"TANGENT":2}}]}])");
+    return b.file(
+        R"("scenes":[{"nodes":[)" + roots + R"(]}],"nodes":[)" + nodes +
+        R"(],"meshes":[{"primitives":[{"attributes":{"POSITION":0,"NORMAL":1,"TANGENT":2}}]}])");
 }
 
 TEST_F(GltfPose, TangentsAreNormalizedAndTurnWithTheirNode) {
-    const GltfModel model = load(tangentModel<float>(
-        {1, 0, 0, 1, 2, 0, 0, -1, 0, 3, 0, 1}, kFloat, "",
-        R"({"mesh":0},{"mesh":0,"rotation":)" + kQuarterTurnZ + "}", "0,1"));
+    const GltfModel model = load(
+        tangentModel<float>({1, 0, 0, 1, 2, 0, 0, -1, 0, 3, 0, 1}, kFloat, "",
+                            R"({"mesh":0},{"mesh":0,"rotation":)" + kQuarterTurnZ + "}", "0,1"));
     ASSERT_EQ(model.mesh.triangles.size(), 2u);
     const Triangle& still = model.mesh.triangles[0];
     ASSERT_TRUE(still.tangents);
@@ -131,9 +134,9 @@ TEST_F(GltfPose, MirroringNodeNegatesTangentSignsAndSwapsThemWithTheCorners) {
 }
 
 TEST_F(GltfPose, NormalizedShortTangentsAndNoTangent) {
-    const GltfModel model = load(tangentModel<std::int16_t>(
-        {0, 32767, 0, 32767, 0, 32767, 0, -32767, 0, 32767, 0, 32767}, kShort,
-        R"("normalized":true)", R"({"mesh":0})", "0"));
+    const GltfModel model = load(
+        tangentModel<std::int16_t>({0, 32767, 0, 32767, 0, 32767, 0, -32767, 0, 32767, 0, 32767},
+                                   kShort, R"("normalized":true)", R"({"mesh":0})", "0"));
     const Triangle& t = model.mesh.triangles[0];
     ASSERT_TRUE(t.tangents);
     EXPECT_EQ((*t.tangents)[0], vec4(0, 1, 0, 1));
@@ -145,27 +148,26 @@ TEST_F(GltfPose, NormalizedShortTangentsAndNoTangent) {
 }
 
 TEST_F(GltfPose, BadTangentsAreOneLineErrors) {
-    EXPECT_MESSAGE(error(tangentModel<float>({1, 0, 0, 1, 1, 0, 0, 1}, kFloat, "",
-                                             R"({"mesh":0})", "0", 2)),
-                   "mesh 0 primitive 0: TANGENT and POSITION have different counts");
+    EXPECT_MESSAGE(
+        error(tangentModel<float>({1, 0, 0, 1, 1, 0, 0, 1}, kFloat, "", R"({"mesh":0})", "0", 2)),
+        "mesh 0 primitive 0: TANGENT and POSITION have different counts");
     EXPECT_MESSAGE(error(tangentModel<float>({1, 0, 0, 1, 0, 0, 1, 0, 0}, kFloat, "",
                                              R"({"mesh":0})", "0", 3, "VEC3")),
                    "accessor 2 (TANGENT) must have 4 components");
-    EXPECT_MESSAGE(
-        error(tangentModel<std::uint8_t>({255, 0, 0, 255, 255, 0, 0, 255, 255, 0, 0, 255},
-                                         kUnsignedByte, R"("normalized":true)", R"({"mesh":0})",
-                                         "0")),
-        "TANGENT must be float or normalized signed byte or short");
+    EXPECT_MESSAGE(error(tangentModel<std::uint8_t>(
+                       {255, 0, 0, 255, 255, 0, 0, 255, 255, 0, 0, 255}, kUnsignedByte,
+                       R"("normalized":true)", R"({"mesh":0})", "0")),
+                   "TANGENT must be float or normalized signed byte or short");
     // Four elements in a view of three: refused before anything is read.
     EXPECT_MESSAGE(error(tangentModel<float>({1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1}, kFloat, "",
                                              R"({"mesh":0})", "0", 4)),
                    "accessor 2 (TANGENT) reads past the end of buffer view 2");
-    std::string text = tangentModel<float>({1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1}, kFloat, "",
-                                           R"({"mesh":0})", "0");
+    std::string text =
+        tangentModel<float>({1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1}, kFloat, "", R"({"mesh":0})", "0");
     text.replace(text.find("\"TANGENT\":2"), 11, "\"TANGENT\":9");
     EXPECT_MESSAGE(error(text), "TANGENT names accessor 9, but the file has 3");
-    text = tangentModel<float>({1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, NAN}, kFloat, "",
-                               R"({"mesh":0})", "0");
+    text = tangentModel<float>({1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, NAN}, kFloat, "", R"({"mesh":0})",
+                               "0");
     EXPECT_MESSAGE(error(text), "a TANGENT value is not a finite number");
 }
 
@@ -185,9 +187,9 @@ std::string morphModel(const std::string& mesh, const std::string& node,
     const auto s = [](int i) { return std::to_string(i); };
     return b.file(R"("scenes":[{"nodes":[0]}],"nodes":[{"mesh":0)" + node +
                   R"(}],"meshes":[{"primitives":[{"attributes":{"POSITION":)" + s(p) +
-                  R"(,"NORMAL":)" + s(n) + R"(,"TANGENT":)" + s(t) + R"(},"targets":[{"POSITION":)" +
-                  s(dp) + R"(,"NORMAL":)" + s(dn) + R"(,"TANGENT":)" + s(dt) + "}" + more +
-                  "]}]" + mesh + "}]");
+                  R"(,"NORMAL":)" + s(n) + R"(,"TANGENT":)" + s(t) +
+                  R"(},"targets":[{"POSITION":)" + s(dp) + R"(,"NORMAL":)" + s(dn) +
+                  R"(,"TANGENT":)" + s(dt) + "}" + more + "]}]" + mesh + "}]");
 }
 
 TEST_F(GltfPose, MorphTargetAtHalfWeightMovesEveryAttribute) {
@@ -205,8 +207,8 @@ TEST_F(GltfPose, MorphTargetAtHalfWeightMovesEveryAttribute) {
 }
 
 TEST_F(GltfPose, NodeWeightsWinOverTheMeshsAndNoneMeansZero) {
-    const Triangle node = load(morphModel(R"(,"weights":[0.5])", R"(,"weights":[0.25])"))
-                              .mesh.triangles[0];
+    const Triangle node =
+        load(morphModel(R"(,"weights":[0.5])", R"(,"weights":[0.25])")).mesh.triangles[0];
     EXPECT_EQ(node.vertices[0], vec3(0, 0, 0.5f));
     EXPECT_EQ(node.vertices[1], vec3(1.5f, 0, 0));
     const Triangle none = load(morphModel("", "")).mesh.triangles[0];
@@ -224,10 +226,9 @@ TEST_F(GltfPose, SparseMorphTargetAddsToItsOwnVertices) {
         R"({"componentType":5126,"count":3,"type":"VEC3","sparse":{"count":1,"indices":{"bufferView":)" +
         std::to_string(indices) + R"(,"componentType":5123},"values":{"bufferView":)" +
         std::to_string(values) + "}}}");
-    const Triangle t =
-        load(morphModel(R"(,"weights":[0.5,1])", "", b,
-                        R"(,{"POSITION":)" + std::to_string(sparse) + "}"))
-            .mesh.triangles[0];
+    const Triangle t = load(morphModel(R"(,"weights":[0.5,1])", "", b,
+                                       R"(,{"POSITION":)" + std::to_string(sparse) + "}"))
+                           .mesh.triangles[0];
     EXPECT_EQ(t.vertices[0], vec3(0, 0, 1));
     EXPECT_EQ(t.vertices[1], vec3(2, 0, 0));
     EXPECT_EQ(t.vertices[2], vec3(0, 4, 0));
@@ -277,7 +278,7 @@ std::string skinModel(int jointType, std::initializer_list<J> joints, int weight
     b.accessor<float>({0, 0, 1, 0, 0, 1, 1, 0, 0}, kFloat, "VEC3", 3);
     b.accessor<J>(joints, jointType, "VEC4", 3);
     b.accessor<W>(weights, weightType, "VEC4", weightCount, weightExtra);
-    b.accessor<float>({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1,  //
+    b.accessor<float>({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0,  0, 1,  //
                        1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -1, 0, 1},
                       kFloat, "MAT4", inverseBindCount);
     // For an animation of joint 1: key times 0 and 1, rotations from none to 90 degrees.
@@ -309,20 +310,19 @@ void expectTwoJointPose(const GltfModel& model, float y1, const std::string& wha
 
 TEST_F(GltfPose, TwoJointSkinAtItsPoseWithEachJointAndWeightType) {
     const std::initializer_list<float> floatWeights = {1, 0, 0, 0, 0.5f, 0.5f, 0, 0, 1, 0, 0, 0};
-    expectTwoJointPose(load(skinModel<std::uint8_t, float>(
-                           kUnsignedByte, {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0}, kFloat,
-                           floatWeights)),
-                       1.0f, "u8 joints, float weights");
-    expectTwoJointPose(load(skinModel<std::uint16_t, float>(
-                           kUnsignedShort, {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0}, kFloat,
-                           floatWeights)),
-                       1.0f, "u16 joints, float weights");
-    // Normalized u8 weights 128/255 and 127/255 (sum 1): y = 2 * 127/255.
     expectTwoJointPose(
-        load(skinModel<std::uint8_t, std::uint8_t>(
-            kUnsignedByte, {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0}, kUnsignedByte,
-            {255, 0, 0, 0, 128, 127, 0, 0, 255, 0, 0, 0}, R"("normalized":true)")),
-        2.0f * 127.0f / 255.0f, "u8 joints, normalized u8 weights");
+        load(skinModel<std::uint8_t, float>(kUnsignedByte, {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0},
+                                            kFloat, floatWeights)),
+        1.0f, "u8 joints, float weights");
+    expectTwoJointPose(
+        load(skinModel<std::uint16_t, float>(kUnsignedShort, {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0},
+                                             kFloat, floatWeights)),
+        1.0f, "u16 joints, float weights");
+    // Normalized u8 weights 128/255 and 127/255 (sum 1): y = 2 * 127/255.
+    expectTwoJointPose(load(skinModel<std::uint8_t, std::uint8_t>(
+                           kUnsignedByte, {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0}, kUnsignedByte,
+                           {255, 0, 0, 0, 128, 127, 0, 0, 255, 0, 0, 0}, R"("normalized":true)")),
+                       2.0f * 127.0f / 255.0f, "u8 joints, normalized u8 weights");
     expectTwoJointPose(
         load(skinModel<std::uint16_t, std::uint16_t>(
             kUnsignedShort, {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0}, kUnsignedShort,
@@ -331,13 +331,13 @@ TEST_F(GltfPose, TwoJointSkinAtItsPoseWithEachJointAndWeightType) {
 }
 
 // The same skin with float weights and u8 joints `joints`, as a function of a few parts.
-std::string plainSkin(std::initializer_list<std::uint8_t> joints = {0, 0, 0, 0, 0, 1, 0, 0, 1, 0,
-                                                                    0, 0},
+std::string plainSkin(std::initializer_list<std::uint8_t> joints = {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0,
+                                                                    0},
                       const std::string& skinExtra = "", std::size_t weightCount = 3,
                       std::size_t inverseBindCount = 2, const std::string& members = "") {
     return skinModel<std::uint8_t, float>(kUnsignedByte, joints, kFloat,
-                                          {1, 0, 0, 0, 0.5f, 0.5f, 0, 0, 1, 0, 0, 0}, "",
-                                          skinExtra, weightCount, inverseBindCount, members);
+                                          {1, 0, 0, 0, 0.5f, 0.5f, 0, 0, 1, 0, 0, 0}, "", skinExtra,
+                                          weightCount, inverseBindCount, members);
 }
 
 TEST_F(GltfPose, SkinWithoutInverseBindMatricesUsesIdentities) {
@@ -370,19 +370,18 @@ TEST_F(GltfPose, BadSkinsAreOneLineErrors) {
     text = plainSkin();
     text.replace(text.find(R"("count":2,"type":"MAT4")"), 23, R"("count":8,"type":"VEC4")");
     EXPECT_MESSAGE(error(text), "skin 0 inverseBindMatrices must be MAT4 of float");
-    EXPECT_MESSAGE(error(skinModel<float, float>(kFloat, {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0},
-                                                 kFloat, {1, 0, 0, 0, 0.5f, 0.5f, 0, 0, 1, 0, 0, 0})),
-                   "JOINTS_0 must be unsigned byte or short");
     EXPECT_MESSAGE(
-        error(skinModel<std::uint8_t, std::uint8_t>(kUnsignedByte,
-                                                    {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0},
-                                                    kUnsignedByte,
-                                                    {255, 0, 0, 0, 128, 127, 0, 0, 255, 0, 0, 0})),
-        "WEIGHTS_0 must be float or normalized unsigned byte or short");
-    EXPECT_MESSAGE(error(skinModel<std::uint8_t, float>(
-                       kUnsignedByte, {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0}, kFloat,
-                       {1, 0, 0, 0, 1.5f, -0.5f, 0, 0, 1, 0, 0, 0})),
-                   "a WEIGHTS_0 value is negative or not finite");
+        error(skinModel<float, float>(kFloat, {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0}, kFloat,
+                                      {1, 0, 0, 0, 0.5f, 0.5f, 0, 0, 1, 0, 0, 0})),
+        "JOINTS_0 must be unsigned byte or short");
+    EXPECT_MESSAGE(error(skinModel<std::uint8_t, std::uint8_t>(
+                       kUnsignedByte, {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0}, kUnsignedByte,
+                       {255, 0, 0, 0, 128, 127, 0, 0, 255, 0, 0, 0})),
+                   "WEIGHTS_0 must be float or normalized unsigned byte or short");
+    EXPECT_MESSAGE(
+        error(skinModel<std::uint8_t, float>(kUnsignedByte, {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0},
+                                             kFloat, {1, 0, 0, 0, 1.5f, -0.5f, 0, 0, 1, 0, 0, 0})),
+        "a WEIGHTS_0 value is negative or not finite");
 }
 
 // ---- Animation samples -----------------------------------------------------------------------
@@ -454,7 +453,7 @@ TEST(GltfKeys, CubicSplineUsesTangentsScaledByTheKeyInterval) {
 TEST(GltfKeys, CubicSplineRotationsAreNormalized) {
     // Identity to 90 degrees about z with zero tangents: halfway the spline gives the
     // average (0, 0, 0.354, 0.854), normalized to unit length.
-    const std::vector<double> values = {0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0,
+    const std::vector<double> values = {0, 0, 0, 0, 0, 0, 0,          1,          0, 0, 0, 0,
                                         0, 0, 0, 0, 0, 0, kHalfSqrt2, kHalfSqrt2, 0, 0, 0, 0};
     const std::vector<double> q =
         sampleKeys({0, 1}, values, 4, Interpolation::CubicSpline, 0.5, true);
@@ -475,12 +474,12 @@ std::string animatedModel(const std::string& path, const std::string& interpolat
     b.accessor<float>({0, 0, 0, 1, 0, 0, 0, 1, 0}, kFloat, "VEC3", 3);
     b.accessor<float>(times, kFloat, "SCALAR", times.size());
     b.accessor<float>(output, kFloat, outputType, outputCount);
-    return b.file(
-        R"("scenes":[{"nodes":[0]}],"nodes":[{"mesh":0,"translation":[0,0,7]}],)"
-        R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
-        R"("animations":[{"channels":[{"sampler":0,"target":{"node":0,"path":")" +
-        path + R"("})" + channelExtra + R"(}],"samplers":[{"input":1,"output":2,"interpolation":")" +
-        interpolation + R"("}]}])");
+    return b.file(R"("scenes":[{"nodes":[0]}],"nodes":[{"mesh":0,"translation":[0,0,7]}],)"
+                  R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+                  R"("animations":[{"channels":[{"sampler":0,"target":{"node":0,"path":")" +
+                  path + R"("})" + channelExtra +
+                  R"(}],"samplers":[{"input":1,"output":2,"interpolation":")" + interpolation +
+                  R"("}]}])");
 }
 
 GltfOptions at(double time) {
@@ -490,8 +489,8 @@ GltfOptions at(double time) {
 }
 
 TEST_F(GltfPose, LinearTranslationBetweenKeysClampedAndOnlyWithATime) {
-    const std::string text =
-        animatedModel("translation", "LINEAR", {0, 1, 2}, {0, 0, 0, 10, 0, 0, 10, 20, 0}, 3, "VEC3");
+    const std::string text = animatedModel("translation", "LINEAR", {0, 1, 2},
+                                           {0, 0, 0, 10, 0, 0, 10, 20, 0}, 3, "VEC3");
     EXPECT_EQ(load(text, at(0.5)).mesh.triangles[0].vertices[0], vec3(5, 0, 0));
     EXPECT_EQ(load(text, at(1.5)).mesh.triangles[0].vertices[0], vec3(10, 10, 0));
     EXPECT_EQ(load(text, at(1.0)).mesh.triangles[0].vertices[1], vec3(11, 0, 0));
@@ -503,8 +502,8 @@ TEST_F(GltfPose, LinearTranslationBetweenKeysClampedAndOnlyWithATime) {
 
 TEST_F(GltfPose, RotationChannelSlerpsAndKeepsTheNodesTranslation) {
     const float h = static_cast<float>(kHalfSqrt2);
-    const std::string text = animatedModel("rotation", "LINEAR", {0, 1}, {0, 0, 0, 1, 0, 0, h, h},
-                                           2, "VEC4");
+    const std::string text =
+        animatedModel("rotation", "LINEAR", {0, 1}, {0, 0, 0, 1, 0, 0, h, h}, 2, "VEC4");
     // 45 degrees about z: (1,0,0) goes to (cos 45, sin 45, 0), then up by the node's z of 7.
     EXPECT_TRUE(near(load(text, at(0.5)).mesh.triangles[0].vertices[1],
                      {static_cast<float>(kHalfSqrt2), static_cast<float>(kHalfSqrt2), 7}));
@@ -517,9 +516,9 @@ TEST_F(GltfPose, StepScaleAndCubicSplineTranslation) {
     EXPECT_EQ(load(step, at(1.0)).mesh.triangles[0].vertices[1], vec3(2, 0, 7));
     // x as in GltfKeys.CubicSplineUsesTangentsScaledByTheKeyInterval; in-tangent, value,
     // out-tangent per key.
-    const std::string cubic = animatedModel(
-        "translation", "CUBICSPLINE", {0, 2}, {0, 0, 0, 0, 0, 0, 3, 0, 0, 0, 0, 0, 2, 0, 0, 0, 0, 0},
-        6, "VEC3");
+    const std::string cubic =
+        animatedModel("translation", "CUBICSPLINE", {0, 2},
+                      {0, 0, 0, 0, 0, 0, 3, 0, 0, 0, 0, 0, 2, 0, 0, 0, 0, 0}, 6, "VEC3");
     EXPECT_EQ(load(cubic, at(1.0)).mesh.triangles[0].vertices[0], vec3(1.75f, 0, 0));
     EXPECT_EQ(load(cubic, at(0.5)).mesh.triangles[0].vertices[0], vec3(1.15625f, 0, 0));
     EXPECT_EQ(load(cubic, at(2.0)).mesh.triangles[0].vertices[0], vec3(2, 0, 0));
@@ -530,9 +529,10 @@ TEST_F(GltfPose, WeightsChannelDrivesTheMorphTarget) {
     const int times = b.accessor<float>({0, 1}, kFloat, "SCALAR", 2);
     const int weights = b.accessor<float>({0, 1}, kFloat, "SCALAR", 2);
     std::string text = morphModel(R"(,"weights":[1])", "", b);
-    text.insert(1, R"("animations":[{"channels":[{"sampler":0,"target":{"node":0,"path":"weights"}}],)"
-                   R"("samplers":[{"input":)" +
-                       std::to_string(times) + R"(,"output":)" + std::to_string(weights) + "}]}],");
+    text.insert(1,
+                R"("animations":[{"channels":[{"sampler":0,"target":{"node":0,"path":"weights"}}],)"
+                R"("samplers":[{"input":)" +
+                    std::to_string(times) + R"(,"output":)" + std::to_string(weights) + "}]}],");
     const Triangle t = load(text, at(0.5)).mesh.triangles[0];
     EXPECT_EQ(t.vertices[0], vec3(0, 0, 1));  // as at weight 0.5
     EXPECT_EQ(t.vertices[1], vec3(2, 0, 0));
@@ -541,10 +541,10 @@ TEST_F(GltfPose, WeightsChannelDrivesTheMorphTarget) {
 
 TEST_F(GltfPose, AnimatedJointMovesTheSkinBeforeSkinning) {
     // Joint 1 (node 2) turned from none at t = 0 to 90 degrees about z at t = 1.
-    const std::string text =
-        plainSkin({0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0}, "", 3, 2,
-                  R"("animations":[{"channels":[{"sampler":0,"target":{"node":2,"path":"rotation"}}],)"
-                  R"("samplers":[{"input":5,"output":6}]}],)");
+    const std::string text = plainSkin(
+        {0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0}, "", 3, 2,
+        R"("animations":[{"channels":[{"sampler":0,"target":{"node":2,"path":"rotation"}}],)"
+        R"("samplers":[{"input":5,"output":6}]}],)");
     expectTwoJointPose(load(text, at(1.0)), 1.0f, "at t = 1, as the static pose");
     // At t = 0 joint 1 is unturned: T(0,1,0) T(0,-1,0) = identity, so nothing moves.
     const Triangle t = load(text, at(0.0)).mesh.triangles[0];
@@ -554,36 +554,37 @@ TEST_F(GltfPose, AnimatedJointMovesTheSkinBeforeSkinning) {
 }
 
 TEST_F(GltfPose, BadAnimationsAreOneLineErrors) {
-    const std::string good =
-        animatedModel("translation", "LINEAR", {0, 1, 2}, {0, 0, 0, 10, 0, 0, 10, 20, 0}, 3, "VEC3");
+    const std::string good = animatedModel("translation", "LINEAR", {0, 1, 2},
+                                           {0, 0, 0, 10, 0, 0, 10, 20, 0}, 3, "VEC3");
     std::string text = good;
     text.replace(text.find(R"("sampler":0)"), 11, R"("sampler":5)");
-    EXPECT_MESSAGE(error(text, at(0)), "animation 0 channel 0: names sampler 5, but the animation has 1");
+    EXPECT_MESSAGE(error(text, at(0)),
+                   "animation 0 channel 0: names sampler 5, but the animation has 1");
     text = good;
     text.replace(text.find(R"("node":0)"), 8, R"("node":7)");
     EXPECT_MESSAGE(error(text, at(0)), "animation 0 channel 0: targets node 7, but the file has 1");
-    EXPECT_MESSAGE(error(animatedModel("translation", "LINEAR", {0, 1, 1},
-                                       {0, 0, 0, 10, 0, 0, 10, 20, 0}, 3, "VEC3"),
-                         at(0)),
-                   "animation 0 sampler 0: the input times are not increasing (key 2 is not after key 1)");
-    EXPECT_MESSAGE(error(animatedModel("translation", "LINEAR", {0, 1, 2}, {0, 0, 0, 10, 0, 0}, 2,
-                                       "VEC3"),
-                         at(0)),
-                   "animation 0 sampler 0: the output has 2 elements, not 3 (3 keys)");
+    EXPECT_MESSAGE(
+        error(animatedModel("translation", "LINEAR", {0, 1, 1}, {0, 0, 0, 10, 0, 0, 10, 20, 0}, 3,
+                            "VEC3"),
+              at(0)),
+        "animation 0 sampler 0: the input times are not increasing (key 2 is not after key 1)");
+    EXPECT_MESSAGE(
+        error(animatedModel("translation", "LINEAR", {0, 1, 2}, {0, 0, 0, 10, 0, 0}, 2, "VEC3"),
+              at(0)),
+        "animation 0 sampler 0: the output has 2 elements, not 3 (3 keys)");
     EXPECT_MESSAGE(error(animatedModel("translation", "CUBICSPLINE", {0, 1, 2},
                                        {0, 0, 0, 10, 0, 0, 10, 20, 0}, 3, "VEC3"),
                          at(0)),
                    "the output has 3 elements, not 9 (3 keys)");
-    EXPECT_MESSAGE(error(animatedModel("translation", "SMOOTH", {0, 1}, {0, 0, 0, 1, 0, 0}, 2,
-                                       "VEC3"),
-                         at(0)),
-                   "unknown interpolation \"SMOOTH\"");
+    EXPECT_MESSAGE(
+        error(animatedModel("translation", "SMOOTH", {0, 1}, {0, 0, 0, 1, 0, 0}, 2, "VEC3"), at(0)),
+        "unknown interpolation \"SMOOTH\"");
     EXPECT_MESSAGE(error(animatedModel("weights", "LINEAR", {0, 1}, {0, 1}, 2, "SCALAR"), at(0)),
                    "animates the weights of node 0, which has no morph targets");
-    EXPECT_MESSAGE(error(animatedModel("translation", "LINEAR", {-1, 1}, {0, 0, 0, 1, 0, 0}, 2,
-                                       "VEC3"),
-                         at(0)),
-                   "the first input time is negative");
+    EXPECT_MESSAGE(
+        error(animatedModel("translation", "LINEAR", {-1, 1}, {0, 0, 0, 1, 0, 0}, 2, "VEC3"),
+              at(0)),
+        "the first input time is negative");
     text = good;
     text.replace(text.find(R"("translation":[0,0,7])"), 21,
                  R"("matrix":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,7,1])");
@@ -597,6 +598,45 @@ TEST_F(GltfPose, BadAnimationsAreOneLineErrors) {
     text = good;
     text.replace(text.find(R"("sampler":0)"), 11, R"("sampler":5)");
     EXPECT_EQ(load(text).mesh.triangles[0].vertices[0], vec3(0, 0, 7));
+}
+
+// ---- The reader's budget ---------------------------------------------------------------------
+
+TEST(GltfReaderBudget, ReadsPastTheBudgetAreRefusedBeforeTheyAllocate) {
+    // One VEC3 accessor of 3 floats: 9 numbers a read; a budget of 20 allows two reads.
+    tinygltf::Model model;
+    tinygltf::Buffer buffer;
+    buffer.data.assign(36, 0);
+    model.buffers.push_back(buffer);
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteLength = 36;
+    model.bufferViews.push_back(view);
+    tinygltf::Accessor accessor;
+    accessor.bufferView = 0;
+    accessor.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    accessor.type = TINYGLTF_TYPE_VEC3;
+    accessor.count = 3;
+    model.accessors.push_back(accessor);
+    // And one of 2^26 VEC4s with no buffer view (zeros): 2^28 numbers, far past the budget.
+    accessor.bufferView = -1;
+    accessor.type = TINYGLTF_TYPE_VEC4;
+    accessor.count = std::size_t{1} << 26;
+    model.accessors.push_back(accessor);
+    const AccessorReader reader(model, "m.gltf", 20);
+    EXPECT_EQ(reader.floats(0, 3, "POSITION").size(), 9u);
+    EXPECT_EQ(reader.floats(0, 3, "POSITION").size(), 9u);
+    try {
+        reader.floats(0, 3, "POSITION");
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()),
+                  "m.gltf: the model reads more than 20 numbers from its accessors (at accessor "
+                  "0 (POSITION); an accessor read for many node instances, morph targets or "
+                  "channels)");
+    }
+    const AccessorReader fresh(model, "m.gltf", 20);
+    EXPECT_THROW(fresh.floats(1, 4, "WEIGHTS_0"), InputError);  // 2 GiB never allocated
 }
 
 // ---- The scene and the camera ----------------------------------------------------------------
@@ -661,7 +701,8 @@ TEST_F(GltfPose, ChoicesAreOnlyForGltfFiles) {
     GltfOptions options;
     options.camera = 0;
     try {
-        loadScene(obj, [](const std::string&) {}, options);
+        loadScene(
+            obj, [](const std::string&) {}, options);
         ADD_FAILURE() << "loaded";
     } catch (const InputError& e) {
         EXPECT_EQ(std::string(e.what()),
@@ -669,7 +710,8 @@ TEST_F(GltfPose, ChoicesAreOnlyForGltfFiles) {
                   "\"model.obj\"");
     }
     options = at(1.0);
-    EXPECT_THROW(loadScene(write("scene.json", "{}"), [](const std::string&) {}, options),
+    EXPECT_THROW(loadScene(
+                     write("scene.json", "{}"), [](const std::string&) {}, options),
                  InputError);
 }
 
