@@ -253,7 +253,8 @@ bool implementsGltfExtension(const std::string& name) {
     return kImplementedExtensions.count(name) != 0;
 }
 
-GltfModel loadGltf(const std::filesystem::path& file, const Warnings& warn) {
+GltfModel loadGltf(const std::filesystem::path& file, const Warnings& warn,
+                   const GltfOptions& options) {
     const std::string fileName = file.string();
     const std::string extension = lowercaseExtension(file);
     const bool binary = extension == ".glb";
@@ -294,7 +295,8 @@ GltfModel loadGltf(const std::filesystem::path& file, const Warnings& warn) {
         }
     }
     return buildGltfModel(model, fileName, warn,
-                          [&folder](const std::string& uri) { return folder.readUri(uri); });
+                          [&folder](const std::string& uri) { return folder.readUri(uri); },
+                          options);
 }
 
 }  // namespace umbra
