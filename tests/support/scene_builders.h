@@ -42,6 +42,17 @@ inline Material glowing(vec3 emissive) {
     return m;
 }
 
+// A 2x2 texture with codes 0 and 255 only, so that texels decode to exactly 0 and 1 (sRGB
+// or linear): red, green in the top row (v near 0), blue, white below.
+inline TextureImage fourColours() {
+    TextureImage image;
+    image.name = "four";
+    image.width = 2;
+    image.height = 2;
+    image.rgba = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255};
+    return image;
+}
+
 // The plane z = 0 facing the camera of onePixelScene(), with material 0.
 inline Plane facingPlane() {
     return Plane{vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 0};

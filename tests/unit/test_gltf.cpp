@@ -19,6 +19,7 @@
 #include "scene/framing.h"
 #include "scene/gltf.h"
 #include "scene/scene.h"
+#include "support/gltf_builder.h"
 #include "support/scene_builders.h"
 
 namespace umbra {
@@ -29,35 +30,7 @@ namespace fs = std::filesystem;
 using test::faceNormal;
 using test::near;
 
-std::string base64(const std::string& bytes) {
-    static const char* kAlphabet =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    std::size_t i = 0;
-    for (; i + 2 < bytes.size(); i += 3) {
-        const auto a = static_cast<unsigned char>(bytes[i]);
-        const auto b = static_cast<unsigned char>(bytes[i + 1]);
-        const auto c = static_cast<unsigned char>(bytes[i + 2]);
-        out += kAlphabet[a >> 2];
-        out += kAlphabet[((a & 3) << 4) | (b >> 4)];
-        out += kAlphabet[((b & 15) << 2) | (c >> 6)];
-        out += kAlphabet[c & 63];
-    }
-    if (i + 1 == bytes.size()) {
-        const auto a = static_cast<unsigned char>(bytes[i]);
-        out += kAlphabet[a >> 2];
-        out += kAlphabet[(a & 3) << 4];
-        out += "==";
-    } else if (i + 2 == bytes.size()) {
-        const auto a = static_cast<unsigned char>(bytes[i]);
-        const auto b = static_cast<unsigned char>(bytes[i + 1]);
-        out += kAlphabet[a >> 2];
-        out += kAlphabet[((a & 3) << 4) | (b >> 4)];
-        out += kAlphabet[(b & 15) << 2];
-        out += "=";
-    }
-    return out;
-}
+using test::base64;
 
 // Little-endian bytes of a buffer.
 struct Bytes {

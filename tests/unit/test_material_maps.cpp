@@ -194,14 +194,7 @@ TEST_P(MaterialMaps, TransmissionLetsTheBaseColourThroughToTheShadow) {
 
 // ---- §3a: texture transforms and nearest filtering -----------------------------------------
 
-// A 2x2 texture of codes 0 and 255 only: red, green in the top row, blue, white below.
-TextureImage fourColours() {
-    TextureImage image;
-    image.width = 2;
-    image.height = 2;
-    image.rgba = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255};
-    return image;
-}
+using test::fourColours;
 const vec3 kRed(1, 0, 0), kGreen(0, 1, 0), kBlue(0, 0, 1), kWhite(1, 1, 1);
 
 // What the camera ray sees of a triangle whose corners all have uv (set 0) and `uv1` (set

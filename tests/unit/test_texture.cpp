@@ -90,16 +90,7 @@ TEST(DecodeImage, TruncatedJpegIsRefusedNotPaddedWithGrey) {
 
 // ---- Sampling ------------------------------------------------------------------------------
 
-// A 2x2 texture with codes 0 and 255 only, so texels decode to exactly 0 and 1:
-// red, green in the top row (v near 0), blue, white below.
-TextureImage fourColours() {
-    TextureImage image;
-    image.name = "four";
-    image.width = 2;
-    image.height = 2;
-    image.rgba = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255};
-    return image;
-}
+using test::fourColours;
 
 const vec3 kRed(1, 0, 0), kGreen(0, 1, 0), kBlue(0, 0, 1), kWhite(1, 1, 1);
 
