@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include "base/errors.h"
 #include "scene/scene.h"
 
 namespace umbra::test {
@@ -40,6 +41,21 @@ inline Material glowing(vec3 emissive) {
     Material m = material(vec3(0.0f));
     m.emissive = emissive;
     return m;
+}
+
+// The message of the InputError that `load()` throws, checked to be one line; fails the
+// test when it throws none.
+template <typename Load>
+std::string inputError(Load&& load) {
+    try {
+        load();
+    } catch (const InputError& e) {
+        const std::string message = e.what();
+        EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+        return message;
+    }
+    ADD_FAILURE() << "no error";
+    return {};
 }
 
 // A 2x2 texture with codes 0 and 255 only, so that texels decode to exactly 0 and 1 (sRGB

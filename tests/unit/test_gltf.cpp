@@ -90,15 +90,7 @@ protected:
 
     // The message of the InputError that loading gives; fails the test when there is none.
     std::string error(const std::string& text, const std::string& name = "model.gltf") {
-        try {
-            load(text, name);
-        } catch (const InputError& e) {
-            const std::string message = e.what();
-            EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-            return message;
-        }
-        ADD_FAILURE() << "no error";
-        return {};
+        return test::inputError([&] { load(text, name); });
     }
 
     fs::path folder;

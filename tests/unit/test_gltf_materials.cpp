@@ -214,15 +214,7 @@ protected:
     }
 
     std::string error(const std::string& text) {
-        try {
-            load(text);
-        } catch (const InputError& e) {
-            const std::string message = e.what();
-            EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-            return message;
-        }
-        ADD_FAILURE() << "no error";
-        return {};
+        return test::inputError([&] { load(text); });
     }
 
     fs::path folder;
