@@ -54,16 +54,8 @@ public:
     template <typename T>
     int accessor(std::initializer_list<T> values, int componentType, const std::string& type,
                  std::size_t count, const std::string& extra = "") {
-        while (bytes.size() % 4 != 0) bytes += '\0';
-        const std::size_t offset = bytes.size();
-        for (T v : values) {
-            char raw[sizeof(T)];
-            std::memcpy(raw, &v, sizeof(T));
-            bytes.append(raw, sizeof(T));
-        }
-        views.push_back(R"({"buffer":0,"byteOffset":)" + std::to_string(offset) +
-                        R"(,"byteLength":)" + std::to_string(bytes.size() - offset) + "}");
-        return raw(R"({"bufferView":)" + std::to_string(views.size() - 1) + R"(,"componentType":)" +
+        const int bufferView = view(values);
+        return raw(R"({"bufferView":)" + std::to_string(bufferView) + R"(,"componentType":)" +
                    std::to_string(componentType) + R"(,"count":)" + std::to_string(count) +
                    R"(,"type":")" + type + "\"" + (extra.empty() ? "" : "," + extra) + "}");
     }
