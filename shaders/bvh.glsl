@@ -5,8 +5,8 @@
 #include "layout.h"
 #include "intersect.glsl"
 
-// Reads the scene through what raytrace.comp declares: `scene`, planeAt, bvhNodeAt and
-// bvhPrimitiveAt. With UMBRA_BRUTE_FORCE defined, both queries test every primitive in turn.
+// Reads the scene through what raytrace.comp declares: `scene`, sceneHas, planeAt, bvhNodeAt
+// and bvhPrimitiveAt. With UMBRA_BRUTE_FORCE defined, both queries test every primitive in turn.
 
 // The rays this invocation has traced, for umbra bench (layout.h RayCounter): each
 // closestHit and each transmittance query is one, so the count is of rays actually cast.
@@ -17,7 +17,7 @@ uint raysCast = 0u;
 bool intersectPrimitive(int primitive, Ray ray, float tMin, out float t, out vec2 barycentrics,
                         out int tests) {
     ivec4 counts = scene.counts;
-    if (primitive < counts.x) {
+    if (isSphere(primitive)) {
         Sphere sphere = sphereAt(primitive);
         tests = sphere.info.y;
         return intersectSphere(sphere, ray, tMin, t);
@@ -212,7 +212,7 @@ precise vec3 transmittance(Ray ray, float tMax) {
             if (intersectPrimitive(primitive, ray, 0.0, t, barycentrics, tests) && t < tMax) {
                 if (!shadowPasses(through, primitive, tests, ray, barycentrics)) return vec3(0.0);
                 // The farther root of a sphere that lets light through (tMin = the nearer).
-                if (primitive < counts.x && (surfaceTestsNeeded(tests) & kSurfaceTranslucent) != 0 &&
+                if (isSphere(primitive) && (surfaceTestsNeeded(tests) & kSurfaceTranslucent) != 0 &&
                     intersectSphere(sphereAt(primitive), ray, t, t) && t < tMax &&
                     !shadowPasses(through, primitive, tests, ray, barycentrics)) {
                     return vec3(0.0);

@@ -6,7 +6,7 @@
 #include "material.glsl"
 #include "texture.glsl"
 
-// Reads the scene through what raytrace.comp declares: `scene`, sceneSurfaceTests, sphereAt,
+// Reads the scene through what raytrace.comp declares: `scene`, sceneSurfaceTests, sceneHas, sphereAt,
 // planeAt, triangleAt, triangleAttributesAt, triangleTangentsAt, materialAt and textureAt.
 
 struct Ray {
@@ -93,6 +93,11 @@ bool intersectTriangle(Triangle triangle, Ray ray, float tMin, out float t,
     return false;
 }
 
+// Whether a triangle has attributes (its info.z): texture coordinates and vertex colours.
+bool hasAttributes(int attributes) {
+    return sceneHas(kSceneTriangleAttributes) && attributes != kNoAttributes;
+}
+
 // --- shading.md §3a: the texture coordinates and vertex colour at barycentrics (b1, b2) of
 // a triangle, from its attributes (an index into the TriangleAttributes) ---
 void interpolateAttributes(int attributes, vec2 barycentrics, out vec4 texcoords,
@@ -108,12 +113,23 @@ void interpolateAttributes(int attributes, vec2 barycentrics, out vec4 texcoords
     color = interpolatedColor;
 }
 
+// Whether a primitive id is a sphere's; else whether it is a plane's (the rest are triangles').
+// The scene's features leave out the kinds it lacks.
+bool isSphere(int primitive) {
+    return sceneHas(kSceneSpheres) &&
+           (primitive < scene.counts.x || !sceneHas(kScenePlanes | kSceneTriangles));
+}
+bool isPlane(int primitive) {
+    return sceneHas(kScenePlanes) &&
+           (primitive < scene.counts.x + scene.counts.y || !sceneHas(kSceneTriangles));
+}
+
 // A primitive's material, and its attributes (kNoAttributes but for some triangles).
 int materialOf(int primitive, out int attributes) {
     ivec4 counts = scene.counts;
     attributes = kNoAttributes;
-    if (primitive < counts.x) return sphereAt(primitive).info.x;
-    if (primitive < counts.x + counts.y) return planeAt(primitive - counts.x).info.x;
+    if (isSphere(primitive)) return sphereAt(primitive).info.x;
+    if (isPlane(primitive)) return planeAt(primitive - counts.x).info.x;
     Triangle triangle = triangleAt(primitive - counts.x - counts.y);
     attributes = triangle.info.z;
     return triangle.info.x;
@@ -128,7 +144,7 @@ int surfaceTestsNeeded(int tests) { return tests & sceneSurfaceTests; }
 precise vec4 baseColorOf(Material material, int attributes, vec2 barycentrics) {
     precise vec4 texcoords = vec4(0.0);
     precise vec4 color = vec4(1.0);
-    if (attributes != kNoAttributes) interpolateAttributes(attributes, barycentrics, texcoords, color);
+    if (hasAttributes(attributes)) interpolateAttributes(attributes, barycentrics, texcoords, color);
     return baseColor(material, texcoords, color);
 }
 
@@ -157,13 +173,13 @@ precise vec3 lightThrough(int primitive, int tests, vec2 barycentrics) {
     if ((surfaceTestsNeeded(tests) & kSurfaceTranslucent) == 0) return vec3(0.0);
     int attributes;
     Material material = materialAt(materialOf(primitive, attributes));
-    bool metallicRoughness = (material.info.z & kMaterialMetallicRoughness) != 0;
+    bool metallicRoughness = isMetallicRoughness(material);
     precise float alpha = 1.0;
     precise vec3 transmissive = vec3(material.transmissive);
     if (material.info.y == kAlphaBlend || metallicRoughness) {
         precise vec4 texcoords = vec4(0.0);
         precise vec4 color = vec4(1.0);
-        if (attributes != kNoAttributes) {
+        if (hasAttributes(attributes)) {
             interpolateAttributes(attributes, barycentrics, texcoords, color);
         }
         precise vec4 base = baseColor(material, texcoords, color);
@@ -312,18 +328,18 @@ Surface hitSurface(Ray ray, Hit hit) {
     surface.position = ray.origin + hit.t * ray.direction;
     surface.texcoords = vec4(0.0);
     surface.color = vec4(1.0);
-    if (hit.primitive < counts.x) {
+    if (isSphere(hit.primitive)) {
         Sphere sphere = sphereAt(hit.primitive);
         surface.geometricNormal =
             (surface.position - vec3(sphere.centerRadius)) / sphere.centerRadius.w;
         surface.normal = surface.geometricNormal;
         surface.material = sphere.info.x;
-    } else if (hit.primitive < counts.x + counts.y) {
+    } else if (isPlane(hit.primitive)) {
         Plane plane = planeAt(hit.primitive - counts.x);
         surface.geometricNormal = normalize(vec3(plane.normal));
         surface.normal = surface.geometricNormal;
         surface.material = plane.info.x;
-    } else {
+    } else if (sceneHas(kSceneTriangles)) {
         Triangle triangle = triangleAt(hit.primitive - counts.x - counts.y);
         precise vec3 v0 = vec3(triangle.vertex0);
         surface.geometricNormal =
@@ -338,11 +354,11 @@ Surface hitSurface(Ray ray, Hit hit) {
             surface.normal = surface.geometricNormal;
         }
         surface.material = triangle.info.x;
-        if (triangle.info.z != kNoAttributes) {
+        if (hasAttributes(triangle.info.z)) {
             interpolateAttributes(triangle.info.z, hit.barycentrics, surface.texcoords,
                                   surface.color);
         }
-        if ((triangle.info.y & kTriangleNormalMapped) != 0) {
+        if (sceneHas(kSceneNormalMaps) && (triangle.info.y & kTriangleNormalMapped) != 0) {
             surface.normal =
                 mappedNormal(triangle, hit.barycentrics, surface.normal, surface.texcoords);
         }

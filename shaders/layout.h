@@ -83,6 +83,27 @@ UMBRA_CONST int kSurfaceMasked = 2;       // alphaMode mask: not hit where α < 
 UMBRA_CONST int kSurfaceTranslucent = 4;  // blend or transmissive: lets light through (§4)
 UMBRA_CONST int kSurfaceTestsAll = 7;
 
+// What a scene contains (PackedScene::features, bits): the GPU backend specializes its shader
+// on them (raytrace.comp sceneFeatures), because lavapipe runs every path of an `if` whether
+// or not a lane takes it, so a scene should carry only the paths it can take. The CPU
+// reference branches for real and reads none of them: the parity tests then also check that
+// a scene's features leave out nothing it needs.
+UMBRA_CONST int kSceneSpheres = 1;
+UMBRA_CONST int kScenePlanes = 2;
+UMBRA_CONST int kSceneTriangles = 4;
+UMBRA_CONST int kSceneTriangleAttributes = 8;  // some triangle has texcoords or colours (§3a)
+UMBRA_CONST int kSceneNormalMaps = 16;         // some triangle is kTriangleNormalMapped (§3b)
+UMBRA_CONST int kSceneMetallicRoughness = 32;  // some material is (§8)
+UMBRA_CONST int kSceneBaseColorTextures = 64;  // Material.textures.x
+UMBRA_CONST int kSceneEmissiveTextures = 128;  // Material.textures.y
+UMBRA_CONST int kSceneOcclusionTextures = 256;  // Material.textures.w
+UMBRA_CONST int kSceneMetallicRoughnessTextures = 512;  // Material.dataTextures.x
+UMBRA_CONST int kSceneTransmissionTextures = 1024;     // Material.dataTextures.y
+UMBRA_CONST int kScenePositionalLights = 2048;  // point or spot
+UMBRA_CONST int kSceneSpotLights = 4096;
+UMBRA_CONST int kSceneDirectionalLights = 8192;
+UMBRA_CONST int kSceneFeaturesAll = 16383;
+
 // shading.md §5: SceneUniforms.tracing.x.
 UMBRA_CONST int kToneMapClamp = 0;
 UMBRA_CONST int kToneMapNone = 1;

@@ -11,10 +11,15 @@
 // --- shading.md §3a, §2a: the base colour, diffuse ⊗ Cv ⊗ texel, its w the coverage α ---
 precise vec4 baseColor(Material material, vec4 texcoords, vec4 color) {
     precise vec4 base = material.diffuse * color;
-    if (material.textures.x != kNoTexture) {
+    if (hasTexture(material.textures.x, kSceneBaseColorTextures)) {
         base = base * sampleTexture(material.textures.x, texcoords);
     }
     return base;
+}
+
+// Whether a material is glTF's metallic-roughness one (§8), its terms derived at each point.
+bool isMetallicRoughness(Material material) {
+    return sceneHas(kSceneMetallicRoughness) && (material.info.z & kMaterialMetallicRoughness) != 0;
 }
 
 // --- shading.md §3b, §8: a glTF material's metallic (x), roughness (y) and transmission (z):
@@ -22,12 +27,12 @@ precise vec4 baseColor(Material material, vec4 texcoords, vec4 color) {
 // texture's red ---
 precise vec3 metallicRoughnessAt(Material material, vec4 texcoords) {
     precise vec3 factors = vec3(material.metallicRoughness);
-    if (material.dataTextures.x != kNoTexture) {
+    if (hasTexture(material.dataTextures.x, kSceneMetallicRoughnessTextures)) {
         precise vec4 texel = sampleTexture(material.dataTextures.x, texcoords);
         factors.x = factors.x * texel.z;
         factors.y = factors.y * texel.y;
     }
-    if (material.dataTextures.y != kNoTexture) {
+    if (hasTexture(material.dataTextures.y, kSceneTransmissionTextures)) {
         factors.z = factors.z * sampleTexture(material.dataTextures.y, texcoords).x;
     }
     return factors;
@@ -43,11 +48,13 @@ precise vec3 transmittedColor(vec3 base, vec3 metallicRoughness) {
 // A glTF material's are derived here from its base colour, metallic and roughness ---
 Material materialAtSurface(Material material, vec4 texcoords, vec4 color) {
     precise vec4 texel = vec4(1.0);
-    if (material.textures.x != kNoTexture) texel = sampleTexture(material.textures.x, texcoords);
+    if (hasTexture(material.textures.x, kSceneBaseColorTextures)) {
+        texel = sampleTexture(material.textures.x, texcoords);
+    }
     precise Material terms = material;
     terms.diffuse = material.diffuse * color * texel;
     precise vec3 base = vec3(terms.diffuse);
-    if ((material.info.z & kMaterialMetallicRoughness) == 0) {
+    if (!isMetallicRoughness(material)) {
         terms.ambient.xyz = vec3(material.ambient) * vec3(color) * vec3(texel);
     } else if ((material.info.z & kMaterialUnlit) == 0) {
         precise vec3 factors = metallicRoughnessAt(material, texcoords);
@@ -64,12 +71,12 @@ Material materialAtSurface(Material material, vec4 texcoords, vec4 color) {
         terms.reflective = vec4(specular * smoothness, smoothness);
         terms.transmissive.xyz = transmittedColor(base, factors);
     }
-    if (material.textures.w != kNoTexture) {
+    if (hasTexture(material.textures.w, kSceneOcclusionTextures)) {
         precise float occlusion = sampleTexture(material.textures.w, texcoords).x;
         terms.ambient.xyz =
             vec3(terms.ambient) * (1.0 + material.metallicRoughness.w * (occlusion - 1.0));
     }
-    if (material.textures.y != kNoTexture) {
+    if (hasTexture(material.textures.y, kSceneEmissiveTextures)) {
         terms.emissive.xyz =
             vec3(material.emissive) * vec3(sampleTexture(material.textures.y, texcoords));
     }

@@ -13,6 +13,10 @@ layout(constant_id = 2) const int sceneSurfaceTests = kSurfaceTestsAll;
 // Whether some hit of the scene may have children (SceneUniforms.tracing.w): without, the
 // ray tree is the camera ray alone and the stack is not needed.
 layout(constant_id = 3) const bool sceneSpawnsRays = true;
+// What the scene holds (layout.h kScene* bits, PackedScene::features): the paths of what it
+// lacks compile to nothing. The default is correct for any scene.
+layout(constant_id = 4) const int sceneFeatures = kSceneFeaturesAll;
+bool sceneHas(int feature) { return (sceneFeatures & feature) != 0; }
 
 // The buffers, before the includes that read them (camera, intersect, bvh, shade). The
 // scene's arrays are texel buffers of words (layout.h), read back into their structs here.

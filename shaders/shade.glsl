@@ -6,7 +6,7 @@
 #include "bvh.glsl"
 #include "intersect.glsl"
 
-// Reads the scene through what raytrace.comp declares: `scene` and lightAt.
+// Reads the scene through what raytrace.comp declares: `scene`, sceneHas and lightAt.
 
 // --- shading.md §4, §7: how far shadow and secondary rays start off the surface, growing
 // with |P| so that it stays above float32's error in P ---
@@ -61,14 +61,17 @@ precise vec3 shade(Ray ray, Surface surface, Material material, out float shadow
         precise vec3 L;
         precise float d = 0.0;
         precise float factor = 1.0;  // att_i * spot_i
-        if (type == kLightDirectional) {
+        if (!sceneHas(kScenePositionalLights) ||
+            (sceneHas(kSceneDirectionalLights) && type == kLightDirectional)) {
             L = -vec3(light.direction);
         } else {
             precise vec3 toLight = vec3(light.position) - P;
             d = length(toLight);
             L = toLight / d;
             factor = attenuation(light, d);
-            if (type == kLightSpot) factor = factor * spotFactor(light, L);
+            if (sceneHas(kSceneSpotLights) && type == kLightSpot) {
+                factor = factor * spotFactor(light, L);
+            }
         }
 
         // §3: no light, and no specular, from behind the surface; §4: then no shadow test.

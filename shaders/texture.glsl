@@ -4,7 +4,12 @@
 
 #include "layout.h"
 
-// Reads the scene through what raytrace.comp declares: `scene`, textureAt and texelAt.
+// Reads the scene through what raytrace.comp declares: `scene`, sceneHas, textureAt and
+// texelAt.
+
+// Whether a material's texture slot (`index`) holds a texture; `feature` is the slot's
+// kScene*Textures bit, so a scene without such textures leaves out their sampling.
+bool hasTexture(int index, int feature) { return sceneHas(feature) && index != kNoTexture; }
 
 // --- shading.md §3a: a coordinate on the texture's axis, by its wrap mode: in [0, 1]
 // (clamp), in one mirrored period [0, 2] (mirror), in [0, 1] (repeat) ---

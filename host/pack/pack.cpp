@@ -370,6 +370,37 @@ void packBvh(const Scene& scene, PackedScene& packed) {
     packed.uniforms.bvh = ivec4(static_cast<int>(packed.bvhNodes.size()), 0, 0, 0);
 }
 
+// The kScene* bits of what the packed scene holds (layout.h), read from the arrays the
+// shader reads.
+int featuresOf(const PackedScene& packed) {
+    int features = 0;
+    auto add = [&](bool present, int feature) {
+        if (present) features |= feature;
+    };
+    add(!packed.spheres.empty(), gpu::kSceneSpheres);
+    add(!packed.planes.empty(), gpu::kScenePlanes);
+    add(!packed.triangles.empty(), gpu::kSceneTriangles);
+    add(!packed.triangleAttributes.empty(), gpu::kSceneTriangleAttributes);
+    for (const gpu::Triangle& triangle : packed.triangles) {
+        add((triangle.info.y & gpu::kTriangleNormalMapped) != 0, gpu::kSceneNormalMaps);
+    }
+    for (const gpu::Material& material : packed.materials) {
+        add((material.info.z & gpu::kMaterialMetallicRoughness) != 0,
+            gpu::kSceneMetallicRoughness);
+        add(material.textures.x != gpu::kNoTexture, gpu::kSceneBaseColorTextures);
+        add(material.textures.y != gpu::kNoTexture, gpu::kSceneEmissiveTextures);
+        add(material.textures.w != gpu::kNoTexture, gpu::kSceneOcclusionTextures);
+        add(material.dataTextures.x != gpu::kNoTexture, gpu::kSceneMetallicRoughnessTextures);
+        add(material.dataTextures.y != gpu::kNoTexture, gpu::kSceneTransmissionTextures);
+    }
+    for (const gpu::Light& light : packed.lights) {
+        add(light.info.x != gpu::kLightDirectional, gpu::kScenePositionalLights);
+        add(light.info.x == gpu::kLightSpot, gpu::kSceneSpotLights);
+        add(light.info.x == gpu::kLightDirectional, gpu::kSceneDirectionalLights);
+    }
+    return features;
+}
+
 }  // namespace
 
 PackedScene pack(const Scene& scene) {
@@ -405,6 +436,7 @@ PackedScene pack(const Scene& scene) {
         packed.lights.push_back(packLight(light));
     }
     packBvh(scene, packed);
+    packed.features = featuresOf(packed);
     return packed;
 }
 

@@ -25,6 +25,8 @@ struct PackedScene {
     std::vector<gpu::BvhNode> bvhNodes;     // over the spheres and triangles
     std::vector<std::int32_t> bvhPrimitives;  // primitive ids in leaf order
     BvhStats bvhStats;
+    // What the scene holds, the layout.h kScene* bits: what a backend may specialize on.
+    int features = gpu::kSceneFeaturesAll;
 
     int width() const { return uniforms.image.x; }
     int height() const { return uniforms.image.y; }

@@ -12,7 +12,7 @@ namespace {
 bool intersectPrimitive(const PackedScene& scene, int primitive, const Ray& ray, float tMin,
                         float& t, vec2& barycentrics, int& tests) {
     const ivec4 counts = scene.uniforms.counts;
-    if (primitive < counts.x) {
+    if (isSphere(scene, primitive)) {
         const Sphere& sphere = scene.spheres[primitive];
         tests = sphere.info.y;
         return intersectSphere(sphere, ray, tMin, t);
@@ -214,7 +214,7 @@ vec3 transmittance(const PackedScene& scene, const Ray& ray, float tMax) {
                     return vec3(0.0f);
                 }
                 // The farther root of a sphere that lets light through (tMin = the nearer).
-                if (primitive < counts.x &&
+                if (isSphere(scene, primitive) &&
                     (surfaceTestsNeeded(scene, tests) & gpu::kSurfaceTranslucent) != 0 &&
                     intersectSphere(scene.spheres[primitive], ray, t, t) && t < tMax &&
                     !shadowPasses(scene, through, primitive, tests, ray, barycentrics)) {

@@ -69,6 +69,10 @@ bool intersectTriangle(const Triangle& triangle, const Ray& ray, float tMin, flo
     return false;
 }
 
+// Whether a triangle has attributes (its info.z): texture coordinates and vertex colours.
+// The shader also asks its specialization (kSceneTriangleAttributes); the reference branches.
+bool hasAttributes(int attributes) { return attributes != gpu::kNoAttributes; }
+
 // --- shading.md §3a: the texture coordinates and vertex colour at barycentrics (b1, b2) of
 // a triangle, from its attributes (an index into the TriangleAttributes) ---
 void interpolateAttributes(const PackedScene& scene, int attributes, vec2 barycentrics,
@@ -84,12 +88,21 @@ void interpolateAttributes(const PackedScene& scene, int attributes, vec2 baryce
     color = interpolatedColor;
 }
 
+// Whether a primitive id is a sphere's; else whether it is a plane's (the rest are triangles').
+// The shader's specialization also leaves out the kinds a scene lacks.
+bool isSphere(const PackedScene& scene, int primitive) {
+    return primitive < scene.uniforms.counts.x;
+}
+bool isPlane(const PackedScene& scene, int primitive) {
+    return primitive < scene.uniforms.counts.x + scene.uniforms.counts.y;
+}
+
 // A primitive's material, and its attributes (kNoAttributes but for some triangles).
 int materialOf(const PackedScene& scene, int primitive, int& attributes) {
     const ivec4 counts = scene.uniforms.counts;
     attributes = gpu::kNoAttributes;
-    if (primitive < counts.x) return scene.spheres[primitive].info.x;
-    if (primitive < counts.x + counts.y) return scene.planes[primitive - counts.x].info.x;
+    if (isSphere(scene, primitive)) return scene.spheres[primitive].info.x;
+    if (isPlane(scene, primitive)) return scene.planes[primitive - counts.x].info.x;
     const Triangle& triangle = scene.triangles[primitive - counts.x - counts.y];
     attributes = triangle.info.z;
     return triangle.info.x;
@@ -107,7 +120,7 @@ vec4 baseColorOf(const PackedScene& scene, const Material& material, int attribu
                  vec2 barycentrics) {
     vec4 texcoords = vec4(0.0f);
     vec4 color = vec4(1.0f);
-    if (attributes != gpu::kNoAttributes) {
+    if (hasAttributes(attributes)) {
         interpolateAttributes(scene, attributes, barycentrics, texcoords, color);
     }
     return baseColor(scene, material, texcoords, color);
@@ -142,13 +155,13 @@ vec3 lightThrough(const PackedScene& scene, int primitive, int tests, vec2 baryc
     if ((surfaceTestsNeeded(scene, tests) & gpu::kSurfaceTranslucent) == 0) return vec3(0.0f);
     int attributes;
     const Material& material = scene.materials[materialOf(scene, primitive, attributes)];
-    const bool metallicRoughness = (material.info.z & gpu::kMaterialMetallicRoughness) != 0;
+    const bool metallicRoughness = isMetallicRoughness(material);
     float alpha = 1.0f;
     vec3 transmissive = vec3(material.transmissive);
     if (material.info.y == gpu::kAlphaBlend || metallicRoughness) {
         vec4 texcoords = vec4(0.0f);
         vec4 color = vec4(1.0f);
-        if (attributes != gpu::kNoAttributes) {
+        if (hasAttributes(attributes)) {
             interpolateAttributes(scene, attributes, barycentrics, texcoords, color);
         }
         const vec4 base = baseColor(scene, material, texcoords, color);
@@ -304,13 +317,13 @@ Surface hitSurface(const PackedScene& scene, const Ray& ray, const Hit& hit) {
     surface.position = ray.origin + hit.t * ray.direction;
     surface.texcoords = vec4(0.0f);
     surface.color = vec4(1.0f);
-    if (hit.primitive < counts.x) {
+    if (isSphere(scene, hit.primitive)) {
         const Sphere sphere = scene.spheres[hit.primitive];
         surface.geometricNormal =
             (surface.position - vec3(sphere.centerRadius)) / sphere.centerRadius.w;
         surface.normal = surface.geometricNormal;
         surface.material = sphere.info.x;
-    } else if (hit.primitive < counts.x + counts.y) {
+    } else if (isPlane(scene, hit.primitive)) {
         const Plane plane = scene.planes[hit.primitive - counts.x];
         surface.geometricNormal = normalize(vec3(plane.normal));
         surface.normal = surface.geometricNormal;
@@ -329,7 +342,7 @@ Surface hitSurface(const PackedScene& scene, const Ray& ray, const Hit& hit) {
             surface.normal = surface.geometricNormal;
         }
         surface.material = triangle.info.x;
-        if (triangle.info.z != gpu::kNoAttributes) {
+        if (hasAttributes(triangle.info.z)) {
             interpolateAttributes(scene, triangle.info.z, hit.barycentrics, surface.texcoords,
                                   surface.color);
         }

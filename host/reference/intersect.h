@@ -33,9 +33,16 @@ bool intersectPlane(const Plane& plane, const Ray& ray, float tMin, float& t);
 bool intersectTriangle(const Triangle& triangle, const Ray& ray, float tMin, float& t,
                        vec2& barycentrics);
 
+// Whether a triangle's attributes index (info.z) names some.
+bool hasAttributes(int attributes);
+
 // The texture coordinates and vertex colour at a point of a triangle with attributes.
 void interpolateAttributes(const PackedScene& scene, int attributes, vec2 barycentrics,
                            vec4& texcoords, vec4& color);
+
+// Whether a primitive id is a sphere's; else whether it is a plane's (else a triangle's).
+bool isSphere(const PackedScene& scene, int primitive);
+bool isPlane(const PackedScene& scene, int primitive);
 
 // A primitive's material index; `attributes` is set to its TriangleAttributes index, or
 // gpu::kNoAttributes.

@@ -12,10 +12,15 @@ namespace umbra::reference {
 // --- shading.md §3a, §2a: the base colour, diffuse ⊗ Cv ⊗ texel, its w the coverage α ---
 vec4 baseColor(const PackedScene& scene, const Material& material, vec4 texcoords, vec4 color) {
     vec4 base = material.diffuse * color;
-    if (material.textures.x != gpu::kNoTexture) {
+    if (hasTexture(material.textures.x, gpu::kSceneBaseColorTextures)) {
         base = base * sampleTexture(scene, material.textures.x, texcoords);
     }
     return base;
+}
+
+// Whether a material is glTF's metallic-roughness one (§8), its terms derived at each point.
+bool isMetallicRoughness(const Material& material) {
+    return (material.info.z & gpu::kMaterialMetallicRoughness) != 0;
 }
 
 // --- shading.md §3b, §8: a glTF material's metallic (x), roughness (y) and transmission (z):
@@ -23,12 +28,12 @@ vec4 baseColor(const PackedScene& scene, const Material& material, vec4 texcoord
 // texture's red ---
 vec3 metallicRoughnessAt(const PackedScene& scene, const Material& material, vec4 texcoords) {
     vec3 factors = vec3(material.metallicRoughness);
-    if (material.dataTextures.x != gpu::kNoTexture) {
+    if (hasTexture(material.dataTextures.x, gpu::kSceneMetallicRoughnessTextures)) {
         const vec4 texel = sampleTexture(scene, material.dataTextures.x, texcoords);
         factors.x = factors.x * texel.z;
         factors.y = factors.y * texel.y;
     }
-    if (material.dataTextures.y != gpu::kNoTexture) {
+    if (hasTexture(material.dataTextures.y, gpu::kSceneTransmissionTextures)) {
         factors.z = factors.z * sampleTexture(scene, material.dataTextures.y, texcoords).x;
     }
     return factors;
@@ -45,13 +50,13 @@ vec3 transmittedColor(vec3 base, vec3 metallicRoughness) {
 Material materialAtSurface(const PackedScene& scene, const Material& material, vec4 texcoords,
                            vec4 color) {
     vec4 texel = vec4(1.0f);
-    if (material.textures.x != gpu::kNoTexture) {
+    if (hasTexture(material.textures.x, gpu::kSceneBaseColorTextures)) {
         texel = sampleTexture(scene, material.textures.x, texcoords);
     }
     Material terms = material;
     terms.diffuse = material.diffuse * color * texel;
     const vec3 base = vec3(terms.diffuse);
-    if ((material.info.z & gpu::kMaterialMetallicRoughness) == 0) {
+    if (!isMetallicRoughness(material)) {
         terms.ambient = vec4(vec3(material.ambient) * vec3(color) * vec3(texel), material.ambient.w);
     } else if ((material.info.z & gpu::kMaterialUnlit) == 0) {
         const vec3 factors = metallicRoughnessAt(scene, material, texcoords);
@@ -68,13 +73,13 @@ Material materialAtSurface(const PackedScene& scene, const Material& material, v
         terms.reflective = vec4(specular * smoothness, smoothness);
         terms.transmissive = vec4(transmittedColor(base, factors), material.transmissive.w);
     }
-    if (material.textures.w != gpu::kNoTexture) {
+    if (hasTexture(material.textures.w, gpu::kSceneOcclusionTextures)) {
         const float occlusion = sampleTexture(scene, material.textures.w, texcoords).x;
         terms.ambient = vec4(vec3(terms.ambient) *
                                  (1.0f + material.metallicRoughness.w * (occlusion - 1.0f)),
                              terms.ambient.w);
     }
-    if (material.textures.y != gpu::kNoTexture) {
+    if (hasTexture(material.textures.y, gpu::kSceneEmissiveTextures)) {
         terms.emissive =
             vec4(vec3(material.emissive) * vec3(sampleTexture(scene, material.textures.y, texcoords)),
                  material.emissive.w);

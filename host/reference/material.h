@@ -11,6 +11,9 @@ namespace umbra::reference {
 // diffuse ⊗ Cv ⊗ the base colour texel; w is the coverage α before the alphaMode (§2a).
 vec4 baseColor(const PackedScene& scene, const Material& material, vec4 texcoords, vec4 color);
 
+// Whether the material is glTF's metallic-roughness one (§8).
+bool isMetallicRoughness(const Material& material);
+
 // A glTF material's metallic, roughness and transmission at a point (§3b, §8).
 vec3 metallicRoughnessAt(const PackedScene& scene, const Material& material, vec4 texcoords);
 

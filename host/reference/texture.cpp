@@ -5,6 +5,10 @@
 
 namespace umbra::reference {
 
+// Whether a material's texture slot (`index`) holds a texture. `feature`, the slot's
+// kScene*Textures bit, is the shader's specialization; the reference branches for real.
+bool hasTexture(int index, [[maybe_unused]] int feature) { return index != gpu::kNoTexture; }
+
 // --- shading.md §3a: a coordinate on the texture's axis, by its wrap mode: in [0, 1]
 // (clamp), in one mirrored period [0, 2] (mirror), in [0, 1] (repeat) ---
 float wrapCoordinate(float u, int mode) {

@@ -10,6 +10,9 @@ struct PackedScene;
 
 namespace umbra::reference {
 
+// Whether a material's texture slot holds a texture (`feature`: its kScene*Textures bit).
+bool hasTexture(int index, int feature);
+
 // u by the wrap mode: in [0, 1] (clamp, repeat) or one mirrored period [0, 2] (mirror).
 float wrapCoordinate(float u, int mode);
 

@@ -211,11 +211,12 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// What the shader is specialized for (raytrace.comp's constants 2 and 3): the surface tests
-// some primitive needs, and whether any hit may have child rays. The default is a v1 scene.
+// What the shader is specialized for (raytrace.comp's constants 2 to 4): the surface tests
+// some primitive needs, whether any hit may have child rays, and the scene's kScene* features.
 struct SceneShape {
     int surfaceTests = 0;
     bool spawnsRays = false;
+    int features = 0;
     auto operator<=>(const SceneShape&) const = default;
 };
 
@@ -309,27 +310,31 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
     context.checkValidation();
 }
 
-// DESIGN.md: the workgroup size is a specialization constant (ids 0 and 1); ids 2 and 3 are
-// the scene's shape (raytrace.comp sceneSurfaceTests, sceneSpawnsRays).
+// DESIGN.md: the workgroup size is a specialization constant (ids 0 and 1); ids 2 to 4 are
+// the scene's shape (raytrace.comp sceneSurfaceTests, sceneSpawnsRays, sceneFeatures).
 vk::raii::Pipeline VulkanRenderer::Impl::makePipeline(const SceneShape& shape) const {
-    const std::uint32_t constants[4] = {static_cast<std::uint32_t>(options.workgroupWidth),
+    const std::uint32_t constants[5] = {static_cast<std::uint32_t>(options.workgroupWidth),
                                         static_cast<std::uint32_t>(options.workgroupHeight),
                                         static_cast<std::uint32_t>(shape.surfaceTests),
-                                        shape.spawnsRays ? VK_TRUE : VK_FALSE};
-    const vk::SpecializationMapEntry entries[4] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}};
-    const vk::SpecializationInfo specialization(4, entries, sizeof(constants), constants);
+                                        shape.spawnsRays ? VK_TRUE : VK_FALSE,
+                                        static_cast<std::uint32_t>(shape.features)};
+    const vk::SpecializationMapEntry entries[5] = {
+        {0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}, {4, 16, 4}};
+    const vk::SpecializationInfo specialization(5, entries, sizeof(constants), constants);
     const vk::PipelineShaderStageCreateInfo stage({}, vk::ShaderStageFlagBits::eCompute, *module,
                                                   "main", &specialization);
     vk::raii::Pipeline pipeline(context.device, nullptr,
                                 vk::ComputePipelineCreateInfo({}, stage, *pipelineLayout));
     context.name(pipeline, "umbra raytrace pipeline, surface tests " +
-                               std::to_string(shape.surfaceTests) +
+                               std::to_string(shape.surfaceTests) + ", features " +
+                               std::to_string(shape.features) +
                                (shape.spawnsRays ? ", secondary rays" : ""));
     return pipeline;
 }
 
 const vk::raii::Pipeline& VulkanRenderer::Impl::pipelineFor(const PackedScene& scene) {
-    const SceneShape shape{scene.uniforms.tracing.z, scene.uniforms.tracing.w != 0};
+    const SceneShape shape{scene.uniforms.tracing.z, scene.uniforms.tracing.w != 0,
+                           scene.features};
     auto found = pipelines.find(shape);
     if (found == pipelines.end()) {
         try {

@@ -218,7 +218,10 @@ std::vector<MirrorPair> mirrorPairs() {
           "materialAt", "textureAt", "lightAt", "bvhNodeAt", "bvhPrimitiveAt", "texelAt",
           // The dispatch: one invocation per pixel, its rays summed per workgroup into the
           // 64-bit counter. The reference's is ReferenceRenderer::renderImage, below.
-          "countRays", "main"},
+          "countRays", "main",
+          // The specialization on what the scene holds (layout.h kScene*): the reference
+          // branches for real.
+          "sceneHas"},
          // The Backend around renderPixel (raytrace.h): threads over the rows, the progress
          // and the clock, which the Vulkan renderer does on the host.
          {"ReferenceRenderer::ReferenceRenderer", "ReferenceRenderer::device",

@@ -214,6 +214,46 @@ TEST(Pack, WhetherHitsMaySpawnRays) {
     EXPECT_EQ(spawns(blended, 0), 1);  // a blending ray keeps its depth
 }
 
+// The kScene* features are what the GPU's shader is specialized for: a bit missing would
+// leave out a path the scene takes, one too many only costs time.
+TEST(Pack, FeaturesAreWhatTheSceneHolds) {
+    Scene scene;
+    scene.materials.push_back(test::material(vec3(1.0f)));
+    scene.spheres.push_back({vec3(0.0f), 1.0f, 0});
+    scene.lights.push_back(test::directionalLight({0, -1, 0}));
+    EXPECT_EQ(pack(scene).features, gpu::kSceneSpheres | gpu::kSceneDirectionalLights);
+
+    Material textured = test::material(vec3(1.0f));
+    scene.images.push_back(test::fourColours());
+    scene.textures.push_back(Texture{0, Wrap::Repeat, Wrap::Repeat, Filter::Linear});
+    textured.diffuseTexture.texture = 0;
+    textured.occlusionTexture.texture = 0;
+    textured.metallicRoughness = MetallicRoughness{};
+    scene.materials.push_back(textured);
+    Triangle triangle{{vec3(1, 0, 0), vec3(0, 1, 0), vec3(0, 0, 1)}, {}, 1};
+    triangle.texcoords[0] = std::array<vec2, 3>{vec2(0.0f), vec2(1.0f), vec2(0.5f)};
+    scene.triangles.push_back(triangle);
+    scene.planes.push_back({vec3(0.0f), vec3(0, 1, 0), 0});
+    Light spot = test::pointLight(vec3(0.0f));
+    spot.type = LightType::Spot;
+    scene.lights.push_back(spot);
+    EXPECT_EQ(pack(scene).features,
+              gpu::kSceneSpheres | gpu::kScenePlanes | gpu::kSceneTriangles |
+                  gpu::kSceneTriangleAttributes | gpu::kSceneMetallicRoughness |
+                  gpu::kSceneBaseColorTextures | gpu::kSceneOcclusionTextures |
+                  gpu::kScenePositionalLights | gpu::kSceneSpotLights |
+                  gpu::kSceneDirectionalLights);
+
+    textured.normalTexture.texture = 0;
+    textured.emissiveTexture.texture = 0;
+    textured.metallicRoughnessTexture.texture = 0;
+    textured.transmissionTexture.texture = 0;
+    scene.materials[1] = textured;
+    scene.lights = {test::pointLight(vec3(0.0f))};
+    EXPECT_EQ(pack(scene).features,
+              gpu::kSceneFeaturesAll & ~(gpu::kSceneSpotLights | gpu::kSceneDirectionalLights));
+}
+
 TEST(Pack, VertexAlphaGoesWithTheColour) {
     Scene scene;
     scene.materials.push_back(test::material(vec3(1.0f)));
