@@ -242,24 +242,23 @@ precise vec3 traceRay(TreeRay tree, out TreeRay children[3], out int count) {
 }
 
 // --- shading.md §7 and §5: one sample: the sum over its ray tree, traced depth first from
-// an explicit stack, then exposed and tone-mapped ---
+// an explicit stack, then exposed and tone-mapped. traceRay has one call site, because the
+// shader compiler inlines each one ---
 precise vec3 traceSample(Ray cameraRay) {
-    TreeRay children[3];
-    int count;
-    precise vec3 color = traceRay(TreeRay(cameraRay, vec3(1.0), 0), children, count);
-    if (sceneSpawnsRays) {
-        TreeRay pending[kRayStackSize];
-        int size = 0;
-        // The camera ray, then at most kSecondaryRayBudget secondary rays in depth-first
-        // order; children are pushed last first, so that they are traced in their order.
-        for (int traced = 1; traced <= kSecondaryRayBudget; ++traced) {
-            for (int i = count - 1; i >= 0; --i) {
-                pending[size] = children[i];
-                size = size + 1;
-            }
-            if (size == 0) break;
-            size = size - 1;
-            color = color + traceRay(pending[size], children, count);
+    TreeRay pending[kRayStackSize];
+    pending[0] = TreeRay(cameraRay, vec3(1.0), 0);
+    int size = 1;
+    precise vec3 color = vec3(0.0);
+    // The camera ray, then at most kSecondaryRayBudget secondary rays in depth-first order;
+    // children are pushed last first, so that they are traced in their order.
+    for (int traced = 0; traced <= kSecondaryRayBudget && size > 0; ++traced) {
+        size = size - 1;
+        TreeRay children[3];
+        int count;
+        color = color + traceRay(pending[size], children, count);
+        for (int i = count - 1; i >= 0; --i) {
+            pending[size] = children[i];
+            size = size + 1;
         }
     }
     return toneMap(color * scene.exposure.x, scene.tracing.x);

@@ -144,22 +144,20 @@ vec3 traceRay(const PackedScene& scene, const TreeRay& tree, TreeRay (&children)
 // --- shading.md §7 and §5: one sample: the sum over its ray tree, traced depth first from
 // an explicit stack, then exposed and tone-mapped ---
 vec3 traceSample(const PackedScene& scene, const Ray& cameraRay) {
-    TreeRay children[3];
-    int count;
-    vec3 color = traceRay(scene, TreeRay{cameraRay, vec3(1.0f), 0}, children, count);
-    if (scene.uniforms.tracing.w != 0) {  // the shader's sceneSpawnsRays
-        TreeRay pending[gpu::kRayStackSize];
-        int size = 0;
-        // The camera ray, then at most kSecondaryRayBudget secondary rays in depth-first
-        // order; children are pushed last first, so that they are traced in their order.
-        for (int traced = 1; traced <= gpu::kSecondaryRayBudget; ++traced) {
-            for (int i = count - 1; i >= 0; --i) {
-                pending[size] = children[i];
-                size = size + 1;
-            }
-            if (size == 0) break;
-            size = size - 1;
-            color = color + traceRay(scene, pending[size], children, count);
+    TreeRay pending[gpu::kRayStackSize];
+    pending[0] = TreeRay{cameraRay, vec3(1.0f), 0};
+    int size = 1;
+    vec3 color = vec3(0.0f);
+    // The camera ray, then at most kSecondaryRayBudget secondary rays in depth-first order;
+    // children are pushed last first, so that they are traced in their order.
+    for (int traced = 0; traced <= gpu::kSecondaryRayBudget && size > 0; ++traced) {
+        size = size - 1;
+        TreeRay children[3];
+        int count;
+        color = color + traceRay(scene, pending[size], children, count);
+        for (int i = count - 1; i >= 0; --i) {
+            pending[size] = children[i];
+            size = size + 1;
         }
     }
     return toneMap(color * scene.uniforms.exposure.x, scene.uniforms.tracing.x);

@@ -24,10 +24,14 @@ using vulkan::Context;
 // A submission that has not finished by then is taken for a hung device (cli.md exit 3).
 constexpr std::uint64_t kFenceTimeoutNs = 60ull * 1000 * 1000 * 1000;
 // Pixels per tile side at one sample, rounded to whole workgroups: small enough that no
-// submission runs long, large enough that a CPU device (lavapipe) keeps all its threads
-// busy. With n x n samples the side is divided by n, and by the square root of a sample's
-// largest likely ray tree (tilingFor), so every tile casts about as many rays.
+// submission runs long (kFenceTimeoutNs, and a GPU's watchdog). With n x n samples the side
+// is divided by n, and by the square root of a sample's largest likely ray tree (tilingFor),
+// so every tile casts about as many rays. A CPU device (lavapipe) has no watchdog and pays
+// for every dispatch a fixed cost that grows with the shader's private arrays (measured on
+// an 8x8 image: 9 ms for scenes/bench/spheres.json, 95 ms for toycar.json), so its tiles
+// are 16 times larger: one or two per frame at 1280x720.
 constexpr int kTileSize = 256;
+constexpr int kCpuDeviceTileSize = 1024;
 constexpr std::uint32_t kTimestampQueries = 2;
 
 // Member order is destruction order reversed: the memory outlives the buffer bound to it.
@@ -252,6 +256,7 @@ struct VulkanRenderer::Impl {
     Context context;
     vk::PhysicalDeviceLimits limits;
     bool timestamps = false;
+    bool cpuDevice = false;  // lavapipe, llvmpipe's Vulkan: tilingFor
     vk::raii::DescriptorSetLayout setLayout = nullptr;
     vk::raii::PipelineLayout pipelineLayout = nullptr;
     vk::raii::ShaderModule module = nullptr;
@@ -264,6 +269,7 @@ struct VulkanRenderer::Impl {
 VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
     : options(chosen), context(chosen.device, chosen.validation) {
     limits = context.physicalDevice.getProperties().limits;
+    cpuDevice = context.physicalDevice.getProperties().deviceType == vk::PhysicalDeviceType::eCpu;
     checkOptions();
     const ShaderSources sources =
         options.shaderDir ? ShaderSources(*options.shaderDir) : ShaderSources();
@@ -347,12 +353,12 @@ const vk::raii::Pipeline& VulkanRenderer::Impl::pipelineFor(const PackedScene& s
 }
 
 void VulkanRenderer::Impl::checkOptions() const {
-    // A tile is at most kTileSize pixels square: at most that many workgroups per axis
+    // A tile is at most kCpuDeviceTileSize pixels square: at most that many workgroups per axis
     // (Vulkan guarantees 65535, so this guards against a broken driver only).
-    if (static_cast<std::uint32_t>(kTileSize) > limits.maxComputeWorkGroupCount[0] ||
-        static_cast<std::uint32_t>(kTileSize) > limits.maxComputeWorkGroupCount[1]) {
+    if (static_cast<std::uint32_t>(kCpuDeviceTileSize) > limits.maxComputeWorkGroupCount[0] ||
+        static_cast<std::uint32_t>(kCpuDeviceTileSize) > limits.maxComputeWorkGroupCount[1]) {
         throw DeviceError(context.info.name + " dispatches fewer than " +
-                          std::to_string(kTileSize) + " workgroups per axis");
+                          std::to_string(kCpuDeviceTileSize) + " workgroups per axis");
     }
     const int width = options.workgroupWidth;
     const int height = options.workgroupHeight;
@@ -410,7 +416,8 @@ int likelyRaysPerSample(const PackedScene& scene) {
 Tiling VulkanRenderer::Impl::tilingFor(const PackedScene& scene) const {
     const double samplesPerSide =
         scene.uniforms.image.z * std::sqrt(static_cast<double>(likelyRaysPerSample(scene)));
-    const int side = std::max(1, static_cast<int>(kTileSize / samplesPerSide));
+    const int tileSize = cpuDevice ? kCpuDeviceTileSize : kTileSize;
+    const int side = std::max(1, static_cast<int>(tileSize / samplesPerSide));
     Tiling tiling;
     tiling.width = std::max(1, side / options.workgroupWidth) * options.workgroupWidth;
     tiling.height = std::max(1, side / options.workgroupHeight) * options.workgroupHeight;
