@@ -19,6 +19,11 @@ struct RenderSettings {
     Aov aov = Aov::None;
     // Called now and then from the calling thread with the share of the image done, 0..1.
     std::function<void(double)> progress;
+    // The caller will render this same PackedScene again, its arrays unchanged (umbra
+    // bench's frames): the backend may keep what it uploaded of it until then. Whatever is
+    // kept is used only by a render that says keepScene too, of the same object with the same
+    // arrays (address and size); a render without it drops what was kept.
+    bool keepScene = false;
 };
 
 // The gpu::kAov* constant of the shaders.

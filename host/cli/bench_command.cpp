@@ -147,10 +147,13 @@ int runBench(const BenchOptions& options) {
     const int rounds = options.warmup + options.frames;
     ProgressLine progress("umbra: bench", options.quiet);
     const auto show = progress.callback();
+    // Every frame renders the same packed scene: the GPU uploads it once, in the first.
+    RenderSettings settings;
+    settings.keepScene = true;
     for (int round = 0; round < rounds; ++round) {
         for (std::size_t v = 0; v < backends.size(); ++v) {
             RenderStats stats;
-            backends[v]->render(packed, {}, &stats);
+            backends[v]->render(packed, settings, &stats);
             if (round >= options.warmup) report.results[v].frames.push_back(stats);
             if (show) show(double(round * backends.size() + v + 1) / (rounds * backends.size()));
         }

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <functional>
 #include <map>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <type_traits>
@@ -205,6 +206,25 @@ struct Descriptors {
     const vk::raii::DescriptorSet& set() const { return sets.front(); }
 };
 
+// A scene's buffers kept after its render (RenderSettings::keepScene), for the next render
+// of the same PackedScene: its address, and its arrays as they were uploaded.
+struct KeptScene {
+    const PackedScene* scene = nullptr;
+    std::vector<SceneArray> arrays;
+    vk::DeviceSize bandBytes = 0;
+    RenderBuffers buffers;
+    Descriptors descriptors;
+
+    bool holds(const PackedScene& other, std::span<const SceneArray> otherArrays,
+               const Banding& banding) const {
+        if (&other != scene || banding.bytes() != bandBytes) return false;
+        return std::equal(arrays.begin(), arrays.end(), otherArrays.begin(), otherArrays.end(),
+                          [](const SceneArray& a, const SceneArray& b) {
+                              return a.data == b.data && a.dataBytes == b.dataBytes;
+                          });
+    }
+};
+
 // Adds `part` to `sum`; the sum keeps the clock of its parts.
 void accumulate(Timing& sum, const Timing& part) {
     sum.seconds += part.seconds;
@@ -238,7 +258,7 @@ struct VulkanRenderer::Impl {
     void checkMemory(std::span<const SceneArray> arrays, const Banding& banding) const;
     RenderBuffers createBuffers(std::span<const SceneArray> arrays, const Banding& banding) const;
     Timing upload(const RenderBuffers& buffers, const gpu::SceneUniforms& uniforms,
-                  std::span<const SceneArray> arrays);
+                  std::span<const SceneArray> arrays, bool arraysToo);
     Descriptors bindDescriptors(const RenderBuffers& buffers) const;
     Timing dispatchTile(const vk::raii::Pipeline& pipeline, const Descriptors& descriptors,
                         const gpu::TileConstants& tile, int width, int height);
@@ -264,6 +284,7 @@ struct VulkanRenderer::Impl {
     std::map<SceneShape, vk::raii::Pipeline> pipelines;
     vk::raii::CommandPool commandPool = nullptr;
     vk::raii::QueryPool queryPool = nullptr;
+    std::optional<KeptScene> kept;  // the last render's scene, if it asked to keep it
 };
 
 VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
@@ -487,12 +508,15 @@ RenderBuffers VulkanRenderer::Impl::createBuffers(std::span<const SceneArray> ar
     return buffers;
 }
 
-// One staging buffer, one copy per array; the ray counter starts at 0.
+// One staging buffer, one copy per array (unless the buffers hold them already: arraysToo
+// false); the uniforms always, and the ray counter starts at 0.
 Timing VulkanRenderer::Impl::upload(const RenderBuffers& buffers,
                                     const gpu::SceneUniforms& uniforms,
-                                    std::span<const SceneArray> arrays) {
+                                    std::span<const SceneArray> arrays, bool arraysToo) {
     vk::DeviceSize stagingBytes = sizeof(uniforms);
-    for (const SceneArray& array : arrays) stagingBytes += array.bufferBytes;
+    if (arraysToo) {
+        for (const SceneArray& array : arrays) stagingBytes += array.bufferBytes;
+    }
     const Buffer staging = createBuffer(
         context, stagingBytes, vk::BufferUsageFlagBits::eTransferSrc, true, "umbra upload staging");
     auto* bytes = static_cast<char*>(staging.mapped);
@@ -503,7 +527,7 @@ Timing VulkanRenderer::Impl::upload(const RenderBuffers& buffers,
     for (std::size_t i = 0; i < kBindingCount; ++i) {
         if (kBindings[i].contents == Contents::Uniforms) {
             copies[i] = vk::BufferCopy(0, 0, sizeof(uniforms));
-        } else if (kBindings[i].contents == Contents::SceneArray) {
+        } else if (kBindings[i].contents == Contents::SceneArray && arraysToo) {
             if (arrays[i].dataBytes > 0)
                 std::memcpy(bytes + offset, arrays[i].data, arrays[i].dataBytes);
             copies[i] = vk::BufferCopy(offset, 0, arrays[i].bufferBytes);
@@ -671,9 +695,18 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
     gpu::SceneUniforms uniforms = scene.uniforms;
     uniforms.options.x = aovConstant(settings.aov);
     try {
-        const RenderBuffers buffers = createBuffers(arrays, banding);
-        stats.upload = upload(buffers, uniforms, arrays);
-        const Descriptors descriptors = bindDescriptors(buffers);
+        // The buffers of the scene kept by the last render, if this is that scene unchanged;
+        // else new ones, kept after this render if the caller asks.
+        const bool reuse = settings.keepScene && kept && kept->holds(scene, arrays, banding);
+        if (!reuse) {
+            kept.reset();  // before the new buffers take their memory
+            KeptScene fresh{&scene, arrays, banding.bytes(), createBuffers(arrays, banding), {}};
+            fresh.descriptors = bindDescriptors(fresh.buffers);
+            kept = std::move(fresh);
+        }
+        const RenderBuffers& buffers = kept->buffers;
+        const Descriptors& descriptors = kept->descriptors;
+        stats.upload = upload(buffers, uniforms, arrays, !reuse);
 
         // Tiles, band by band; each band read back before the next.
         int tilesDone = 0;
@@ -695,7 +728,9 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
                        readBand(buffers, bandStart, bandEnd, bandEnd == height, image));
         }
         stats.rays = raysCounted(buffers);
+        if (!settings.keepScene) kept.reset();
     } catch (const vk::SystemError&) {
+        kept.reset();
         vulkan::rethrowAsDeviceError("rendering on " + context.info.name + " failed");
     }
     context.checkValidation();

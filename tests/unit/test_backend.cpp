@@ -65,6 +65,30 @@ TEST(BackendNames, SayWhichBackendAndDevice) {
     EXPECT_GE(ReferenceRenderer(0).threads(), 1u);  // 0: every core
 }
 
+// RenderSettings::keepScene, as umbra bench renders its frames: the same scene again keeps
+// its buffers and gives the same image; another scene is uploaded and rendered as itself.
+TEST(KeptScene, TheSameSceneAgainGivesItsImageAndAnotherSceneItsOwn) {
+    VulkanRenderer& gpu = test::sharedRenderer();
+    RenderSettings keep;
+    keep.keepScene = true;
+    const PackedScene first = pack(litPlane());
+    Scene brighter = litPlane();
+    brighter.materials[0].diffuse = vec3(0.9f);
+    const PackedScene second = pack(brighter);
+
+    RenderStats stats;
+    const Image once = gpu.render(first, keep, &stats);
+    EXPECT_EQ(stats.rays, 24u);
+    const Image again = gpu.render(first, keep, &stats);
+    EXPECT_EQ(stats.rays, 24u);  // the counter starts at 0 each time
+    EXPECT_EQ(again.pixels, once.pixels);
+
+    const Image other = gpu.render(second, keep, &stats);
+    const Image otherAlone = gpu.render(second, {}, &stats);  // drops what was kept
+    EXPECT_EQ(other.pixels, otherAlone.pixels);
+    EXPECT_GT(other.at(1, 1).x, once.at(1, 1).x);
+}
+
 TEST(ClockNames, AreTheLabelsThatReportsPrint) {
     EXPECT_EQ(clockName(Clock::Device), "GPU timestamps");
     EXPECT_EQ(clockName(Clock::Host), "host wall clock");
