@@ -19,6 +19,8 @@ find_package(VulkanHeaders REQUIRED CONFIG)
 find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
 find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
 # Text that ships inside the binary, so that umbra works from any folder: the default scene
 # (in umbra_scene) and every file of shaders/ (in umbra_vulkan), listed from the folder.
@@ -105,6 +107,12 @@ add_library(umbra_reference STATIC
 umbra_expose(umbra_reference PUBLIC host/reference)
 target_link_libraries(umbra_reference PUBLIC umbra_backend Threads::Threads)
 
+# host/cache: umbra's cache folder on disk, its entries and their atomic stores.
+add_library(umbra_cache STATIC
+  host/cache/disk_cache.cpp)
+umbra_expose(umbra_cache PUBLIC host/cache)
+target_link_libraries(umbra_cache PRIVATE PkgConfig::XXHASH)
+
 # host/vulkan + shaders/: the Vulkan compute backend. The Vulkan loader is opened at run
 # time (vk::raii::Context), never linked: without one, umbra still starts and says so.
 add_library(umbra_vulkan STATIC
@@ -114,7 +122,7 @@ add_library(umbra_vulkan STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/embedded/shaders.cpp)
 umbra_expose(umbra_vulkan PUBLIC host/vulkan)
 target_link_libraries(umbra_vulkan
-  PUBLIC umbra_backend
+  PUBLIC umbra_backend umbra_cache
   PRIVATE Vulkan::Headers ${CMAKE_DL_LIBS}
           glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
 
@@ -137,8 +145,8 @@ add_executable(umbra host/cli/main.cpp)
 target_link_libraries(umbra PRIVATE umbra_cli)
 target_compile_definitions(umbra PRIVATE UMBRA_VERSION="${PROJECT_VERSION}")
 
-foreach(module umbra_image umbra_scene umbra_pack umbra_backend umbra_reference umbra_vulkan
-               umbra_cli umbra)
+foreach(module umbra_image umbra_scene umbra_pack umbra_backend umbra_reference umbra_cache
+               umbra_vulkan umbra_cli umbra)
   umbra_project_warnings(${module})
 endforeach()
 foreach(module umbra_image umbra_scene umbra_pack umbra_reference)

@@ -15,6 +15,8 @@ packages=(
   glslang-dev glslang-tools spirv-tools
   # meshes: glTF and texture decoding
   libtinygltf-dev libpng-dev libjpeg62-turbo-dev
+  # the start-up cache's hashes (XXH3)
+  libxxhash-dev
 )
 
 missing=()

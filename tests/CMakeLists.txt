@@ -52,6 +52,7 @@ add_executable(umbra_unit_tests
   unit/encode_image.cpp
   unit/test_ray_count.cpp
   unit/test_backend.cpp
+  unit/test_cache.cpp
   unit/test_procedural_mesh.cpp)
 target_include_directories(umbra_unit_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(umbra_unit_tests PRIVATE

@@ -1,0 +1,207 @@
+// The start-up cache (README "Start-up cache"): host/cache's entries and their atomic
+// stores.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cache/disk_cache.h"
+
+namespace umbra {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::byte> bytes(const std::string& text) {
+    std::vector<std::byte> out(text.size());
+    std::memcpy(out.data(), text.data(), text.size());
+    return out;
+}
+
+std::string readFile(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+void writeFile(const fs::path& path, const std::string& text) {
+    std::ofstream(path, std::ios::binary) << text;
+}
+
+// Sets an environment variable for a test's duration (nullptr: unsets it).
+class ScopedEnvironment {
+public:
+    ScopedEnvironment(const char* name, const char* value) : name_(name) {
+        if (const char* old = std::getenv(name)) old_ = old;
+        if (value) {
+            setenv(name, value, 1);
+        } else {
+            unsetenv(name);
+        }
+    }
+    ~ScopedEnvironment() {
+        if (old_) {
+            setenv(name_.c_str(), old_->c_str(), 1);
+        } else {
+            unsetenv(name_.c_str());
+        }
+    }
+
+private:
+    std::string name_;
+    std::optional<std::string> old_;
+};
+
+// A cache folder of the test's own, named by UMBRA_CACHE_DIR while the test runs; it
+// does not exist until something stores into it.
+class CacheFolder : public ::testing::Test {
+protected:
+    void SetUp() override {
+        root_ = fs::temp_directory_path() /
+                ("umbra-cache-" +
+                 std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+                 "-" + std::to_string(::getpid()));
+        fs::remove_all(root_);
+        fs::create_directories(root_);
+        folder_ = root_ / "cache";
+        environment_.emplace("UMBRA_CACHE_DIR", folder_.c_str());
+    }
+    void TearDown() override {
+        environment_.reset();
+        fs::remove_all(root_);
+    }
+
+    // The names of the folder's files starting with `prefix`, sorted.
+    std::vector<std::string> entries(const std::string& prefix = "") const {
+        std::vector<std::string> names;
+        if (!fs::exists(folder_)) return names;
+        for (const auto& entry : fs::directory_iterator(folder_)) {
+            const std::string name = entry.path().filename().string();
+            if (name.rfind(prefix, 0) == 0) names.push_back(name);
+        }
+        std::sort(names.begin(), names.end());
+        return names;
+    }
+
+    fs::path root_;
+    fs::path folder_;
+    std::optional<ScopedEnvironment> environment_;
+};
+// ---- Where the cache is ---------------------------------------------------------------
+
+TEST(CacheFolderFromEnvironment, UmbraCacheDirThenXdgCacheHomeThenHome) {
+    ScopedEnvironment home("HOME", "/home/someone");
+    {
+        ScopedEnvironment dir("UMBRA_CACHE_DIR", "/tmp/mine");
+        ScopedEnvironment xdg("XDG_CACHE_HOME", "/xdg");
+        EXPECT_EQ(cacheFolderFromEnvironment(), fs::path("/tmp/mine"));
+    }
+    {
+        ScopedEnvironment dir("UMBRA_CACHE_DIR", nullptr);
+        ScopedEnvironment xdg("XDG_CACHE_HOME", "/xdg");
+        EXPECT_EQ(cacheFolderFromEnvironment(), fs::path("/xdg/umbra"));
+    }
+    {
+        ScopedEnvironment dir("UMBRA_CACHE_DIR", "");
+        ScopedEnvironment xdg("XDG_CACHE_HOME", nullptr);
+        EXPECT_EQ(cacheFolderFromEnvironment(), fs::path("/home/someone/.cache/umbra"));
+    }
+}
+
+// The XDG base directory specification: a relative XDG_CACHE_HOME is ignored.
+TEST(CacheFolderFromEnvironment, RelativeXdgCacheHomeOrNothingSet) {
+    ScopedEnvironment dir("UMBRA_CACHE_DIR", nullptr);
+    ScopedEnvironment xdg("XDG_CACHE_HOME", "relative");
+    {
+        ScopedEnvironment home("HOME", "/home/someone");
+        EXPECT_EQ(cacheFolderFromEnvironment(), fs::path("/home/someone/.cache/umbra"));
+    }
+    ScopedEnvironment home("HOME", nullptr);
+    EXPECT_EQ(cacheFolderFromEnvironment(), std::nullopt);
+}
+
+// ---- Entries --------------------------------------------------------------------------
+
+TEST_F(CacheFolder, AStoredEntryLoadsBackUnderItsKeyOnly) {
+    const DiskCache cache(folder_);
+    EXPECT_EQ(cache.load("e.bin", "key"), std::nullopt);  // nothing there yet
+    ASSERT_TRUE(cache.store("e.bin", "key", bytes("payload")));
+    EXPECT_EQ(cache.load("e.bin", "key"), bytes("payload"));
+    EXPECT_EQ(cache.load("e.bin", "kez"), std::nullopt);      // another key, same length
+    EXPECT_EQ(cache.load("e.bin", "key2"), std::nullopt);     // another key, longer
+    EXPECT_EQ(entries(), std::vector<std::string>{"e.bin"});  // no temporary file left
+    ASSERT_TRUE(cache.store("e.bin", "key", {}));             // an empty payload is an entry
+    EXPECT_EQ(cache.load("e.bin", "key"), std::vector<std::byte>{});
+}
+
+// Every way a file can be damaged reads as no entry: each shorter length, each single
+// flipped bit (magic, version, lengths, checksum, key, payload), and a byte too many.
+TEST_F(CacheFolder, TruncatedCorruptOrLongerEntriesReadAsNothing) {
+    const DiskCache cache(folder_);
+    ASSERT_TRUE(cache.store("e.bin", "the key", bytes("the payload")));
+    const std::string whole = readFile(folder_ / "e.bin");
+    ASSERT_EQ(whole.size(), 32u + 7u + 11u);
+    for (std::size_t size = 0; size < whole.size(); ++size) {
+        writeFile(folder_ / "e.bin", whole.substr(0, size));
+        EXPECT_EQ(cache.load("e.bin", "the key"), std::nullopt) << size << " bytes";
+    }
+    for (std::size_t at = 0; at < whole.size(); ++at) {
+        std::string flipped = whole;
+        flipped[at] = static_cast<char>(flipped[at] ^ 0x10);
+        writeFile(folder_ / "e.bin", flipped);
+        EXPECT_EQ(cache.load("e.bin", "the key"), std::nullopt) << "byte " << at;
+    }
+    writeFile(folder_ / "e.bin", whole + "x");
+    EXPECT_EQ(cache.load("e.bin", "the key"), std::nullopt);
+    writeFile(folder_ / "e.bin", whole);
+    EXPECT_EQ(cache.load("e.bin", "the key"), bytes("the payload"));
+}
+
+TEST_F(CacheFolder, AFolderOrOtherNonFileIsNoEntry) {
+    fs::create_directories(folder_ / "e.bin");
+    const DiskCache cache(folder_);
+    EXPECT_EQ(cache.load("e.bin", "key"), std::nullopt);
+    EXPECT_FALSE(cache.store("e.bin", "key", bytes("x")));    // rename cannot replace a folder
+    EXPECT_EQ(entries(), std::vector<std::string>{"e.bin"});  // and the temporary is gone
+}
+
+TEST_F(CacheFolder, AFolderThatCannotBeCreatedStoresNothing) {
+    writeFile(root_ / "file", "not a folder");
+    const DiskCache cache(root_ / "file" / "cache");
+    EXPECT_FALSE(cache.store("e.bin", "key", bytes("x")));
+    EXPECT_EQ(cache.load("e.bin", "key"), std::nullopt);
+}
+
+// Eight threads store the same entry at once, each its own payload of its own length:
+// what is left is one of them, whole, and no temporary file.
+TEST_F(CacheFolder, ConcurrentStoresOfOneEntryLeaveOneWholeEntry) {
+    const DiskCache cache(folder_);
+    std::vector<std::vector<std::byte>> payloads;
+    for (int i = 0; i < 8; ++i) {
+        payloads.push_back(bytes(std::string(1000 + 37 * i, static_cast<char>('a' + i))));
+    }
+    std::vector<std::thread> threads;
+    for (int i = 0; i < 8; ++i) {
+        threads.emplace_back([&, i] {
+            for (int round = 0; round < 25; ++round) cache.store("e.bin", "key", payloads[i]);
+        });
+    }
+    for (std::thread& thread : threads) thread.join();
+    const auto loaded = cache.load("e.bin", "key");
+    ASSERT_TRUE(loaded.has_value());
+    EXPECT_NE(std::find(payloads.begin(), payloads.end(), *loaded), payloads.end());
+    EXPECT_EQ(entries(), std::vector<std::string>{"e.bin"});
+}
+}  // namespace
+}  // namespace umbra
