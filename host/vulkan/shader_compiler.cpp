@@ -10,6 +10,7 @@
 #include <glslang/Public/ResourceLimits.h>
 #include <glslang/Public/ShaderLang.h>
 #include <glslang/SPIRV/GlslangToSpv.h>
+#include <glslang/build_info.h>
 
 #include "base/embedded.h"
 #include "base/errors.h"
@@ -26,6 +27,11 @@ std::optional<std::string> ShaderSources::read(const std::string& name) const {
     // Includes name files beside the shader, never a path elsewhere.
     if (name.empty() || name.find('/') != std::string::npos || name.find('\\') != std::string::npos) {
         return std::nullopt;
+    }
+    if (snapshot_) {
+        const auto found = snapshot_->find(name);
+        if (found == snapshot_->end()) return std::nullopt;
+        return found->second;
     }
     if (!folder_) {
         for (const embedded::File& file : embedded::shaderFiles()) {
@@ -46,6 +52,30 @@ std::string ShaderSources::describe(const std::string& name) const {
     return folder_ ? (*folder_ / name).string() : name + " (built in)";
 }
 
+std::map<std::string, std::string> ShaderSources::files() const {
+    if (snapshot_) return *snapshot_;
+    std::map<std::string, std::string> files;
+    if (!folder_) {
+        for (const embedded::File& file : embedded::shaderFiles()) {
+            files.emplace(std::string(file.name), std::string(file.text));
+        }
+        return files;
+    }
+    std::error_code error;
+    for (const auto& entry : std::filesystem::directory_iterator(*folder_, error)) {
+        const std::string name = entry.path().filename().string();
+        if (!entry.is_regular_file(error)) continue;
+        if (std::optional<std::string> text = read(name)) files.emplace(name, std::move(*text));
+    }
+    return files;
+}
+
+ShaderSources ShaderSources::snapshot() const {
+    ShaderSources copy = *this;
+    copy.snapshot_ = files();
+    return copy;
+}
+
 ShaderDefine ShaderDefine::parse(const std::string& text) {
     const std::size_t equals = text.find('=');
     ShaderDefine define{text.substr(0, equals), equals == std::string::npos ? "1" : text.substr(equals + 1)};
@@ -63,6 +93,14 @@ ShaderDefine ShaderDefine::parse(const std::string& text) {
 }
 
 namespace {
+
+// The target of every compile: GLSL 450 for Vulkan 1.1, SPIR-V 1.3 (compilerIdentity names
+// them, so that changing one here also changes the SPIR-V cache's key).
+constexpr int kGlslVersion = 450;
+constexpr int kVulkanInputVersion = 100;
+constexpr auto kVulkanTarget = glslang::EShTargetVulkan_1_1;
+constexpr auto kSpirvTarget = glslang::EShTargetSpv_1_3;
+constexpr auto kMessages = static_cast<EShMessages>(EShMsgSpvRules | EShMsgVulkanRules);
 
 // #include "x" resolved from the same ShaderSources as the entry file.
 class Includer : public glslang::TShader::Includer {
@@ -135,13 +173,14 @@ std::unique_ptr<LinkedProgram> linkComputeShader(const ShaderSources& sources,
     const char* names[] = {entry.c_str()};
     shader.setStringsWithLengthsAndNames(strings, lengths, names, 1);
     shader.setPreamble(preamble.c_str());
-    shader.setEnvInput(glslang::EShSourceGlsl, EShLangCompute, glslang::EShClientVulkan, 100);
-    shader.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_1);
-    shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_3);
+    shader.setEnvInput(glslang::EShSourceGlsl, EShLangCompute, glslang::EShClientVulkan,
+                       kVulkanInputVersion);
+    shader.setEnvClient(glslang::EShClientVulkan, kVulkanTarget);
+    shader.setEnvTarget(glslang::EShTargetSpv, kSpirvTarget);
 
-    const auto messages = static_cast<EShMessages>(EShMsgSpvRules | EShMsgVulkanRules);
+    const EShMessages messages = kMessages;
     Includer includer(sources);
-    if (!shader.parse(GetDefaultResources(), 450, false, messages, includer)) {
+    if (!shader.parse(GetDefaultResources(), kGlslVersion, false, messages, includer)) {
         throw InputError("shader " + sources.describe(entry) + " does not compile: " +
                          firstError(shader.getInfoLog()));
     }
@@ -154,6 +193,16 @@ std::unique_ptr<LinkedProgram> linkComputeShader(const ShaderSources& sources,
 }
 
 }  // namespace
+
+std::string compilerIdentity() {
+    return "glslang " + std::to_string(GLSLANG_VERSION_MAJOR) + "." +
+           std::to_string(GLSLANG_VERSION_MINOR) + "." + std::to_string(GLSLANG_VERSION_PATCH) +
+           GLSLANG_VERSION_FLAVOR + ", GLSL " + std::to_string(kGlslVersion) + ", Vulkan input " +
+           std::to_string(kVulkanInputVersion) + ", target Vulkan " +
+           std::to_string(static_cast<int>(kVulkanTarget)) + ", SPIR-V " +
+           std::to_string(static_cast<int>(kSpirvTarget)) + ", messages " +
+           std::to_string(static_cast<int>(kMessages)) + ", default resources";
+}
 
 std::vector<std::uint32_t> compileComputeShader(const ShaderSources& sources,
                                                 const std::string& entry,

@@ -21,8 +21,17 @@ public:
     // Where `name` is, for messages.
     std::string describe(const std::string& name) const;
 
+    // Every file of the set, by name: the built-in ones, or each regular file of the folder
+    // that can be read. A superset of what a compile reads, so a key made of them all
+    // changes whenever the SPIR-V may (shader_cache.h).
+    std::map<std::string, std::string> files() const;
+    // The same set read once into memory (files()), described as before: a compile of the
+    // snapshot reads exactly what a key made from its files() saw.
+    ShaderSources snapshot() const;
+
 private:
     std::optional<std::filesystem::path> folder_;
+    std::optional<std::map<std::string, std::string>> snapshot_;
 };
 
 // "NAME" or "NAME=VALUE" (cli.md --define). Throws InputError for a malformed one.
@@ -38,6 +47,10 @@ struct ShaderDefine {
 std::vector<std::uint32_t> compileComputeShader(const ShaderSources& sources,
                                                 const std::string& entry,
                                                 const std::vector<ShaderDefine>& defines);
+
+// What else decides the SPIR-V besides the sources, the entry and the defines: glslang's
+// version and the target settings compileComputeShader uses, as one line of text.
+std::string compilerIdentity();
 
 // Where glslang put a member of the shader's buffers and uniforms: `offset` inside its
 // struct, `stride` of the array it is in (0 if none). Names as glslang reflects them:

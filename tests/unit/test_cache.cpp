@@ -1,5 +1,5 @@
 // The start-up cache (README "Start-up cache"): host/cache's entries and their atomic
-// stores.
+// stores, and the SPIR-V cache's key.
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,7 +15,10 @@
 
 #include <gtest/gtest.h>
 
+#include "base/embedded.h"
+#include "base/errors.h"
 #include "cache/disk_cache.h"
+#include "vulkan/shader_cache.h"
 
 namespace umbra {
 namespace {
@@ -202,6 +205,105 @@ TEST_F(CacheFolder, ConcurrentStoresOfOneEntryLeaveOneWholeEntry) {
     ASSERT_TRUE(loaded.has_value());
     EXPECT_NE(std::find(payloads.begin(), payloads.end(), *loaded), payloads.end());
     EXPECT_EQ(entries(), std::vector<std::string>{"e.bin"});
+}
+
+// ---- The SPIR-V cache -------------------------------------------------------------------
+
+TEST_F(CacheFolder, SecondCompileIsAHitWithIdenticalSpirv) {
+    const DiskCache cache(folder_);
+    const std::vector<std::uint32_t> plain =
+        compileComputeShader(ShaderSources(), "raytrace.comp", {});
+    const CachedSpirv first =
+        compileComputeShaderCached(ShaderSources(), "raytrace.comp", {}, &cache);
+    EXPECT_FALSE(first.hit);
+    EXPECT_EQ(first.spirv, plain);
+    ASSERT_EQ(entries("spirv-").size(), 1u);
+    const CachedSpirv second =
+        compileComputeShaderCached(ShaderSources(), "raytrace.comp", {}, &cache);
+    EXPECT_TRUE(second.hit);
+    EXPECT_EQ(second.spirv, plain);
+    EXPECT_EQ(entries("spirv-").size(), 1u);
+}
+
+TEST_F(CacheFolder, AChangedOrAddedDefineMisses) {
+    const DiskCache cache(folder_);
+    const auto compile = [&](std::vector<ShaderDefine> defines) {
+        return compileComputeShaderCached(ShaderSources(), "raytrace.comp", defines, &cache);
+    };
+    EXPECT_FALSE(compile({}).hit);
+    EXPECT_FALSE(compile({ShaderDefine::parse("UMBRA_TEST=1")}).hit);
+    EXPECT_FALSE(compile({ShaderDefine::parse("UMBRA_TEST=2")}).hit);
+    EXPECT_FALSE(compile({ShaderDefine::parse("UMBRA_TEST=2"), ShaderDefine::parse("B")}).hit);
+    EXPECT_TRUE(compile({ShaderDefine::parse("UMBRA_TEST=1")}).hit);
+    EXPECT_EQ(entries("spirv-").size(), 4u);
+}
+
+// Every file of a --shader-dir is in the key, included or not: editing one misses.
+TEST_F(CacheFolder, AChangedOrAddedSourceFileMisses) {
+    const fs::path shaders = root_ / "shaders";
+    fs::create_directories(shaders);
+    for (const embedded::File& file : embedded::shaderFiles()) {
+        writeFile(shaders / std::string(file.name), std::string(file.text));
+    }
+    const DiskCache cache(folder_);
+    const auto compile = [&] {
+        return compileComputeShaderCached(ShaderSources(shaders), "raytrace.comp", {}, &cache);
+    };
+    const CachedSpirv first = compile();
+    EXPECT_FALSE(first.hit);
+    EXPECT_TRUE(compile().hit);
+    // The folder's text is the built-in text, but the key says where it came from only
+    // through the files: the same files give the same key.
+    EXPECT_EQ(spirvCacheKey(ShaderSources(shaders), "raytrace.comp", {}),
+              spirvCacheKey(ShaderSources(), "raytrace.comp", {}));
+
+    writeFile(shaders / "layout.h", readFile(shaders / "layout.h") + "\n// an edit\n");
+    const CachedSpirv edited = compile();
+    EXPECT_FALSE(edited.hit);
+    EXPECT_EQ(edited.spirv, first.spirv);  // a comment changes no instruction
+    writeFile(shaders / "notes.txt", "not included anywhere");
+    EXPECT_FALSE(compile().hit);
+    EXPECT_TRUE(compile().hit);
+    EXPECT_EQ(entries("spirv-").size(), 3u);
+}
+
+TEST_F(CacheFolder, ACorruptTruncatedOrForeignSpirvEntryIsIgnoredAndRewritten) {
+    const DiskCache cache(folder_);
+    const std::vector<std::uint32_t> plain =
+        compileComputeShader(ShaderSources(), "raytrace.comp", {});
+    compileComputeShaderCached(ShaderSources(), "raytrace.comp", {}, &cache);
+    ASSERT_EQ(entries("spirv-").size(), 1u);
+    const fs::path entry = folder_ / entries("spirv-")[0];
+    const std::string whole = readFile(entry);
+    const std::string key = spirvCacheKey(ShaderSources(), "raytrace.comp", {});
+
+    std::string corrupt = whole;
+    corrupt[whole.size() / 2] = static_cast<char>(corrupt[whole.size() / 2] ^ 1);
+    // A foreign entry: well formed, for this key, but not SPIR-V.
+    const DiskCache other(root_ / "other");
+    ASSERT_TRUE(other.store("foreign.bin", key, bytes("not SPIR-V, 4-aligned bytes.")));
+    const std::string foreign = readFile(root_ / "other" / "foreign.bin");
+    for (const std::string& damaged :
+         {corrupt, whole.substr(0, whole.size() - 4), whole.substr(0, 20), std::string(),
+          std::string(4096, '\xff'), foreign}) {
+        writeFile(entry, damaged);
+        const CachedSpirv recompiled =
+            compileComputeShaderCached(ShaderSources(), "raytrace.comp", {}, &cache);
+        EXPECT_FALSE(recompiled.hit) << damaged.size() << " bytes";
+        EXPECT_EQ(recompiled.spirv, plain);
+        EXPECT_EQ(readFile(entry), whole);  // rewritten whole
+        EXPECT_TRUE(compileComputeShaderCached(ShaderSources(), "raytrace.comp", {}, &cache).hit);
+    }
+}
+
+TEST_F(CacheFolder, AShaderThatDoesNotCompileIsNotStored) {
+    const fs::path shaders = root_ / "shaders";
+    fs::create_directories(shaders);
+    writeFile(shaders / "raytrace.comp", "#version 450\nvoid main() { syntax error }\n");
+    const DiskCache cache(folder_);
+    EXPECT_THROW(compileComputeShaderCached(ShaderSources(shaders), "raytrace.comp", {}, &cache),
+                 InputError);
+    EXPECT_EQ(entries(), std::vector<std::string>{});
 }
 }  // namespace
 }  // namespace umbra
