@@ -119,6 +119,7 @@ add_library(umbra_vulkan STATIC
   host/vulkan/context.cpp
   host/vulkan/shader_compiler.cpp
   host/vulkan/shader_cache.cpp
+  host/vulkan/pipeline_cache.cpp
   host/vulkan/vulkan_renderer.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded/shaders.cpp)
 umbra_expose(umbra_vulkan PUBLIC host/vulkan)

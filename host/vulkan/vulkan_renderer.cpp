@@ -14,6 +14,8 @@
 
 #include "base/errors.h"
 #include "vulkan/context.h"
+#include "vulkan/pipeline_cache.h"
+#include "vulkan/shader_cache.h"
 
 namespace umbra {
 
@@ -254,6 +256,8 @@ struct VulkanRenderer::Impl {
     vk::raii::DescriptorSetLayout setLayout = nullptr;
     vk::raii::PipelineLayout pipelineLayout = nullptr;
     vk::raii::ShaderModule module = nullptr;
+    std::optional<DiskCache> cache;  // none with --no-cache or no folder to keep it in
+    vulkan::PipelineCache pipelineCache;
     // One pipeline per SceneShape that scenes have had, built when a scene first needs it.
     std::map<SceneShape, vk::raii::Pipeline> pipelines;
     vk::raii::CommandPool commandPool = nullptr;
@@ -266,8 +270,13 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
     checkOptions();
     const ShaderSources sources =
         options.shaderDir ? ShaderSources(*options.shaderDir) : ShaderSources();
+    if (options.cache) {
+        if (auto folder = cacheFolderFromEnvironment()) cache.emplace(std::move(*folder));
+    }
     const std::vector<std::uint32_t> spirv =
-        compileComputeShader(sources, "raytrace.comp", options.defines);
+        compileComputeShaderCached(sources, "raytrace.comp", options.defines,
+                                   cache ? &*cache : nullptr)
+            .spirv;
     try {
         std::vector<vk::DescriptorSetLayoutBinding> bindings;
         for (const Binding& binding : kBindings) {
@@ -286,6 +295,10 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
 
         module = vk::raii::ShaderModule(context.device, vk::ShaderModuleCreateInfo({}, spirv));
         context.name(module, "raytrace.comp");
+
+        pipelineCache =
+            vulkan::PipelineCache(context.device, context.physicalDevice.getProperties(), cache);
+        if (*pipelineCache.object()) context.name(pipelineCache.object(), "umbra pipeline cache");
 
         commandPool = vk::raii::CommandPool(
             context.device,
@@ -320,7 +333,7 @@ vk::raii::Pipeline VulkanRenderer::Impl::makePipeline(const SceneShape& shape) c
     const vk::SpecializationInfo specialization(4, entries, sizeof(constants), constants);
     const vk::PipelineShaderStageCreateInfo stage({}, vk::ShaderStageFlagBits::eCompute, *module,
                                                   "main", &specialization);
-    vk::raii::Pipeline pipeline(context.device, nullptr,
+    vk::raii::Pipeline pipeline(context.device, pipelineCache.object(),
                                 vk::ComputePipelineCreateInfo({}, stage, *pipelineLayout));
     context.name(pipeline, "umbra raytrace pipeline, surface tests " +
                                std::to_string(shape.surfaceTests) +
@@ -334,6 +347,7 @@ const vk::raii::Pipeline& VulkanRenderer::Impl::pipelineFor(const PackedScene& s
     if (found == pipelines.end()) {
         try {
             found = pipelines.emplace(shape, makePipeline(shape)).first;
+            pipelineCache.save();  // what the driver compiled, for the next process
         } catch (const vk::SystemError&) {
             vulkan::rethrowAsDeviceError("creating the raytrace pipeline failed");
         }

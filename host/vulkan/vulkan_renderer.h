@@ -20,6 +20,9 @@ struct GpuOptions {
     int workgroupWidth = 8;  // specialization constants 0 and 1
     int workgroupHeight = 8;
     bool validation = false;  // VK_LAYER_KHRONOS_validation; any message is an error
+    // The SPIR-V and pipeline caches in cacheFolderFromEnvironment() (README "Start-up
+    // cache"); false (--no-cache): neither read nor written.
+    bool cache = true;
 };
 
 // UMBRA_VALIDATION=1 in the environment (cli.md "Environment").

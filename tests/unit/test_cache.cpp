@@ -1,5 +1,6 @@
 // The start-up cache (README "Start-up cache"): host/cache's entries and their atomic
-// stores, and the SPIR-V cache's key.
+// stores, the SPIR-V cache's key, and renders through a cache that is cold, warm, corrupt,
+// truncated, foreign (the pipeline cache's Vulkan header included), unusable or off.
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,7 +19,10 @@
 #include "base/embedded.h"
 #include "base/errors.h"
 #include "cache/disk_cache.h"
+#include "pack/pack.h"
+#include "scene/scene.h"
 #include "vulkan/shader_cache.h"
+#include "vulkan/vulkan_renderer.h"
 
 namespace umbra {
 namespace {
@@ -101,6 +105,7 @@ protected:
     fs::path folder_;
     std::optional<ScopedEnvironment> environment_;
 };
+
 // ---- Where the cache is ---------------------------------------------------------------
 
 TEST(CacheFolderFromEnvironment, UmbraCacheDirThenXdgCacheHomeThenHome) {
@@ -305,5 +310,107 @@ TEST_F(CacheFolder, AShaderThatDoesNotCompileIsNotStored) {
                  InputError);
     EXPECT_EQ(entries(), std::vector<std::string>{});
 }
+
+// ---- Renders through the cache --------------------------------------------------------
+
+PackedScene smallDefaultScene() {
+    Scene scene = defaultScene();
+    scene.camera.width = 24;
+    scene.camera.height = 16;
+    scene.samples = 1;
+    return pack(scene);
+}
+
+Image renderWith(bool cache) {
+    GpuOptions options;
+    options.validation = true;
+    options.cache = cache;
+    return VulkanRenderer(options).render(smallDefaultScene(), {});
+}
+
+// The entry's key and payload, read back from its file (disk_cache.cpp's format), so that
+// a test can store a foreign payload under the very key umbra uses.
+std::pair<std::string, std::string> keyAndPayload(const std::string& file) {
+    std::uint32_t keyBytes = 0;
+    std::memcpy(&keyBytes, file.data() + 12, 4);  // little-endian, as the hosts tested
+    return {file.substr(32, keyBytes), file.substr(32 + keyBytes)};
+}
+
+TEST_F(CacheFolder, ARenderStoresTheSpirvAndThePipelineCacheAndRendersTheSameFromThem) {
+    const Image uncached = renderWith(false);
+    EXPECT_FALSE(fs::exists(folder_));  // --no-cache neither reads nor writes
+    const Image first = renderWith(true);
+    EXPECT_EQ(first.pixels, uncached.pixels);
+    ASSERT_EQ(entries("spirv-").size(), 1u);
+    ASSERT_EQ(entries("pipeline-").size(), 1u);
+    EXPECT_EQ(entries().size(), 2u);
+    const std::string spirv = readFile(folder_ / entries("spirv-")[0]);
+    const std::string pipeline = readFile(folder_ / entries("pipeline-")[0]);
+    EXPECT_EQ(renderWith(true).pixels, uncached.pixels);
+    // Nothing new to store: the files are as they were.
+    EXPECT_EQ(readFile(folder_ / entries("spirv-")[0]), spirv);
+    EXPECT_EQ(readFile(folder_ / entries("pipeline-")[0]), pipeline);
+}
+
+// Each damaged SPIR-V and pipeline cache file is ignored (the pipeline cache's Vulkan
+// header checked by umbra before the driver sees it), the image is the same, and the
+// files are whole again afterwards.
+TEST_F(CacheFolder, CorruptTruncatedOrForeignCacheFilesStillRenderTheSameImage) {
+    const Image expected = renderWith(true);
+    const fs::path spirvEntry = folder_ / entries("spirv-")[0];
+    const fs::path pipelineEntry = folder_ / entries("pipeline-")[0];
+    const std::string spirv = readFile(spirvEntry);
+    const std::string pipeline = readFile(pipelineEntry);
+    const auto parts = keyAndPayload(pipeline);
+    const std::string& pipelineKey = parts.first;
+    const std::string& pipelineData = parts.second;
+    ASSERT_GE(pipelineData.size(), 32u);  // VkPipelineCacheHeaderVersionOne at least
+
+    // Foreign pipeline data under umbra's key: another device's UUID, another version.
+    const DiskCache other(root_ / "other");
+    const auto foreignEntry = [&](std::size_t at) {
+        std::string data = pipelineData;
+        data[at] = static_cast<char>(data[at] ^ 0x5a);
+        EXPECT_TRUE(other.store("f.bin", pipelineKey, bytes(data)));
+        return readFile(root_ / "other" / "f.bin");
+    };
+    const std::vector<std::pair<std::string, std::string>> damage = {
+        {spirv.substr(0, spirv.size() / 2), pipeline.substr(0, pipeline.size() - 1)},
+        {std::string(100, '\0'), std::string()},
+        {spirv.substr(0, 40) + std::string(spirv.size() - 40, 'x'), foreignEntry(4)},
+        {spirv, foreignEntry(8)},   // vendorID
+        {spirv, foreignEntry(12)},  // deviceID
+        {spirv, foreignEntry(20)},  // pipelineCacheUUID
+        {spirv, foreignEntry(0)},   // headerSize
+    };
+    for (const auto& [spirvDamage, pipelineDamage] : damage) {
+        writeFile(spirvEntry, spirvDamage);
+        writeFile(pipelineEntry, pipelineDamage);
+        EXPECT_EQ(renderWith(true).pixels, expected.pixels);
+        EXPECT_EQ(readFile(spirvEntry), spirv);
+        EXPECT_EQ(readFile(pipelineEntry), pipeline);
+    }
+}
+
+TEST_F(CacheFolder, AnUnusableCacheFolderStillRenders) {
+    writeFile(root_ / "file", "not a folder");
+    const Image expected = renderWith(false);
+    {
+        ScopedEnvironment file("UMBRA_CACHE_DIR", (root_ / "file").c_str());
+        EXPECT_EQ(renderWith(true).pixels, expected.pixels);
+    }
+    {
+        ScopedEnvironment below("UMBRA_CACHE_DIR", (root_ / "file" / "cache").c_str());
+        EXPECT_EQ(renderWith(true).pixels, expected.pixels);
+    }
+    {
+        ScopedEnvironment none("UMBRA_CACHE_DIR", nullptr);
+        ScopedEnvironment xdg("XDG_CACHE_HOME", nullptr);
+        ScopedEnvironment home("HOME", nullptr);
+        EXPECT_EQ(renderWith(true).pixels, expected.pixels);
+    }
+    EXPECT_EQ(readFile(root_ / "file"), "not a folder");
+}
+
 }  // namespace
 }  // namespace umbra
