@@ -46,7 +46,7 @@ std::string trim(const std::string& text) {
 
 // `--variant "NAME: FLAGS"`: FLAGS are --define, --workgroup and --shader-dir, from their
 // defaults (not from the baseline's), so that a variant reads as exactly what it runs.
-Variant parseVariant(const std::string& text, std::optional<int> device) {
+Variant parseVariant(const std::string& text, const GpuFlags& baseline) {
     const std::size_t colon = text.find(':');
     const std::string name = colon == std::string::npos ? "" : trim(text.substr(0, colon));
     if (name.empty() || name.find_first_of(" \t") != std::string::npos) {
@@ -69,7 +69,13 @@ Variant parseVariant(const std::string& text, std::optional<int> device) {
                          ": --device is not a variant flag (every variant runs on the same "
                          "device; give --device once)");
     }
-    variant.flags.device = device;
+    if (variant.flags.noCache) {
+        throw InputError("--variant " + name +
+                         ": --no-cache is not a variant flag (it is for every variant; give "
+                         "--no-cache once)");
+    }
+    variant.flags.device = baseline.device;
+    variant.flags.noCache = baseline.noCache;
     try {
         variant.options = variant.flags.options();
     } catch (const InputError& error) {
@@ -83,7 +89,7 @@ std::vector<Variant> variantsOf(const BenchOptions& options) {
     variants.push_back({"baseline", options.gpu, options.gpu.options()});
     std::set<std::string> names = {"baseline"};
     for (const std::string& text : options.variants) {
-        Variant variant = parseVariant(text, options.gpu.device);
+        Variant variant = parseVariant(text, options.gpu);
         if (!names.insert(variant.name).second) {
             throw InputError("--variant " + variant.name +
                              ": the name is used twice (the plain flags are \"baseline\")");

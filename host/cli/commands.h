@@ -29,6 +29,7 @@ struct GpuFlags {
     std::string shaderDir;
     std::vector<std::string> defines;
     std::string workgroup = "8x8";
+    bool noCache = false;  // --no-cache: GpuOptions::cache off
 
     void addTo(CLI::App& command);
     GpuOptions options() const;  // throws InputError for a malformed value

@@ -19,6 +19,8 @@ void GpuFlags::addTo(CLI::App& command) {
     command.add_option("--define", defines,
                        "NAME[=VALUE]: a preprocessor definition for the shader (repeatable)");
     command.add_option("--workgroup", workgroup, "workgroup size WxH")->capture_default_str();
+    command.add_flag("--no-cache", noCache,
+                     "neither read nor write the cache of compiled shaders and pipelines");
 }
 
 GpuOptions GpuFlags::options() const {
@@ -39,6 +41,7 @@ GpuOptions GpuFlags::options() const {
         throw InputError("--workgroup " + workgroup + ": expected WxH, e.g. 8x8");
     }
     options.validation = validationRequestedByEnvironment();
+    options.cache = !noCache;
     return options;
 }
 

@@ -19,8 +19,10 @@
 #include <nlohmann/json.hpp>
 
 #include "base/errors.h"
+#include "cache/disk_cache.h"
 #include "cli/commands.h"
 #include "scene/scene.h"
+#include "vulkan/shader_cache.h"
 
 namespace {
 
@@ -129,9 +131,9 @@ TEST_F(Cli, HelpListsTheCommandsAndExitsZero) {
 TEST_F(Cli, RenderHelpListsItsFlags) {
     const Result result = run({"render", "--help"});
     EXPECT_EQ(result.status, 0);
-    for (const char* flag : {"--backend", "--width", "--samples", "--aov", "--encoding",
-                             "--exposure", "--tone-map", "--max-depth", "--camera", "--scene",
-                             "--time", "--animation", "-o"}) {
+    for (const char* flag :
+         {"--backend", "--width", "--samples", "--aov", "--encoding", "--exposure", "--tone-map",
+          "--max-depth", "--camera", "--scene", "--time", "--animation", "--no-cache", "-o"}) {
         EXPECT_NE(result.out.find(flag), std::string::npos) << flag;
     }
 }
@@ -674,11 +676,130 @@ TEST_F(Cli, BenchBadFlagsAreOneLineErrors) {
     bad({"--variant", "x: --bogus"}, "--variant x");
     bad({"--variant", "x: --workgroup 0x4"}, "--variant x: --workgroup 0x4");
     bad({"--variant", "x: --device 0"}, "--device is not a variant flag");
+    bad({"--variant", "x: --no-cache"}, "--no-cache is not a variant flag");
     bad({"--variant", "x: --workgroup 4x4", "--variant", "x: --workgroup 2x2"}, "used twice");
     bad({"--variant", "baseline: --workgroup 4x4"}, "used twice");
     bad({"--variant", "x: --workgroup 4x4", "--backend", "cpu"}, "--backend gpu only");
     expectOneLineError(run({"bench"}), 2, "SCENE");
     expectOneLineError(run({"bench", "missing.json"}), 2, "missing.json");
+}
+
+// ---- The start-up cache (README "Start-up cache") ----------------------------------------
+
+// The cache files of `folder`, by name, sorted; temporary files included, so that a test
+// sees any left behind.
+std::vector<std::string> cacheFiles(const fs::path& folder) {
+    std::vector<std::string> names;
+    if (!fs::exists(folder)) return names;
+    for (const auto& entry : fs::directory_iterator(folder)) {
+        names.push_back(entry.path().filename().string());
+    }
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+bool startsWith(const std::string& text, const std::string& prefix) {
+    return text.rfind(prefix, 0) == 0;
+}
+
+TEST_F(Cli, NoCacheOnRenderCompareAndBenchWritesNothingIntoTheCacheFolder) {
+    const fs::path cache = folder_ / "cache";
+    const std::string environment = "UMBRA_CACHE_DIR=" + quote(cache.string());
+    const fs::path scene = write("bench.json", kBenchScene);
+    const std::vector<std::string> small = {"--width", "8", "--height", "6"};
+    const auto with = [&](std::vector<std::string> args) {
+        args.insert(args.end(), small.begin(), small.end());
+        return args;
+    };
+    const Result render = run(with({"render", "-q", "--no-cache"}), environment);
+    EXPECT_EQ(render.status, 0) << render.err;
+    const Result compare = run(with({"compare", "--no-cache"}), environment);
+    EXPECT_EQ(compare.status, 0) << compare.err;
+    const Result bench = run(benchArgs(scene, {"--no-cache"}), environment);
+    EXPECT_EQ(bench.status, 0) << bench.err;
+    EXPECT_FALSE(fs::exists(cache));
+
+    const Result cached = run(with({"render", "-q"}), environment);
+    EXPECT_EQ(cached.status, 0) << cached.err;
+    const std::vector<std::string> names = cacheFiles(cache);
+    ASSERT_EQ(names.size(), 2u);
+    EXPECT_TRUE(startsWith(names[0], "pipeline-")) << names[0];
+    EXPECT_TRUE(startsWith(names[1], "spirv-")) << names[1];
+}
+
+// A render from a warm cache, and one from a cache whose every file is damaged, give the
+// image of a cold one, silently; the damaged files are whole again afterwards.
+TEST_F(Cli, WarmAndDamagedCachesGiveTheSameImage) {
+    const fs::path cache = folder_ / "cache";
+    const std::string environment = "UMBRA_CACHE_DIR=" + quote(cache.string());
+    const auto render = [&](const std::string& output) {
+        const Result result =
+            run({"render", "-q", "--width", "20", "--height", "14", "-o", output}, environment);
+        EXPECT_EQ(result.status, 0) << result.err;
+        EXPECT_EQ(result.out + result.err, "");
+        return readFile(folder_ / output);
+    };
+    const std::string cold = render("cold.ppm");
+    const std::vector<std::string> names = cacheFiles(cache);
+    ASSERT_EQ(names.size(), 2u);
+    std::vector<std::string> whole;
+    for (const std::string& name : names) whole.push_back(readFile(cache / name));
+    EXPECT_EQ(render("warm.ppm"), cold);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        write("cache/" + names[i], whole[i].substr(0, whole[i].size() / 2) + "garbage");
+    }
+    EXPECT_EQ(render("damaged.ppm"), cold);
+    EXPECT_EQ(cacheFiles(cache), names);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        EXPECT_EQ(readFile(cache / names[i]), whole[i]) << names[i];
+    }
+}
+
+// A cache that cannot be used (UMBRA_CACHE_DIR names a file, or a folder below one) is not
+// used: the render succeeds and says nothing about it.
+TEST_F(Cli, AnUnusableCacheFolderStillRendersSilently) {
+    write("file", "not a folder");
+    for (const std::string folder : {"file", "file/cache"}) {
+        const Result result = run({"render", "--width", "8", "--height", "6", "-o", "out.ppm"},
+                                  "UMBRA_CACHE_DIR=" + quote((folder_ / folder).string()));
+        EXPECT_EQ(result.status, 0) << folder << ": " << result.err;
+        EXPECT_EQ(result.err, "") << folder;
+        EXPECT_TRUE(startsWith(result.out, "wrote out.ppm")) << result.out;
+        EXPECT_TRUE(fs::exists(folder_ / "out.ppm"));
+        fs::remove(folder_ / "out.ppm");
+    }
+    EXPECT_EQ(readFile(folder_ / "file"), "not a folder");
+}
+
+// Three processes rendering at once into one cold cache all store the same two entries:
+// what is left is one whole entry each, no temporary file, and a hit for the next compile.
+TEST_F(Cli, ProcessesStoringAtOnceLeaveWholeEntries) {
+    const fs::path cache = folder_ / "cache";
+    std::string command =
+        "cd " + quote(folder_.string()) + " && export ASAN_OPTIONS=" +
+        "detect_leaks=0:abort_on_error=1 UMBRA_CACHE_DIR=" + quote(cache.string()) + " && (";
+    for (const char* output : {"a.ppm", "b.ppm", "c.ppm"}) {
+        command +=
+            quote(UMBRA_EXECUTABLE) + " render -q --width 16 --height 12 -o " + output + " & ";
+    }
+    command += "wait) 2> stderr.txt";
+    ASSERT_EQ(std::system(command.c_str()), 0);
+    EXPECT_EQ(readFile(folder_ / "stderr.txt"), "");
+    const std::string image = readFile(folder_ / "a.ppm");
+    EXPECT_FALSE(image.empty());
+    EXPECT_EQ(readFile(folder_ / "b.ppm"), image);
+    EXPECT_EQ(readFile(folder_ / "c.ppm"), image);
+
+    const std::vector<std::string> names = cacheFiles(cache);
+    ASSERT_EQ(names.size(), 2u);  // no "….tmp-XXXXXX" left
+    EXPECT_TRUE(startsWith(names[0], "pipeline-")) << names[0];
+    EXPECT_TRUE(startsWith(names[1], "spirv-")) << names[1];
+    const umbra::DiskCache disk(cache);
+    const umbra::CachedSpirv again =
+        umbra::compileComputeShaderCached(umbra::ShaderSources(), "raytrace.comp", {}, &disk);
+    EXPECT_TRUE(again.hit);
+    EXPECT_EQ(again.spirv,
+              umbra::compileComputeShader(umbra::ShaderSources(), "raytrace.comp", {}));
 }
 
 // The scenes of scenes/bench/ that need no generated mesh (README "Benchmarks"), small.
