@@ -19,12 +19,20 @@ target_include_directories(umbra_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(umbra_test_support INTERFACE
   umbra_reference umbra_vulkan GTest::gtest_main)
 
+# The whole suite shares one start-up cache (README "Start-up cache") in the build tree:
+# never the user's ~/.cache, and a rerun (or CI with the build folder kept) starts warm.
+# Tests of the cache itself set UMBRA_CACHE_DIR to a folder of their own.
+set(UMBRA_TEST_CACHE_DIR ${CMAKE_BINARY_DIR}/test-cache)
+target_compile_definitions(umbra_test_environment PRIVATE
+  UMBRA_TEST_CACHE_DIR="${UMBRA_TEST_CACHE_DIR}")
+
 # Every test executable: the project's warnings and the floating-point model of the
 # reference (cmake/modules.cmake), since tests compute known answers in float by hand.
 function(umbra_test_target target)
   umbra_project_warnings(${target})
   umbra_exact_floating_point(${target})
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "UMBRA_CACHE_DIR=${UMBRA_TEST_CACHE_DIR}")
 endfunction()
 
 # Known-answer and unit tests of the core library, one file per host folder.

@@ -14,6 +14,8 @@ struct TestEnvironment {
         setenv("VK_DRIVER_FILES", UMBRA_LAVAPIPE_ICD, 0);
         setenv("VK_ICD_FILENAMES", UMBRA_LAVAPIPE_ICD, 0);
         setenv("UMBRA_VALIDATION", "1", 0);
+        // ctest sets the same (tests/CMakeLists.txt); here for a test binary run by hand.
+        setenv("UMBRA_CACHE_DIR", UMBRA_TEST_CACHE_DIR, 0);
 
         // For LeakSanitizer (the asan preset): the Vulkan loader unloads lavapipe and the
         // validation layer with the instance, and what they leaked by then shows up as
