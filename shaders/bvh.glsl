@@ -27,23 +27,21 @@ bool intersectPrimitive(int primitive, Ray ray, float tMin, out float t, out vec
     return intersectTriangle(triangle, ray, tMin, t, barycentrics);
 }
 
-// Child c's box (layout.h BvhNode: axis by axis).
-vec3 childLower(BvhNode node, int c) { return vec3(node.x[2 * c], node.y[2 * c], node.z[2 * c]); }
-vec3 childUpper(BvhNode node, int c) {
-    return vec3(node.x[2 * c + 1], node.y[2 * c + 1], node.z[2 * c + 1]);
-}
-
-// --- The slab test with precomputed inverse direction ---
-// Where the ray enters the box, if it does within (tMin, tMax); else infinity.
-precise float boxEntry(vec3 lower, vec3 upper, vec3 origin, vec3 inverseDirection, float tMin,
-                       float tMax) {
-    precise vec3 t0 = (lower - origin) * inverseDirection;
-    precise vec3 t1 = (upper - origin) * inverseDirection;
-    precise vec3 near = min(t0, t1);
-    precise vec3 far = max(t0, t1);
-    precise float enter = max(max(near.x, near.y), max(near.z, tMin));
-    precise float exit = min(min(far.x, far.y), min(far.z, tMax));
-    return enter <= exit * kBoxSlack ? enter : kInfinity;
+// --- The slab test of a node's child boxes, with precomputed inverse direction ---
+// Where the ray enters each child's box, if it does within (tMin, tMax); else infinity. All
+// four at once from the node's axis-by-axis bounds (layout.h BvhNode): on lavapipe the
+// vector form ran 9% faster than a loop over the children.
+precise vec4 boxEntries(BvhNode node, vec3 origin, vec3 inverseDirection, float tMin,
+                        float tMax) {
+    precise vec4 x0 = (node.lowerX - origin.x) * inverseDirection.x;
+    precise vec4 x1 = (node.upperX - origin.x) * inverseDirection.x;
+    precise vec4 y0 = (node.lowerY - origin.y) * inverseDirection.y;
+    precise vec4 y1 = (node.upperY - origin.y) * inverseDirection.y;
+    precise vec4 z0 = (node.lowerZ - origin.z) * inverseDirection.z;
+    precise vec4 z1 = (node.upperZ - origin.z) * inverseDirection.z;
+    precise vec4 enter = max(max(min(x0, x1), min(y0, y1)), max(min(z0, z1), vec4(tMin)));
+    precise vec4 exit = min(min(max(x0, x1), max(y0, y1)), min(max(z0, z1), vec4(tMax)));
+    return mix(vec4(kInfinity), enter, lessThanEqual(enter, exit * kBoxSlack));
 }
 
 // 1 / direction, with components too small to invert replaced by ±kSmallestDirection (layout.h).
@@ -57,16 +55,36 @@ precise vec3 inverseOf(vec3 direction) {
     return vec3(1.0) / safe;
 }
 
-// A traversal stack entry: an inner node's index (>= 0), or a leaf, negative: the
-// complement of its first entry in the BVH primitive list, shifted by kBvhLeafCountBits,
-// and its count (layout.h).
-int childReference(int link, int count) {
-    return count == kBvhInnerChild ? link : ~((link << kBvhLeafCountBits) | count);
-}
+// A traversal stack entry is a traversal reference (layout.h): an inner node's index (>= 0),
+// or a leaf, negative: the complement of its first entry in the BVH primitive list, shifted
+// by kBvhLeafCountBits, and its count.
 int leafFirstOf(int reference) { return ~reference >> kBvhLeafCountBits; }
 int leafCountOf(int reference) { return ~reference & kBvhLeafCountMask; }
 
-// --- shading.md §2, §2a: closest hit — planes one by one, then the BVH, nearer child first ---
+// Children i and j in the order of their entries, nearer first.
+void orderPair(inout vec4 entries, inout ivec4 children, int i, int j) {
+    precise float entryI = entries[i];
+    precise float entryJ = entries[j];
+    int childI = children[i];
+    int childJ = children[j];
+    bool swapped = entryJ < entryI;
+    entries[i] = swapped ? entryJ : entryI;
+    entries[j] = swapped ? entryI : entryJ;
+    children[i] = swapped ? childJ : childI;
+    children[j] = swapped ? childI : childJ;
+}
+
+// A node's children in the order of their entries, nearest first, those the ray misses
+// (entry infinity) last: a sorting network, the same five exchanges for every ray.
+void nearestFirst(inout vec4 entries, inout ivec4 children) {
+    orderPair(entries, children, 0, 1);
+    orderPair(entries, children, 2, 3);
+    orderPair(entries, children, 0, 2);
+    orderPair(entries, children, 1, 3);
+    orderPair(entries, children, 1, 2);
+}
+
+// --- shading.md §2, §2a: closest hit — planes one by one, then the BVH, nearest child first ---
 bool closestHit(Ray ray, float tMin, out Hit hit) {
     raysCast = raysCast + 1u;
 #ifdef UMBRA_BRUTE_FORCE
@@ -89,18 +107,19 @@ bool closestHit(Ray ray, float tMin, out Hit hit) {
     if (scene.bvh.x == 0) return hit.primitive != kNoPrimitive;
 
     precise vec3 inverseDirection = inverseOf(ray.direction);
-    // What is still to visit (inner nodes, and leaves farther than their sibling), and where
-    // the ray enters it. The root's box is never tested: its children's are.
-    int stack[kBvhStackSize];
-    float entries[kBvhStackSize];
-    stack[0] = 0;
-    entries[0] = tMin;
+    // What is still to visit (inner nodes, and leaves other than the nearest child), and the
+    // bits of where the ray enters it: one array, because lavapipe stores to it lane by lane.
+    // The root's box is never tested: its children's are.
+    ivec2 stack[kBvhStackSize];
+    stack[0] = ivec2(0, floatBitsToInt(tMin));
     int size = 1;
     while (size > 0) {
         size = size - 1;
-        if (entries[size] > hit.t) continue;  // a nearer hit was found since it was pushed
-        int reference = stack[size];
-        // The leaf whose primitives this step tests: the popped one, or the nearer child.
+        ivec2 popped = stack[size];
+        // A nearer hit was found since it was pushed.
+        if (intBitsToFloat(popped.y) > hit.t) continue;
+        int reference = popped.x;
+        // The leaf whose primitives this step tests: the popped one, or the nearest child.
         int leafFirst = 0;
         int leafCount = 0;
         if (reference < 0) {
@@ -108,34 +127,24 @@ bool closestHit(Ray ray, float tMin, out Hit hit) {
             leafCount = leafCountOf(reference);
         } else {
             BvhNode node = bvhNodeAt(reference);
-            precise float nearEntry = boxEntry(childLower(node, 0), childUpper(node, 0),
-                                               ray.origin, inverseDirection, tMin, hit.t);
-            precise float farEntry = boxEntry(childLower(node, 1), childUpper(node, 1),
-                                              ray.origin, inverseDirection, tMin, hit.t);
-            int nearReference = childReference(node.children.x, node.children.y);
-            int farReference = childReference(node.children.z, node.children.w);
-            if (farEntry < nearEntry) {
-                precise float swappedEntry = nearEntry;
-                nearEntry = farEntry;
-                farEntry = swappedEntry;
-                int swappedReference = nearReference;
-                nearReference = farReference;
-                farReference = swappedReference;
+            precise vec4 childEntries =
+                boxEntries(node, ray.origin, inverseDirection, tMin, hit.t);
+            ivec4 children = node.children;
+            nearestFirst(childEntries, children);
+            // Popped last in, first out: the farthest pushed first, so the nearest child is
+            // visited next; a nearest leaf at once. Every child is written to the top and kept
+            // only if the ray enters it: no branch for lavapipe to predicate, and each write
+            // lands where a kept child could (BvhStats::stackNeed).
+            for (int c = kBvhWidth - 1; c > 0; --c) {
+                stack[size] = ivec2(children[c], floatBitsToInt(childEntries[c]));
+                size = size + (childEntries[c] < kInfinity ? 1 : 0);
             }
-            // Popped last in, first out: the nearer child is visited first; a nearer leaf
-            // at once.
-            if (farEntry < kInfinity) {
-                stack[size] = farReference;
-                entries[size] = farEntry;
-                size = size + 1;
-            }
-            if (nearEntry < kInfinity && nearReference >= 0) {
-                stack[size] = nearReference;
-                entries[size] = nearEntry;
-                size = size + 1;
-            } else if (nearEntry < kInfinity) {
-                leafFirst = leafFirstOf(nearReference);
-                leafCount = leafCountOf(nearReference);
+            bool entersNearest = childEntries[0] < kInfinity;
+            stack[size] = ivec2(children[0], floatBitsToInt(childEntries[0]));
+            size = size + (entersNearest && children[0] >= 0 ? 1 : 0);
+            if (entersNearest && children[0] < 0) {
+                leafFirst = leafFirstOf(children[0]);
+                leafCount = leafCountOf(children[0]);
             }
         }
         for (int i = leafFirst; i < leafFirst + leafCount; ++i) {
@@ -180,7 +189,7 @@ precise vec3 transmittance(Ray ray, float tMax) {
     while (size > 0) {
         size = size - 1;
         int reference = stack[size];
-        // The leaf whose primitives this step tests: the popped one, or child 0.
+        // The leaf whose primitives this step tests: the popped one, or a child.
         int leafFirst = 0;
         int leafCount = 0;
         if (reference < 0) {
@@ -188,23 +197,20 @@ precise vec3 transmittance(Ray ray, float tMax) {
             leafCount = leafCountOf(reference);
         } else {
             BvhNode node = bvhNodeAt(reference);
-            bool enters0 = boxEntry(childLower(node, 0), childUpper(node, 0), ray.origin,
-                                    inverseDirection, 0.0, tMax) < kInfinity;
-            bool enters1 = boxEntry(childLower(node, 1), childUpper(node, 1), ray.origin,
-                                    inverseDirection, 0.0, tMax) < kInfinity;
-            int reference0 = childReference(node.children.x, node.children.y);
-            int reference1 = childReference(node.children.z, node.children.w);
-            // Every surface in range is met, in any order: no ordering of the children.
-            if (enters1) {
-                stack[size] = reference1;
-                size = size + 1;
-            }
-            if (enters0 && reference0 >= 0) {
-                stack[size] = reference0;
-                size = size + 1;
-            } else if (enters0) {
-                leafFirst = leafFirstOf(reference0);
-                leafCount = leafCountOf(reference0);
+            precise vec4 childEntries =
+                boxEntries(node, ray.origin, inverseDirection, 0.0, tMax);
+            // Every surface in range is met, in any order: no ordering of the children; one
+            // leaf entered is tested at once, the rest written to the top and kept.
+            for (int c = kBvhWidth - 1; c >= 0; --c) {
+                int child = node.children[c];
+                bool enters = childEntries[c] < kInfinity;
+                bool pushed = enters && (child >= 0 || leafCount > 0);
+                stack[size] = child;
+                size = size + (pushed ? 1 : 0);
+                if (enters && !pushed) {
+                    leafFirst = leafFirstOf(child);
+                    leafCount = leafCountOf(child);
+                }
             }
         }
         for (int i = leafFirst; i < leafFirst + leafCount; ++i) {

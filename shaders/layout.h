@@ -6,6 +6,7 @@
 #define UMBRA_LAYOUT_H
 
 #ifdef __cplusplus
+#include <array>
 #include <bit>
 #include <cstddef>
 #include <cstdint>
@@ -42,8 +43,10 @@ UMBRA_CONST int kBindingTexels = 11;  // uint per texel: RGBA8, red in the lowes
 UMBRA_CONST int kBindingRayCounter = 12;  // storage buffer: RayCounter
 UMBRA_CONST int kBindingTriangleTangents = 13;
 
-// The traversal stack of bvh.glsl / bvh.cpp; the builder keeps every tree shallower.
-UMBRA_CONST int kBvhStackSize = 64;
+// The traversal stack of bvh.glsl / bvh.cpp; the builder refuses a tree that may need more
+// (BvhStats::stackNeed: up to three entries per level of the 4-wide tree; tests/unit/
+// test_bvh.cpp's pathological spacing needs 79, bumpy-1m 45).
+UMBRA_CONST int kBvhStackSize = 96;
 
 UMBRA_CONST int kProjectionPerspective = 0;
 UMBRA_CONST int kProjectionOrthographic = 1;
@@ -370,34 +373,52 @@ static_assert(offsetof(Light, cone) == 80);
 static_assert(offsetof(Light, info) == 96);
 #endif
 
-// An inner node of the BVH over the spheres and triangles (planes are unbounded and stay
-// outside), holding the boxes of its two children, so that one fetch tests both; node 0 is
-// the root, and nodes are in depth-first order. The boxes are stored axis by axis, and the
-// integers apart from the floats (a NaN bit pattern need not survive a float register).
-// Of child c: its link is an inner child's node index, or a leaf's first entry in the BVH
-// primitive list; its count is kBvhInnerChild for an inner child, else the leaf's primitive
-// count (0 for the empty second child that the root of a one-leaf tree has).
-struct UMBRA_CACHE_LINE BvhNode {
-    vec4 x;          // child 0's box spans [x, y] along x, child 1's [z, w]
-    vec4 y;          // along y likewise
-    vec4 z;          // along z likewise
-    ivec4 children;  // x = child 0's link, y = its count; z, w = child 1's
-};
-UMBRA_CONST int kBvhNodeWords = 4;
+// An inner node of the 4-wide BVH over the spheres and triangles (planes are unbounded and
+// stay outside), holding the boxes of its up to kBvhWidth children, so that one fetch tests
+// them all; node 0 is the root, and nodes are in depth-first order. The boxes are stored
+// axis by axis, one child per component, and the integers apart from the floats (a NaN bit
+// pattern need not survive a float register). Child c is children[c], a traversal
+// reference (below): an inner child's node index, or a leaf. A node with fewer children
+// fills the rest with kBvhEmptyChild behind a box that no ray enters (every bound
+// +infinity: the slab test's entry is infinity or it misses).
 #ifdef __cplusplus
-static_assert(sizeof(BvhNode) == 64);
-static_assert(sizeof(BvhNode) == 16 * kBvhNodeWords);
-static_assert(offsetof(BvhNode, x) == 0);
-static_assert(offsetof(BvhNode, y) == 16);
-static_assert(offsetof(BvhNode, z) == 32);
-static_assert(offsetof(BvhNode, children) == 48);
+// glm::vec4's operator[] is a switch, which GCC does not vectorize; std::array's it does.
+using ChildFloats = std::array<float, 4>;
+#else
+#define ChildFloats vec4
 #endif
-UMBRA_CONST int kBvhInnerChild = -1;
-// A traversal stack entry (bvh.glsl childReference) is an inner node's index (>= 0), or a
-// leaf, negative: ~(first << kBvhLeafCountBits | count), its count in the low bits and its
-// first entry in the BVH primitive list above them.
+UMBRA_CONST int kBvhWidth = 4;
+struct UMBRA_CACHE_LINE BvhNode {
+    ChildFloats lowerX;  // child c's box spans [lowerX[c], upperX[c]] along x
+    ChildFloats upperX;
+    ChildFloats lowerY;  // along y likewise
+    ChildFloats upperY;
+    ChildFloats lowerZ;  // along z likewise
+    ChildFloats upperZ;
+    ivec4 children;      // child c's reference
+};
+// Seven slots, padded in C++ to 128 bytes (two of the CPU's cache lines, fetched together);
+// the shader reads the first seven of each eight.
+UMBRA_CONST int kBvhNodeWords = 8;
+#ifdef __cplusplus
+static_assert(sizeof(BvhNode) == 128);
+static_assert(sizeof(BvhNode) == 16 * kBvhNodeWords);
+static_assert(offsetof(BvhNode, lowerX) == 0);
+static_assert(offsetof(BvhNode, upperX) == 16);
+static_assert(offsetof(BvhNode, lowerY) == 32);
+static_assert(offsetof(BvhNode, upperY) == 48);
+static_assert(offsetof(BvhNode, lowerZ) == 64);
+static_assert(offsetof(BvhNode, upperZ) == 80);
+static_assert(offsetof(BvhNode, children) == 96);
+static_assert(sizeof(ChildFloats) == 16);
+#endif
+// A traversal reference (bvh.glsl leafFirstOf, leafCountOf) is an inner node's index
+// (>= 0), or a leaf, negative: ~(first << kBvhLeafCountBits | count), its count in the low
+// bits and its first entry in the BVH primitive list above them.
 UMBRA_CONST int kBvhLeafCountBits = 4;
 UMBRA_CONST int kBvhLeafCountMask = (1 << kBvhLeafCountBits) - 1;
+// A leaf of no primitives (first 0, count 0): a node's unused child.
+UMBRA_CONST int kBvhEmptyChild = ~0;
 // A leaf holds at most this many primitives, a count that fits in kBvhLeafCountBits.
 UMBRA_CONST int kBvhMaxLeafSize = 8;
 #ifdef __cplusplus

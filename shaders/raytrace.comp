@@ -98,7 +98,10 @@ BvhNode bvhNodeAt(int i) {
     return BvhNode(floatSlot(bvhNodeWords, i, kBvhNodeWords, 0),
                    floatSlot(bvhNodeWords, i, kBvhNodeWords, 1),
                    floatSlot(bvhNodeWords, i, kBvhNodeWords, 2),
-                   intSlot(bvhNodeWords, i, kBvhNodeWords, 3));
+                   floatSlot(bvhNodeWords, i, kBvhNodeWords, 3),
+                   floatSlot(bvhNodeWords, i, kBvhNodeWords, 4),
+                   floatSlot(bvhNodeWords, i, kBvhNodeWords, 5),
+                   intSlot(bvhNodeWords, i, kBvhNodeWords, 6));
 }
 int bvhPrimitiveAt(int i) { return int(texelFetch(bvhPrimitiveWords, i).x); }
 uint texelAt(int i) { return texelFetch(texelWords, i).x; }

@@ -22,7 +22,8 @@ constexpr int kBins = 32;
 constexpr int kSmallestSplit = 2;       // fewer primitives always make a leaf
 constexpr float kTraversalCost = 1.0f;  // relative to one primitive test
 // Past this depth the builder splits at the object median, so that no tree is deeper than
-// about log2(n / kBvhMaxLeafSize) more levels: 40 + 21 < kBvhStackSize for 16M primitives.
+// about log2(n / kBvhMaxLeafSize) more levels (40 + 21 for 16M primitives), which keeps the
+// 4-wide tree's stack need (BvhStats::stackNeed) within kBvhStackSize in practice.
 constexpr int kSahDepthLimit = 40;
 // Subtrees this large are built on a thread of their own.
 constexpr std::size_t kParallelThreshold = 64 * 1024;
@@ -272,67 +273,137 @@ private:
     std::atomic<unsigned> spareThreads_;
 };
 
-void measure(const std::vector<BinaryNode>& tree, BvhStats& stats) {
-    const float rootArea = halfArea(tree[0].box);
-    // Depth-first walk with an explicit stack of (node, depth).
-    std::vector<std::pair<int, int>> stack = {{0, 0}};
+// A leaf's traversal reference (shaders/layout.h): its first entry and count in one int.
+int leafReference(int first, int count) {
+    return ~((first << gpu::kBvhLeafCountBits) | count);
+}
+
+// The binary nodes that become the children of one 4-wide node: inner binary node `index`'s
+// two children, then, while there is room, the inner one of largest area replaced by its own
+// two, so that the boxes a ray most likely enters are tested together. In place, so that
+// the children stay in leaf order.
+struct WideChildren {
+    std::array<int, gpu::kBvhWidth> nodes;
+    int count;
+};
+
+WideChildren wideChildren(const std::vector<BinaryNode>& tree, int index) {
+    WideChildren children = {{index + 1, tree[index].link}, 2};
+    while (children.count < gpu::kBvhWidth) {
+        int widest = -1;
+        for (int c = 0; c < children.count; ++c) {
+            const BinaryNode& child = tree[children.nodes[c]];
+            if (child.count == 0 &&
+                (widest < 0 || halfArea(child.box) > halfArea(tree[children.nodes[widest]].box))) {
+                widest = c;
+            }
+        }
+        if (widest < 0) break;
+        const int opened = children.nodes[widest];
+        for (int c = children.count; c > widest + 1; --c) children.nodes[c] = children.nodes[c - 1];
+        children.nodes[widest] = opened + 1;
+        children.nodes[widest + 1] = tree[opened].link;
+        ++children.count;
+    }
+    return children;
+}
+
+// A node of no children yet: every slot kBvhEmptyChild behind a box no ray enters.
+gpu::BvhNode emptyWideNode() {
+    gpu::BvhNode node;
+    for (gpu::ChildFloats* bound :
+         {&node.lowerX, &node.upperX, &node.lowerY, &node.upperY, &node.lowerZ, &node.upperZ}) {
+        bound->fill(std::numeric_limits<float>::infinity());
+    }
+    node.children = glm::ivec4(gpu::kBvhEmptyChild);
+    return node;
+}
+
+void setChildBox(gpu::BvhNode& node, int c, const Box& box) {
+    node.lowerX[c] = box.lower.x;
+    node.upperX[c] = box.upper.x;
+    node.lowerY[c] = box.lower.y;
+    node.upperY[c] = box.upper.y;
+    node.lowerZ[c] = box.lower.z;
+    node.upperZ[c] = box.upper.z;
+}
+
+// Appends the 4-wide subtree of inner binary node `index` to `nodes` depth-first; returns
+// its root's index.
+int collapse(const std::vector<BinaryNode>& tree, int index, std::vector<gpu::BvhNode>& nodes) {
+    const int self = static_cast<int>(nodes.size());
+    nodes.emplace_back();
+    const WideChildren children = wideChildren(tree, index);
+    gpu::BvhNode node = emptyWideNode();
+    for (int c = 0; c < children.count; ++c) {
+        const BinaryNode& child = tree[children.nodes[c]];
+        setChildBox(node, c, child.box);
+        node.children[c] = child.count == 0 ? collapse(tree, children.nodes[c], nodes)
+                                            : leafReference(child.link, child.count);
+    }
+    nodes[self] = node;
+    return self;
+}
+
+// The layout both traversals read (shaders/layout.h BvhNode). A tree that is one leaf gets a
+// root with that leaf as its only child.
+std::vector<gpu::BvhNode> collapsed(const std::vector<BinaryNode>& tree) {
+    std::vector<gpu::BvhNode> nodes;
+    if (tree[0].count > 0) {
+        nodes.push_back(emptyWideNode());
+        setChildBox(nodes[0], 0, tree[0].box);
+        nodes[0].children[0] = leafReference(tree[0].link, tree[0].count);
+        return nodes;
+    }
+    nodes.reserve(tree.size() / 2);
+    collapse(tree, 0, nodes);
+    return nodes;
+}
+
+// The 4-wide tree's figures. The root's box is the binary root's: the union of its children.
+void measure(const std::vector<gpu::BvhNode>& nodes, const Box& rootBox, BvhStats& stats) {
+    const float rootArea = halfArea(rootBox);
+    const auto share = [&](const Box& box) {
+        return rootArea > 0.0f ? double(halfArea(box)) / rootArea : 1.0;
+    };
+    // Depth-first walk with an explicit stack: a node, its depth and box, and the stack
+    // entries the traversals may hold when they reach it.
+    struct Visit {
+        int node;
+        int depth;
+        Box box;
+        int stack;
+    };
+    std::vector<Visit> visits = {{0, 0, rootBox, 1}};
     double cost = 0.0;
-    while (!stack.empty()) {
-        const auto [index, depth] = stack.back();
-        stack.pop_back();
-        const BinaryNode& node = tree[index];
-        stats.depth = std::max(stats.depth, depth);
-        const double share = rootArea > 0.0f ? halfArea(node.box) / rootArea : 1.0;
-        if (node.count > 0) {
-            ++stats.leaves;
-            stats.largestLeaf = std::max(stats.largestLeaf, node.count);
-            cost += share * node.count;
-        } else {
-            cost += share * kTraversalCost * 2.0;  // both children's boxes are tested
-            stack.push_back({index + 1, depth + 1});
-            stack.push_back({node.link, depth + 1});
+    while (!visits.empty()) {
+        const Visit visit = visits.back();
+        visits.pop_back();
+        const gpu::BvhNode& node = nodes[visit.node];
+        int children = 0;
+        for (int c = 0; c < gpu::kBvhWidth; ++c) {
+            children += node.children[c] != gpu::kBvhEmptyChild;
+        }
+        // Popped, it leaves its place to its children, all of which may be pushed.
+        const int stack = visit.stack - 1 + children;
+        stats.stackNeed = std::max(stats.stackNeed, stack);
+        cost += share(visit.box) * kTraversalCost * children;  // each child's box is tested
+        for (int c = 0; c < children; ++c) {
+            const int child = node.children[c];
+            const Box box = {{node.lowerX[c], node.lowerY[c], node.lowerZ[c]},
+                             {node.upperX[c], node.upperY[c], node.upperZ[c]}};
+            stats.depth = std::max(stats.depth, visit.depth + 1);
+            if (child >= 0) {
+                visits.push_back({child, visit.depth + 1, box, stack});
+            } else {
+                const int count = ~child & gpu::kBvhLeafCountMask;
+                ++stats.leaves;
+                stats.largestLeaf = std::max(stats.largestLeaf, count);
+                cost += share(box) * count;
+            }
         }
     }
     stats.sahCost = cost;
-}
-
-// Child `slot` (0 or 1) of a gpu::BvhNode (shaders/layout.h): its box, and what it is.
-void setChild(gpu::BvhNode& node, int slot, const BinaryNode& child, int innerIndex) {
-    for (int axis = 0; axis < 3; ++axis) {
-        glm::vec4& span = axis == 0 ? node.x : axis == 1 ? node.y : node.z;
-        span[2 * slot] = child.box.lower[axis];
-        span[2 * slot + 1] = child.box.upper[axis];
-    }
-    const bool inner = child.count == 0;
-    node.children[2 * slot] = inner ? innerIndex : child.link;
-    node.children[2 * slot + 1] = inner ? gpu::kBvhInnerChild : child.count;
-}
-
-// The layout both traversals read: only the inner nodes, each with its children's boxes,
-// in the same depth-first order. A tree that is one leaf gets a root whose second child is
-// an empty leaf.
-std::vector<gpu::BvhNode> withChildBoxes(const std::vector<BinaryNode>& tree) {
-    std::vector<int> innerIndex(tree.size(), -1);
-    int inner = 0;
-    for (std::size_t i = 0; i < tree.size(); ++i) {
-        if (tree[i].count == 0) innerIndex[i] = inner++;
-    }
-    std::vector<gpu::BvhNode> nodes(std::max(inner, 1));
-    if (inner == 0) {
-        setChild(nodes[0], 0, tree[0], 0);
-        setChild(nodes[0], 1, makeNode({vec3(0.0f), vec3(0.0f)}, 0, 0), 0);
-        nodes[0].children.w = 0;  // not an inner child: a leaf of no primitives
-        return nodes;
-    }
-    for (std::size_t i = 0; i < tree.size(); ++i) {
-        if (innerIndex[i] < 0) continue;
-        gpu::BvhNode& node = nodes[innerIndex[i]];
-        const std::size_t first = i + 1;
-        const std::size_t second = static_cast<std::size_t>(tree[i].link);
-        setChild(node, 0, tree[first], innerIndex[first]);
-        setChild(node, 1, tree[second], innerIndex[second]);
-    }
-    return nodes;
 }
 
 }  // namespace
@@ -351,12 +422,12 @@ Bvh buildBvh(std::span<const Box> boxes, unsigned threads) {
     tree.reserve(2 * boxes.size());
     builder.build(0, boxes.size(), 0, builder.extentOf(0, boxes.size()), tree, 0);
     bvh.order = builder.order();
-    measure(tree, bvh.stats);
-    bvh.nodes = withChildBoxes(tree);
+    bvh.nodes = collapsed(tree);
+    measure(bvh.nodes, tree[0].box, bvh.stats);
     bvh.stats.nodes = static_cast<int>(bvh.nodes.size());
-    if (bvh.stats.depth >= gpu::kBvhStackSize) {
-        throw InputError("the BVH is " + std::to_string(bvh.stats.depth) +
-                         " levels deep, more than the traversal stack (" +
+    if (bvh.stats.stackNeed > gpu::kBvhStackSize) {
+        throw InputError("the BVH may need " + std::to_string(bvh.stats.stackNeed) +
+                         " traversal stack entries, more than the stack (" +
                          std::to_string(gpu::kBvhStackSize) + ") holds");
     }
     bvh.stats.buildSeconds =

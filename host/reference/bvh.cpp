@@ -7,6 +7,10 @@ namespace umbra::reference {
 
 namespace {
 
+using glm::floatBitsToInt;
+using glm::intBitsToFloat;
+using gpu::ChildFloats;
+
 // A BVH primitive: a sphere id, or a triangle's (shaders/layout.h primitive ids). `tests`
 // are its kSurface* bits.
 bool intersectPrimitive(const PackedScene& scene, int primitive, const Ray& ray, float tMin,
@@ -22,26 +26,28 @@ bool intersectPrimitive(const PackedScene& scene, int primitive, const Ray& ray,
     return intersectTriangle(triangle, ray, tMin, t, barycentrics);
 }
 
-// Child c's box (shaders/layout.h BvhNode: axis by axis).
-vec3 childLower(const gpu::BvhNode& node, int c) {
-    return vec3(node.x[2 * c], node.y[2 * c], node.z[2 * c]);
-}
-vec3 childUpper(const gpu::BvhNode& node, int c) {
-    return vec3(node.x[2 * c + 1], node.y[2 * c + 1], node.z[2 * c + 1]);
-}
-
-// --- The slab test with precomputed inverse direction ---
-// Where the ray enters the box, if it does within (tMin, tMax); else infinity. Always
-// inlined: GCC at -O2 left it a call, a third of the time of a frame.
-[[gnu::always_inline]] inline float boxEntry(vec3 lower, vec3 upper, vec3 origin,
-                                             vec3 inverseDirection, float tMin, float tMax) {
-    const vec3 t0 = (lower - origin) * inverseDirection;
-    const vec3 t1 = (upper - origin) * inverseDirection;
-    const vec3 near = min(t0, t1);
-    const vec3 far = max(t0, t1);
-    const float enter = max(max(near.x, near.y), max(near.z, tMin));
-    const float exit = min(min(far.x, far.y), min(far.z, tMax));
-    return enter <= exit * gpu::kBoxSlack ? enter : gpu::kInfinity;
+// --- The slab test of a node's child boxes, with precomputed inverse direction ---
+// Where the ray enters each child's box, if it does within (tMin, tMax); else infinity. All
+// four at once from the node's axis-by-axis bounds (shaders/layout.h BvhNode): a loop over
+// the children that GCC turns into one 4-wide operation per line (glm::vec4's operations it
+// leaves scalar). Always inlined: GCC at -O2 left the binary tree's boxEntry a call, a third
+// of the time of a frame.
+[[gnu::always_inline]] inline ChildFloats boxEntries(const gpu::BvhNode& node, vec3 origin,
+                                                     vec3 inverseDirection, float tMin,
+                                                     float tMax) {
+    ChildFloats entries;
+    for (int c = 0; c < gpu::kBvhWidth; ++c) {
+        const float x0 = (node.lowerX[c] - origin.x) * inverseDirection.x;
+        const float x1 = (node.upperX[c] - origin.x) * inverseDirection.x;
+        const float y0 = (node.lowerY[c] - origin.y) * inverseDirection.y;
+        const float y1 = (node.upperY[c] - origin.y) * inverseDirection.y;
+        const float z0 = (node.lowerZ[c] - origin.z) * inverseDirection.z;
+        const float z1 = (node.upperZ[c] - origin.z) * inverseDirection.z;
+        const float enter = max(max(min(x0, x1), min(y0, y1)), max(min(z0, z1), tMin));
+        const float exit = min(min(max(x0, x1), max(y0, y1)), min(max(z0, z1), tMax));
+        entries[c] = enter <= exit * gpu::kBoxSlack ? enter : gpu::kInfinity;
+    }
+    return entries;
 }
 
 // 1 / direction, with components too small to invert replaced by ±kSmallestDirection (layout.h).
@@ -55,12 +61,9 @@ vec3 inverseOf(vec3 direction) {
     return vec3(1.0f) / safe;
 }
 
-// A traversal stack entry: an inner node's index (>= 0), or a leaf, negative: the
-// complement of its first entry in the BVH primitive list, shifted by kBvhLeafCountBits,
-// and its count (layout.h).
-int childReference(int link, int count) {
-    return count == gpu::kBvhInnerChild ? link : ~((link << gpu::kBvhLeafCountBits) | count);
-}
+// A traversal stack entry is a traversal reference (layout.h): an inner node's index (>= 0),
+// or a leaf, negative: the complement of its first entry in the BVH primitive list, shifted
+// by kBvhLeafCountBits, and its count.
 int leafFirstOf(int reference) {
     return ~reference >> gpu::kBvhLeafCountBits;
 }
@@ -68,11 +71,34 @@ int leafCountOf(int reference) {
     return ~reference & gpu::kBvhLeafCountMask;
 }
 
+// Children i and j in the order of their entries, nearer first.
+[[gnu::always_inline]] inline void orderPair(ChildFloats& entries, ivec4& children, int i, int j) {
+    const float entryI = entries[i];
+    const float entryJ = entries[j];
+    const int childI = children[i];
+    const int childJ = children[j];
+    const bool swapped = entryJ < entryI;
+    entries[i] = swapped ? entryJ : entryI;
+    entries[j] = swapped ? entryI : entryJ;
+    children[i] = swapped ? childJ : childI;
+    children[j] = swapped ? childI : childJ;
+}
+
+// A node's children in the order of their entries, nearest first, those the ray misses
+// (entry infinity) last: a sorting network, the same five exchanges for every ray.
+[[gnu::always_inline]] inline void nearestFirst(ChildFloats& entries, ivec4& children) {
+    orderPair(entries, children, 0, 1);
+    orderPair(entries, children, 2, 3);
+    orderPair(entries, children, 0, 2);
+    orderPair(entries, children, 1, 3);
+    orderPair(entries, children, 1, 2);
+}
+
 }  // namespace
 
 thread_local std::uint32_t raysCast = 0;
 
-// --- shading.md §2, §2a: closest hit — planes one by one, then the BVH, nearer child first ---
+// --- shading.md §2, §2a: closest hit — planes one by one, then the BVH, nearest child first ---
 bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) {
     raysCast = raysCast + 1;
     const ivec4 counts = scene.uniforms.counts;
@@ -92,18 +118,19 @@ bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) 
     if (scene.uniforms.bvh.x == 0) return hit.primitive != gpu::kNoPrimitive;
 
     const vec3 inverseDirection = inverseOf(ray.direction);
-    // What is still to visit (inner nodes, and leaves farther than their sibling), and where
-    // the ray enters it. The root's box is never tested: its children's are.
-    int stack[gpu::kBvhStackSize];
-    float entries[gpu::kBvhStackSize];
-    stack[0] = 0;
-    entries[0] = tMin;
+    // What is still to visit (inner nodes, and leaves other than the nearest child), and the
+    // bits of where the ray enters it: one array, because lavapipe stores to it lane by lane.
+    // The root's box is never tested: its children's are.
+    ivec2 stack[gpu::kBvhStackSize];
+    stack[0] = ivec2(0, floatBitsToInt(tMin));
     int size = 1;
     while (size > 0) {
         size = size - 1;
-        if (entries[size] > hit.t) continue;  // a nearer hit was found since it was pushed
-        const int reference = stack[size];
-        // The leaf whose primitives this step tests: the popped one, or the nearer child.
+        const ivec2 popped = stack[size];
+        // A nearer hit was found since it was pushed.
+        if (intBitsToFloat(popped.y) > hit.t) continue;
+        const int reference = popped.x;
+        // The leaf whose primitives this step tests: the popped one, or the nearest child.
         int leafFirst = 0;
         int leafCount = 0;
         if (reference < 0) {
@@ -111,34 +138,23 @@ bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) 
             leafCount = leafCountOf(reference);
         } else {
             const gpu::BvhNode& node = scene.bvhNodes[reference];
-            float nearEntry = boxEntry(childLower(node, 0), childUpper(node, 0), ray.origin,
-                                       inverseDirection, tMin, hit.t);
-            float farEntry = boxEntry(childLower(node, 1), childUpper(node, 1), ray.origin,
-                                      inverseDirection, tMin, hit.t);
-            int nearReference = childReference(node.children.x, node.children.y);
-            int farReference = childReference(node.children.z, node.children.w);
-            if (farEntry < nearEntry) {
-                float swappedEntry = nearEntry;
-                nearEntry = farEntry;
-                farEntry = swappedEntry;
-                int swappedReference = nearReference;
-                nearReference = farReference;
-                farReference = swappedReference;
+            ChildFloats childEntries = boxEntries(node, ray.origin, inverseDirection, tMin, hit.t);
+            ivec4 children = node.children;
+            nearestFirst(childEntries, children);
+            // Popped last in, first out: the farthest pushed first, so the nearest child is
+            // visited next; a nearest leaf at once. Every child is written to the top and kept
+            // only if the ray enters it: no branch for lavapipe to predicate, and each write
+            // lands where a kept child could (BvhStats::stackNeed).
+            for (int c = gpu::kBvhWidth - 1; c > 0; --c) {
+                stack[size] = ivec2(children[c], floatBitsToInt(childEntries[c]));
+                size = size + (childEntries[c] < gpu::kInfinity ? 1 : 0);
             }
-            // Popped last in, first out: the nearer child is visited first; a nearer leaf
-            // at once.
-            if (farEntry < gpu::kInfinity) {
-                stack[size] = farReference;
-                entries[size] = farEntry;
-                size = size + 1;
-            }
-            if (nearEntry < gpu::kInfinity && nearReference >= 0) {
-                stack[size] = nearReference;
-                entries[size] = nearEntry;
-                size = size + 1;
-            } else if (nearEntry < gpu::kInfinity) {
-                leafFirst = leafFirstOf(nearReference);
-                leafCount = leafCountOf(nearReference);
+            const bool entersNearest = childEntries[0] < gpu::kInfinity;
+            stack[size] = ivec2(children[0], floatBitsToInt(childEntries[0]));
+            size = size + (entersNearest && children[0] >= 0 ? 1 : 0);
+            if (entersNearest && children[0] < 0) {
+                leafFirst = leafFirstOf(children[0]);
+                leafCount = leafCountOf(children[0]);
             }
         }
         for (int i = leafFirst; i < leafFirst + leafCount; ++i) {
@@ -179,7 +195,7 @@ vec3 transmittance(const PackedScene& scene, const Ray& ray, float tMax) {
     while (size > 0) {
         size = size - 1;
         const int reference = stack[size];
-        // The leaf whose primitives this step tests: the popped one, or child 0.
+        // The leaf whose primitives this step tests: the popped one, or a child.
         int leafFirst = 0;
         int leafCount = 0;
         if (reference < 0) {
@@ -187,23 +203,20 @@ vec3 transmittance(const PackedScene& scene, const Ray& ray, float tMax) {
             leafCount = leafCountOf(reference);
         } else {
             const gpu::BvhNode& node = scene.bvhNodes[reference];
-            const bool enters0 = boxEntry(childLower(node, 0), childUpper(node, 0), ray.origin,
-                                          inverseDirection, 0.0f, tMax) < gpu::kInfinity;
-            const bool enters1 = boxEntry(childLower(node, 1), childUpper(node, 1), ray.origin,
-                                          inverseDirection, 0.0f, tMax) < gpu::kInfinity;
-            const int reference0 = childReference(node.children.x, node.children.y);
-            const int reference1 = childReference(node.children.z, node.children.w);
-            // Every surface in range is met, in any order: no ordering of the children.
-            if (enters1) {
-                stack[size] = reference1;
-                size = size + 1;
-            }
-            if (enters0 && reference0 >= 0) {
-                stack[size] = reference0;
-                size = size + 1;
-            } else if (enters0) {
-                leafFirst = leafFirstOf(reference0);
-                leafCount = leafCountOf(reference0);
+            const ChildFloats childEntries =
+                boxEntries(node, ray.origin, inverseDirection, 0.0f, tMax);
+            // Every surface in range is met, in any order: no ordering of the children; one
+            // leaf entered is tested at once, the rest written to the top and kept.
+            for (int c = gpu::kBvhWidth - 1; c >= 0; --c) {
+                const int child = node.children[c];
+                const bool enters = childEntries[c] < gpu::kInfinity;
+                const bool pushed = enters && (child >= 0 || leafCount > 0);
+                stack[size] = child;
+                size = size + (pushed ? 1 : 0);
+                if (enters && !pushed) {
+                    leafFirst = leafFirstOf(child);
+                    leafCount = leafCountOf(child);
+                }
             }
         }
         for (int i = leafFirst; i < leafFirst + leafCount; ++i) {

@@ -7,10 +7,12 @@
 #include <cstdint>
 #include <random>
 #include <set>
+#include <span>
 #include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <glm/vector_relational.hpp>
 
 #include "bvh/bvh.h"
 #include "reference/bvh.h"
@@ -55,7 +57,7 @@ Scene sceneWithMaterial() {
 void expectBvhMatchesBruteForce(const Scene& scene, vec3 lower, vec3 upper, int rays,
                                 double tieShare = 0.01, double hitShare = 0.25) {
     const PackedScene packed = pack(scene);
-    ASSERT_LT(packed.bvhStats.depth, gpu::kBvhStackSize);
+    ASSERT_LE(packed.bvhStats.stackNeed, gpu::kBvhStackSize);
     Random random(1234);
     const vec3 size = upper - lower;
     int hits = 0;
@@ -90,44 +92,162 @@ void expectBvhMatchesBruteForce(const Scene& scene, vec3 lower, vec3 upper, int 
     EXPECT_LE(ties, tieShare * rays);
 }
 
-TEST(BvhBuild, EveryPrimitiveIsInExactlyOneLeaf) {
+bool contains(const Box& outer, const Box& inner) {
+    return glm::all(glm::lessThanEqual(outer.lower, inner.lower)) &&
+           glm::all(glm::lessThanEqual(inner.upper, outer.upper));
+}
+
+Box childBox(const gpu::BvhNode& node, int c) {
+    return {{node.lowerX[c], node.lowerY[c], node.lowerZ[c]},
+            {node.upperX[c], node.upperY[c], node.upperZ[c]}};
+}
+
+// What a walk of the 4-wide tree found.
+struct Shape {
+    int nodes = 0;
+    int leaves = 0;
+    int children = 0;  // of all nodes, inner and leaves
+    int largestLeaf = 0;
+    int depth = 0;
+    int nextEntry = 0;  // the leaf order's entries met so far
+};
+
+// Walks node `index` (reached at `depth`) depth-first, slot by slot, as shaders/layout.h
+// describes the tree, checking each node on the way: nodes are met in index order (depth
+// first), children fill the first slots and the rest are kBvhEmptyChild behind boxes of
+// +infinity, a node has fewer than kBvhWidth children only if all are leaves (the collapse
+// opens inner children while there is room), leaves cover the leaf order in order, and each
+// child's box contains its subtree: its children's boxes, or its primitives' boxes.
+void walk(const Bvh& bvh, std::span<const Box> boxes, int index, int depth, Shape& shape) {
+    ASSERT_EQ(index, shape.nodes) << "nodes are not in depth-first order";
+    ++shape.nodes;
+    const gpu::BvhNode& node = bvh.nodes[index];
+    int children = 0;
+    while (children < gpu::kBvhWidth && node.children[children] != gpu::kBvhEmptyChild) {
+        ++children;
+    }
+    ASSERT_GE(children, index == 0 ? 1 : 2) << "node " << index;
+    shape.children += children;
+    bool hasInnerChild = false;
+    for (int c = 0; c < gpu::kBvhWidth; ++c) {
+        const int child = node.children[c];
+        const Box box = childBox(node, c);
+        if (c >= children) {
+            EXPECT_EQ(child, gpu::kBvhEmptyChild) << "node " << index << " child " << c;
+            EXPECT_TRUE(glm::all(glm::equal(box.lower, vec3(INFINITY))) &&
+                        glm::all(glm::equal(box.upper, vec3(INFINITY))))
+                << "node " << index << " child " << c;
+        } else if (child >= 0) {
+            hasInnerChild = true;
+            ASSERT_LT(child, static_cast<int>(bvh.nodes.size()));
+            const gpu::BvhNode& inner = bvh.nodes[child];
+            for (int g = 0; g < gpu::kBvhWidth && inner.children[g] != gpu::kBvhEmptyChild; ++g) {
+                EXPECT_TRUE(contains(box, childBox(inner, g)))
+                    << "node " << index << " child " << c << " grandchild " << g;
+            }
+            walk(bvh, boxes, child, depth + 1, shape);
+        } else {
+            const int first = ~child >> gpu::kBvhLeafCountBits;
+            const int count = ~child & gpu::kBvhLeafCountMask;
+            EXPECT_GE(count, 1);
+            EXPECT_LE(count, gpu::kBvhMaxLeafSize);
+            ASSERT_EQ(first, shape.nextEntry) << "leaves out of order, or overlapping";
+            for (int i = first; i < first + count; ++i) {
+                EXPECT_TRUE(contains(box, boxes[bvh.order[static_cast<std::size_t>(i)]]))
+                    << "node " << index << " child " << c << " primitive entry " << i;
+            }
+            shape.nextEntry = first + count;
+            ++shape.leaves;
+            shape.largestLeaf = std::max(shape.largestLeaf, count);
+            shape.depth = std::max(shape.depth, depth + 1);
+        }
+    }
+    if (children < gpu::kBvhWidth) {
+        EXPECT_FALSE(hasInnerChild) << "node " << index;
+    }
+}
+
+// `boxes` as buildBvh's input: a 4-wide tree whose every primitive sits in exactly one leaf.
+void expectWellFormed(std::span<const Box> boxes) {
+    const Bvh bvh = buildBvh(boxes);
+    ASSERT_FALSE(bvh.nodes.empty());
+    ASSERT_EQ(bvh.order.size(), boxes.size());
+    std::set<std::uint32_t> seen(bvh.order.begin(), bvh.order.end());
+    EXPECT_EQ(seen.size(), boxes.size());
+    EXPECT_LT(*seen.rbegin(), boxes.size());
+    Shape shape;
+    walk(bvh, boxes, 0, 0, shape);
+    EXPECT_EQ(shape.nextEntry, static_cast<int>(boxes.size()));
+    // Every node was reached exactly once: in index order, and as many as there are.
+    EXPECT_EQ(shape.nodes, static_cast<int>(bvh.nodes.size()));
+    // Every node but the root is a child once, every leaf once.
+    EXPECT_EQ(shape.children, shape.nodes - 1 + shape.leaves);
+    // The binary tree's leaves - 1 inner nodes, each 4-wide node taking the place of up to
+    // three of them.
+    if (shape.leaves > 1) {
+        EXPECT_LE(shape.nodes, shape.leaves - 1);
+        EXPECT_GE(3 * shape.nodes, shape.leaves - 1);
+    }
+    EXPECT_EQ(bvh.stats.nodes, shape.nodes);
+    EXPECT_EQ(bvh.stats.leaves, shape.leaves);
+    EXPECT_EQ(bvh.stats.largestLeaf, shape.largestLeaf);
+    EXPECT_EQ(bvh.stats.depth, shape.depth);
+    EXPECT_LE(bvh.stats.stackNeed, gpu::kBvhStackSize);
+    EXPECT_GE(bvh.stats.stackNeed, 1);
+    EXPECT_GT(bvh.stats.sahCost, 0.0);
+}
+
+std::vector<Box> primitiveBoxes(const Scene& scene) {
+    std::vector<Box> boxes;
+    for (const Sphere& sphere : scene.spheres) {
+        boxes.push_back({sphere.center - vec3(sphere.radius), sphere.center + vec3(sphere.radius)});
+    }
+    for (const Triangle& triangle : scene.triangles) {
+        const vec3* v = triangle.vertices;
+        boxes.push_back(
+            {glm::min(v[0], glm::min(v[1], v[2])), glm::max(v[0], glm::max(v[1], v[2]))});
+    }
+    return boxes;
+}
+
+TEST(BvhBuild, FourWideTreeHoldsEveryPrimitiveInExactlyOneLeaf) {
     Scene scene = sceneWithMaterial();
     addBumpySphere(scene, 5000, vec3(0.0f), 1.0f, 0);
     for (int i = 0; i < 20; ++i) scene.spheres.push_back({vec3(float(i), 2, 0), 0.3f, 0});
+    expectWellFormed(primitiveBoxes(scene));
+
     const PackedScene packed = pack(scene);
     const std::size_t primitives = scene.triangles.size() + scene.spheres.size();
     ASSERT_EQ(packed.bvhPrimitives.size(), primitives);
     std::set<int> seen(packed.bvhPrimitives.begin(), packed.bvhPrimitives.end());
     EXPECT_EQ(seen.size(), primitives);
-    // The leaves (children of the inner nodes) cover the primitive list once, in order, and
-    // every inner node but the root is the child of exactly one node.
-    std::vector<std::pair<int, int>> leaves;  // first entry, count
-    std::vector<int> parents(packed.bvhNodes.size(), 0);
-    for (const gpu::BvhNode& node : packed.bvhNodes) {
-        for (const auto& [link, count] : {std::pair(node.children.x, node.children.y),
-                                          std::pair(node.children.z, node.children.w)}) {
-            if (count == gpu::kBvhInnerChild) {
-                ASSERT_GT(link, 0);
-                ASSERT_LT(link, static_cast<int>(packed.bvhNodes.size()));
-                ++parents[link];
-            } else {
-                leaves.emplace_back(link, count);
-            }
-        }
-    }
-    EXPECT_EQ(parents[0], 0);
-    for (std::size_t i = 1; i < parents.size(); ++i) EXPECT_EQ(parents[i], 1) << "node " << i;
-    std::sort(leaves.begin(), leaves.end());
-    int next = 0;
-    for (const auto& [first, count] : leaves) {
-        EXPECT_EQ(first, next);
-        next = first + count;
-    }
-    EXPECT_EQ(next, static_cast<int>(primitives));
     EXPECT_EQ(packed.bvhStats.nodes, static_cast<int>(packed.bvhNodes.size()));
     EXPECT_LE(packed.bvhStats.largestLeaf, 8);
-    EXPECT_LT(packed.bvhStats.depth, 40);
-    EXPECT_GT(packed.bvhStats.sahCost, 0.0);
+    // About log4 of 5000 / 8 levels: the binary tree's depth halved by the collapse.
+    EXPECT_LT(packed.bvhStats.depth, 20);
+}
+
+TEST(BvhBuild, FourWideTreesOfEverySmallSize) {
+    // From one primitive (a root with one leaf) up through the sizes where nodes first fill.
+    Random random(5);
+    std::vector<Box> boxes;
+    for (int n = 1; n <= 80; ++n) {
+        const vec3 lower = random.inBox(vec3(-5.0f), vec3(5.0f));
+        boxes.push_back({lower, lower + random.inBox(vec3(0.0f), vec3(1.0f))});
+        SCOPED_TRACE(n);
+        expectWellFormed(boxes);
+    }
+}
+
+TEST(BvhBuild, FourWideTreeOfCoincidentAndRandomBoxes) {
+    Random random(9);
+    std::vector<Box> boxes;
+    for (int i = 0; i < 300; ++i) boxes.push_back({vec3(1.0f), vec3(1.0f)});  // one point
+    for (int i = 0; i < 3000; ++i) {
+        const vec3 lower = random.inBox(vec3(-50.0f), vec3(50.0f));
+        boxes.push_back({lower, lower + random.inBox(vec3(0.0f), vec3(3.0f))});
+    }
+    expectWellFormed(boxes);
 }
 
 TEST(BvhBuild, TrianglesAreStoredInLeafOrder) {
@@ -147,7 +267,8 @@ TEST(BvhBuild, PathologicalSpacingStaysWithinTheStack) {
         scene.triangles.push_back({{vec3(x, 0, 0), vec3(x, 1e-3f, 0), vec3(x, 0, 1e-3f)}, {}, 0});
     }
     const PackedScene packed = pack(scene);
-    EXPECT_LT(packed.bvhStats.depth, gpu::kBvhStackSize);
+    EXPECT_LE(packed.bvhStats.stackNeed, gpu::kBvhStackSize);
+    expectWellFormed(primitiveBoxes(scene));
 }
 
 TEST(BvhTraversal, BumpySphereFromInsideAndOutside) {
@@ -214,8 +335,8 @@ TEST(BvhTraversal, CulledMaskedAndTranslucentSurfaces) {
     expectBvhMatchesBruteForce(scene, vec3(-5.0f), vec3(5.0f), 50000);
 }
 
-// A tree that is one leaf still has an inner root (layout.h: its second child is an empty
-// leaf), which both traversals enter.
+// A tree that is one leaf still has an inner root (layout.h: the leaf its only child, the
+// other slots empty), which both traversals enter.
 TEST(BvhTraversal, TreesOfOneLeaf) {
     // One sphere; three coincident ones (no split can separate them).
     for (int spheres : {1, 3}) {
@@ -223,8 +344,10 @@ TEST(BvhTraversal, TreesOfOneLeaf) {
         for (int i = 0; i < spheres; ++i) scene.spheres.push_back({vec3(0.2f), 0.4f, 0});
         const PackedScene packed = pack(scene);
         ASSERT_EQ(packed.bvhNodes.size(), 1u) << spheres << " spheres";
-        EXPECT_EQ(packed.bvhNodes[0].children.y, spheres);
-        EXPECT_EQ(packed.bvhNodes[0].children.w, 0);
+        EXPECT_EQ(packed.bvhNodes[0].children.x, ~(0 << gpu::kBvhLeafCountBits | spheres));
+        for (int c = 1; c < gpu::kBvhWidth; ++c) {
+            EXPECT_EQ(packed.bvhNodes[0].children[c], gpu::kBvhEmptyChild);
+        }
         expectBvhMatchesBruteForce(scene, vec3(-0.2f), vec3(0.6f), 4000, /*tieShare=*/1.0,
                                    /*hitShare=*/0.1);
     }
@@ -253,7 +376,7 @@ TEST(BvhTraversal, EveryPrimitiveInOnePoint) {
     // Every hit is a tie between 200 coincident spheres.
     expectBvhMatchesBruteForce(scene, vec3(0.0f), vec3(2.0f), 20000, /*tieShare=*/1.0,
                                /*hitShare=*/0.1);
-    EXPECT_LT(pack(scene).bvhStats.depth, gpu::kBvhStackSize);
+    EXPECT_LE(pack(scene).bvhStats.stackNeed, gpu::kBvhStackSize);
 }
 
 TEST(BvhTraversal, HugeAndTinyCoordinates) {
