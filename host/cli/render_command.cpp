@@ -62,8 +62,8 @@ int runRender(const RenderOptions& options) {
         const BvhStats& bvh = packed.bvhStats;
         std::cout << "bvh: " << scene.spheres.size() + scene.triangles.size() << " primitives, "
                   << bvh.nodes << " nodes (" << bvh.leaves << " leaves, largest " << bvh.largestLeaf
-                  << "), depth " << bvh.depth << ", SAH cost " << bvh.sahCost << ", built in "
-                  << bvh.buildSeconds << " s\n";
+                  << "), depth " << bvh.depth << ", stack need " << bvh.stackNeed << ", SAH cost "
+                  << bvh.sahCost << ", built in " << bvh.buildSeconds << " s\n";
     }
 
     RenderSettings settings;
