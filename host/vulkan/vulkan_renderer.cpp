@@ -30,9 +30,10 @@ constexpr std::uint64_t kFenceTimeoutNs = 60ull * 1000 * 1000 * 1000;
 // submission runs long (kFenceTimeoutNs, and a GPU's watchdog). With n x n samples the side
 // is divided by n, and by the square root of a sample's largest likely ray tree (tilingFor),
 // so every tile casts about as many rays. A CPU device (lavapipe) has no watchdog and pays
-// for every dispatch a fixed cost that grows with the shader's private arrays (measured on
-// an 8x8 image: 9 ms for scenes/bench/spheres.json, 95 ms for toycar.json), so its tiles
-// are 16 times larger: one or two per frame at 1280x720.
+// a fixed cost for every dispatch: at each bind of the pipeline Mesa 22.3 inlines the
+// uniform buffer's branch-deciding values into a copy of the shader and optimizes it again
+// (measured on an 8x8 image: 9 ms for scenes/bench/spheres.json, 45-95 ms for toycar.json),
+// so its tiles are 16 times larger: one or two per frame at 1280x720.
 constexpr int kTileSize = 256;
 constexpr int kCpuDeviceTileSize = 1024;
 constexpr std::uint32_t kTimestampQueries = 2;
