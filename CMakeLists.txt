@@ -40,10 +40,17 @@ umbra_embed_files(
 # The modules, upstream first (cmake/modules.cmake). Each links only what is upstream of
 # it, and sees only the headers of what it links.
 
-# host/base: the error types of the exit codes, the output encoding, the embedded files'
-# declarations.
+# host/base: the error types of the exit codes, the interruption flag, the output encoding,
+# the embedded files' declarations, and the test-only fault injection (test_faults.h), which
+# is compiled in only where the test suite is built.
+include(CTest)
+option(UMBRA_TEST_HOOKS "Compile in the test-only fault injection (UMBRA_TEST_FAULT)"
+       ${BUILD_TESTING})
 add_library(umbra_base INTERFACE)
 umbra_expose(umbra_base INTERFACE host/base)
+if(UMBRA_TEST_HOOKS)
+  target_compile_definitions(umbra_base INTERFACE UMBRA_TEST_HOOKS)
+endif()
 
 # shaders/layout.h: the GPU data layout, for C++ and GLSL.
 add_library(umbra_layout INTERFACE)
@@ -165,7 +172,6 @@ add_custom_target(bench-meshes
   COMMENT "Writing the generated meshes of scenes/bench/"
   VERBATIM)
 
-include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

@@ -71,7 +71,7 @@ umbra_test_target(umbra_unit_tests)
 
 # The CLI as a process: exit codes, the one-line errors, output files; and the flags that
 # the commands share (umbra_cli), tested directly.
-add_executable(umbra_cli_tests cli/test_cli.cpp)
+add_executable(umbra_cli_tests cli/test_cli.cpp cli/test_faults.cpp)
 target_link_libraries(umbra_cli_tests PRIVATE
   umbra_cli umbra_test_environment GTest::gtest_main nlohmann_json::nlohmann_json
   ${CMAKE_DL_LIBS})

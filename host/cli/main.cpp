@@ -1,11 +1,15 @@
 // umbra's entry point: parses the command line (cli.md) and maps errors to exit codes
 // (DESIGN.md "Errors"). No rendering logic lives here.
+#include <unistd.h>
+
+#include <csignal>
 #include <iostream>
 #include <new>
 #include <string>
 
-#include "cli/commands.h"
 #include "base/errors.h"
+#include "base/interruption.h"
+#include "cli/commands.h"
 
 namespace {
 
@@ -16,6 +20,33 @@ int fail(int status, std::string message) {
     }
     std::cerr << "umbra: " << message << '\n';
     return status;
+}
+
+// The first SIGINT or SIGTERM asks the work to stop at its next safe point
+// (base/interruption.h); a second one ends umbra at once, removing the image being written.
+void onInterrupt(int signal) {
+    int none = 0;
+    if (umbra::interruption::received.compare_exchange_strong(none, signal)) return;
+    if (const char* file = umbra::interruption::temporaryFile.load()) ::unlink(file);
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
+}
+
+void catchInterruptions() {
+    struct sigaction action {};
+    action.sa_handler = onInterrupt;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESTART;  // the waits and writes in flight carry on until a safe point
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
+}
+
+// cli.md: an interrupted umbra ends by the signal itself, so its caller sees 130 or 143.
+int endBySignal(const umbra::Interrupted& interrupted) {
+    std::cerr << "umbra: " << interrupted.what() << ", no output written\n";
+    std::signal(interrupted.signal, SIG_DFL);
+    std::raise(interrupted.signal);
+    return 128 + interrupted.signal;  // not reached: the default action ends the process
 }
 
 }  // namespace
@@ -51,11 +82,14 @@ int main(int argc, char** argv) {
         return fail(kExitInput, error.what());
     }
 
+    catchInterruptions();
     try {
         for (const auto& [name, run] : commands) {
             if (app.get_subcommand(name)->parsed()) return run();
         }
         return fail(kExitInput, "no command given (try umbra --help)");
+    } catch (const Interrupted& interrupted) {
+        return endBySignal(interrupted);
     } catch (const InputError& error) {
         return fail(kExitInput, error.what());
     } catch (const DeviceError& error) {

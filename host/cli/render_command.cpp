@@ -63,7 +63,7 @@ int runRender(const RenderOptions& options) {
         std::cout << "bvh: " << scene.spheres.size() + scene.triangles.size() << " primitives, "
                   << bvh.nodes << " nodes (" << bvh.leaves << " leaves, largest " << bvh.largestLeaf
                   << "), depth " << bvh.depth << ", stack need " << bvh.stackNeed << ", SAH cost "
-                  << bvh.sahCost << ", built in " << bvh.buildSeconds << " s\n";
+                  << bvh.sahCost << ", built in " << bvh.buildSeconds << " s" << std::endl;
     }
 
     RenderSettings settings;

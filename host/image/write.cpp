@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <atomic>
 #include <cctype>
 #include <cerrno>
@@ -16,6 +17,8 @@
 #include <vector>
 
 #include "base/errors.h"
+#include "base/interruption.h"
+#include "base/test_faults.h"
 
 // Static, so that another library in the program (a glTF loader, say) may carry its own copy.
 #define STB_IMAGE_WRITE_STATIC
@@ -58,18 +61,21 @@ std::string errnoReason(int error) {
 // DESIGN.md "Errors": the image goes to a temporary file in the target's folder (so the
 // rename stays on one file system and is atomic) and is renamed into place by commit().
 // Until then the destructor removes it, so a failure leaves neither a partial image nor
-// the temporary behind.
+// the temporary behind. An interruption (base/interruption.h) before the rename is such a
+// failure: the target keeps whatever it held.
 class TemporaryFile {
 public:
     explicit TemporaryFile(const fs::path& target) : target_(target), path_(temporaryPath(target)) {
         errno = 0;
         stream_ = std::fopen(path_.c_str(), "wb");
         if (stream_ == nullptr) failWrite(target_, errnoReason(errno));
+        interruption::temporaryFile.store(path_.c_str());
     }
     TemporaryFile(const TemporaryFile&) = delete;
     TemporaryFile& operator=(const TemporaryFile&) = delete;
 
     ~TemporaryFile() {
+        interruption::temporaryFile.store(nullptr);
         if (stream_ != nullptr) std::fclose(stream_);
         if (!committed_) {
             std::error_code ignored;
@@ -81,6 +87,7 @@ public:
         if (size == 0) return;
         errno = 0;
         if (std::fwrite(data, 1, size, stream_) != size) failWrite(target_, errnoReason(errno));
+        if (faultInjected(Fault::SignalWhileWriting)) std::raise(SIGTERM);
     }
 
     void write(const std::string& text) { write(text.data(), text.size()); }
@@ -91,6 +98,9 @@ public:
         stream_ = nullptr;
         errno = 0;
         if (std::fclose(stream) != 0) failWrite(target_, errnoReason(errno));
+        // The last moment to stop: after the rename the image is done, and a signal that
+        // arrives then finds no work left to stop.
+        throwIfInterrupted();
         std::error_code error;
         fs::rename(path_, target_, error);
         if (error) failWrite(target_, error.message());

@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "base/interruption.h"
 #include "reference/bvh.h"
 #include "reference/camera.h"
 #include "reference/material.h"
@@ -225,7 +226,7 @@ Image ReferenceRenderer::renderImage(const PackedScene& scene, const RenderSetti
     std::atomic<std::uint64_t> rays{0};
     auto work = [&](bool reportProgress) {
         std::uint64_t threadRays = 0;  // summed once per thread, as the shader per workgroup
-        for (int y = nextRow++; y < image.height; y = nextRow++) {
+        for (int y = nextRow++; y < image.height && !interruptRequested(); y = nextRow++) {
             for (int x = 0; x < image.width; ++x) {
                 // raytrace.comp main(): raysCast starts at 0 in every invocation.
                 reference::raysCast = 0;
@@ -243,6 +244,7 @@ Image ReferenceRenderer::renderImage(const PackedScene& scene, const RenderSetti
         for (unsigned i = 1; i < threads; ++i) pool.emplace_back(work, false);
         work(true);
     }
+    throwIfInterrupted();
     stats.rays = rays.load();
     stats.shader = {std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
                     Clock::Host};

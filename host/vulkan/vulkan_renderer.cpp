@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "base/errors.h"
+#include "base/interruption.h"
+#include "base/test_faults.h"
 #include "vulkan/context.h"
 #include "vulkan/pipeline_cache.h"
 #include "vulkan/shader_cache.h"
@@ -26,6 +28,8 @@ using vulkan::Context;
 
 // A submission that has not finished by then is taken for a hung device (cli.md exit 3).
 constexpr std::uint64_t kFenceTimeoutNs = 60ull * 1000 * 1000 * 1000;
+// The same wait when a test injects a fence that never signals (base/test_faults.h).
+constexpr std::uint64_t kInjectedFenceTimeoutNs = 1ull * 1000 * 1000 * 1000;
 // Pixels per tile side at one sample, rounded to whole workgroups: small enough that no
 // submission runs long (kFenceTimeoutNs, and a GPU's watchdog). With n x n samples the side
 // is divided by n, and by the square root of a sample's largest likely ray tree (tilingFor),
@@ -67,6 +71,8 @@ Buffer createBuffer(const Context& context, vk::DeviceSize size, vk::BufferUsage
     result.buffer = vk::raii::Buffer(context.device, vk::BufferCreateInfo({}, size, usage));
     const vk::MemoryRequirements requirements = result.buffer.getMemoryRequirements();
     using Memory = vk::MemoryPropertyFlagBits;
+    if (faultInjected(Fault::OutOfDeviceMemory))
+        throw vk::OutOfDeviceMemoryError("vkAllocateMemory (UMBRA_TEST_FAULT)");
     const std::uint32_t type =
         hostVisible ? memoryType(context, requirements.memoryTypeBits,
                                  Memory::eHostVisible | Memory::eHostCoherent, Memory::eHostCached)
@@ -680,10 +686,14 @@ void VulkanRenderer::Impl::submitAndWait(
     const vk::raii::Fence fence(context.device, vk::FenceCreateInfo());
     context.name(fence, std::string("umbra fence: ") + what);
     const vk::CommandBuffer handle = *commands;
-    context.queue.submit(vk::SubmitInfo({}, {}, handle), *fence);
-    if (context.device.waitForFences(*fence, VK_TRUE, kFenceTimeoutNs) != vk::Result::eSuccess) {
+    if (faultInjected(Fault::DeviceLost))
+        throw vk::DeviceLostError("vkQueueSubmit (UMBRA_TEST_FAULT)");
+    const bool neverSignals = faultInjected(Fault::FenceNeverSignals);
+    if (!neverSignals) context.queue.submit(vk::SubmitInfo({}, {}, handle), *fence);
+    const std::uint64_t timeout = neverSignals ? kInjectedFenceTimeoutNs : kFenceTimeoutNs;
+    if (context.device.waitForFences(*fence, VK_TRUE, timeout) != vk::Result::eSuccess) {
         throw DeviceError(std::string(what) + " did not finish within " +
-                          std::to_string(kFenceTimeoutNs / 1000000000ull) + " s (fence time-out)");
+                          std::to_string(timeout / 1000000000ull) + " s (fence time-out)");
     }
 }
 
@@ -737,6 +747,7 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
                     if (settings.progress) {
                         settings.progress(std::min(1.0, double(++tilesDone) / tiling.total));
                     }
+                    throwIfInterrupted();
                 }
             }
             accumulate(stats.readback,

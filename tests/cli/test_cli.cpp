@@ -23,89 +23,11 @@
 #include "cli/commands.h"
 #include "scene/scene.h"
 #include "vulkan/shader_cache.h"
+#include "cli_process.h"
 
 namespace {
 
-namespace fs = std::filesystem;
-
-struct Result {
-    int status = -1;
-    std::string out;
-    std::string err;
-};
-
-std::string readFile(const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-std::string quote(const std::string& word) {
-    std::string quoted = "'";
-    for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return quoted + "'";
-}
-
-class Cli : public ::testing::Test {
-protected:
-    void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        folder_ = fs::temp_directory_path() /
-                  (std::string("umbra-cli-") + info->name() + "-" + std::to_string(getpid()));
-        fs::remove_all(folder_);
-        fs::create_directories(folder_);
-    }
-    void TearDown() override { fs::remove_all(folder_); }
-
-    // Runs umbra with `args` in the test's own folder. Under the sanitizers the umbra
-    // process is checked for memory errors, not leaks: it cannot keep the Vulkan driver
-    // loaded as test_environment.cpp does, so the driver's own leaks would be nameless.
-    Result run(const std::vector<std::string>& args, const std::string& environment = "") const {
-        std::string command = "cd " + quote(folder_.string()) +
-                              " && ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 " + environment +
-                              " " + quote(UMBRA_EXECUTABLE);
-        for (const std::string& arg : args) command += " " + quote(arg);
-        command += " > stdout.txt 2> stderr.txt < /dev/null";
-        const int raw = std::system(command.c_str());
-        Result result;
-        result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-        result.out = readFile(folder_ / "stdout.txt");
-        result.err = readFile(folder_ / "stderr.txt");
-        fs::remove(folder_ / "stdout.txt");
-        fs::remove(folder_ / "stderr.txt");
-        return result;
-    }
-
-    fs::path write(const std::string& name, const std::string& text) const {
-        std::ofstream(folder_ / name, std::ios::binary) << text;
-        return folder_ / name;
-    }
-
-    // The files in the folder, to check that a failure left nothing behind.
-    std::vector<std::string> files() const {
-        std::vector<std::string> names;
-        for (const auto& entry : fs::directory_iterator(folder_)) {
-            names.push_back(entry.path().filename().string());
-        }
-        return names;
-    }
-
-    fs::path folder_;
-};
-
-std::string scenePath(const std::string& name) {
-    return std::string(UMBRA_SOURCE_DIR) + "/scenes/" + name;
-}
-
-// cli.md: every error is one line on stderr beginning with "umbra: ".
-void expectOneLineError(const Result& result, int status, const std::string& fragment) {
-    EXPECT_EQ(result.status, status) << result.err;
-    EXPECT_EQ(result.err.rfind("umbra: ", 0), 0u) << result.err;
-    ASSERT_FALSE(result.err.empty());
-    EXPECT_EQ(result.err.find('\n'), result.err.size() - 1) << result.err;
-    EXPECT_NE(result.err.find(fragment), std::string::npos) << result.err;
-}
+using namespace cli_test;
 
 constexpr const char* kBadRadiusScene = R"({
   "camera": { "position": [0, 0, 5], "target": [0, 0, 0] },
