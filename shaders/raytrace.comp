@@ -229,25 +229,38 @@ precise vec3 toneMap(vec3 c, int mode) {
 }
 
 // --- shading.md §7: what one ray of a tree adds to its sample, W ⊗ α lit at its hit (or
-// W ⊗ the background), and its hit's children ---
-precise vec3 traceRay(TreeRay tree, out TreeRay children[3], out int count) {
+// W ⊗ the background), and its hit's children; or, for a debug output (cli.md --aov), that
+// of the camera ray's hit and no children. The debug outputs are read here, at the one hit
+// that shades, so that the shader holds one copy of closestHit, hitSurface and shade: the
+// compiler inlines each call site, and lavapipe's pipeline build grows with every copy ---
+precise vec3 traceRay(TreeRay tree, int aov, out TreeRay children[3], out int count) {
     count = 0;
     precise Hit hit;
-    if (!closestHit(tree.ray, 0.0, hit)) return tree.weight * vec3(scene.background);
+    if (!closestHit(tree.ray, 0.0, hit)) {
+        if (aov != kAovNone) return vec3(aov == kAovPrimitive ? float(kNoPrimitive) : 0.0);
+        return tree.weight * vec3(scene.background);
+    }
+    if (aov == kAovDepth) return vec3(hit.t);
+    if (aov == kAovPrimitive) return vec3(float(hit.primitive));
     precise Surface surface = hitSurface(tree.ray, hit);
+    if (aov == kAovNormal) return 0.5 * surface.normal + 0.5;
     Material material =
         materialAtSurface(materialAt(surface.material), surface.texcoords, surface.color);
     precise float alpha = material.info.y == kAlphaBlend ? material.diffuse.w : 1.0;
     float shadow;
     precise vec3 lit = shade(tree.ray, surface, material, shadow);
+    if (aov == kAovShadow) {
+        int lights = scene.counts.w;
+        return vec3(lights == 0 ? 0.0 : shadow / float(lights));
+    }
     count = childRays(tree, surface, material, alpha, children);
     return tree.weight * (alpha * lit);
 }
 
 // --- shading.md §7 and §5: one sample: the sum over its ray tree, traced depth first from
-// an explicit stack, then exposed and tone-mapped. traceRay has one call site, because the
-// shader compiler inlines each one ---
-precise vec3 traceSample(Ray cameraRay) {
+// an explicit stack, then exposed and tone-mapped; a debug output as it is. traceRay has one
+// call site, because the shader compiler inlines each one ---
+precise vec3 traceSample(Ray cameraRay, int aov) {
     TreeRay pending[kRayStackSize];
     pending[0] = TreeRay(cameraRay, vec3(1.0), 0);
     int size = 1;
@@ -258,50 +271,29 @@ precise vec3 traceSample(Ray cameraRay) {
         size = size - 1;
         TreeRay children[3];
         int count;
-        color = color + traceRay(pending[size], children, count);
+        color = color + traceRay(pending[size], aov, children, count);
         for (int i = count - 1; i >= 0; --i) {
             pending[size] = children[i];
             size = size + 1;
         }
     }
+    if (aov != kAovNone) return color;
     return toneMap(color * scene.exposure.x, scene.tracing.x);
 }
 
-// --- cli.md --aov: the debug output of the camera ray's own hit ---
-precise vec3 sampleAov(Ray ray, int aov) {
-    precise Hit hit;
-    if (!closestHit(ray, 0.0, hit)) return vec3(aov == kAovPrimitive ? float(kNoPrimitive) : 0.0);
-    if (aov == kAovDepth) return vec3(hit.t);
-    if (aov == kAovPrimitive) return vec3(float(hit.primitive));
-
-    precise Surface surface = hitSurface(ray, hit);
-    if (aov == kAovNormal) return 0.5 * surface.normal + 0.5;
-
-    // kAovShadow
-    float shadow;
-    shade(ray, surface,
-          materialAtSurface(materialAt(surface.material), surface.texcoords, surface.color),
-          shadow);
-    int lights = scene.counts.w;
-    return vec3(lights == 0 ? 0.0 : shadow / float(lights));
-}
-
-// --- shading.md §1 and §5: n x n samples, each tone-mapped, then averaged ---
+// --- shading.md §1 and §5: n x n samples, each tone-mapped, then averaged; a debug output
+// from the first sample only (cli.md). One loop for both: one call site of traceSample ---
 precise vec3 renderPixel(int x, int y, int aov) {
     int n = scene.image.z;
-    if (aov != kAovNone) {
-        // cli.md: debug outputs use the first sample only.
-        precise vec2 s = samplePosition(0, 0, n);
-        return sampleAov(cameraRay(float(x) + s.x, float(y) + s.y), aov);
-    }
+    int taken = aov == kAovNone ? n : 1;
     precise vec3 sum = vec3(0.0);
-    for (int j = 0; j < n; ++j) {
-        for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < taken; ++j) {
+        for (int i = 0; i < taken; ++i) {
             precise vec2 s = samplePosition(i, j, n);
-            sum = sum + traceSample(cameraRay(float(x) + s.x, float(y) + s.y));
+            sum = sum + traceSample(cameraRay(float(x) + s.x, float(y) + s.y), aov);
         }
     }
-    return sum / float(n * n);
+    return sum / float(taken * taken);
 }
 
 // The workgroup's rays (bvh.glsl raysCast), summed in shared memory so that the counter in

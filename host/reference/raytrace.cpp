@@ -125,26 +125,38 @@ vec3 toneMap(vec3 c, int mode) {
 }
 
 // --- shading.md §7: what one ray of a tree adds to its sample, W ⊗ α lit at its hit (or
-// W ⊗ the background), and its hit's children ---
-vec3 traceRay(const PackedScene& scene, const TreeRay& tree, TreeRay (&children)[3], int& count) {
+// W ⊗ the background), and its hit's children; or, for a debug output (cli.md --aov), that
+// of the camera ray's hit and no children (read at the hit that shades, as the shader must) ---
+vec3 traceRay(const PackedScene& scene, const TreeRay& tree, int aov, TreeRay (&children)[3],
+              int& count) {
     count = 0;
     Hit hit;
     if (!closestHit(scene, tree.ray, 0.0f, hit)) {
+        if (aov != gpu::kAovNone) {
+            return vec3(aov == gpu::kAovPrimitive ? float(gpu::kNoPrimitive) : 0.0f);
+        }
         return tree.weight * vec3(scene.uniforms.background);
     }
+    if (aov == gpu::kAovDepth) return vec3(hit.t);
+    if (aov == gpu::kAovPrimitive) return vec3(float(hit.primitive));
     const Surface surface = hitSurface(scene, tree.ray, hit);
+    if (aov == gpu::kAovNormal) return 0.5f * surface.normal + 0.5f;
     const Material material = materialAtSurface(scene, scene.materials[surface.material],
                                                 surface.texcoords, surface.color);
     const float alpha = material.info.y == gpu::kAlphaBlend ? material.diffuse.w : 1.0f;
     float shadow;
     const vec3 lit = shade(scene, tree.ray, surface, material, shadow);
+    if (aov == gpu::kAovShadow) {
+        const int lights = scene.uniforms.counts.w;
+        return vec3(lights == 0 ? 0.0f : shadow / float(lights));
+    }
     count = childRays(scene, tree, surface, material, alpha, children);
     return tree.weight * (alpha * lit);
 }
 
 // --- shading.md §7 and §5: one sample: the sum over its ray tree, traced depth first from
-// an explicit stack, then exposed and tone-mapped ---
-vec3 traceSample(const PackedScene& scene, const Ray& cameraRay) {
+// an explicit stack, then exposed and tone-mapped; a debug output as it is ---
+vec3 traceSample(const PackedScene& scene, const Ray& cameraRay, int aov) {
     TreeRay pending[gpu::kRayStackSize];
     pending[0] = TreeRay{cameraRay, vec3(1.0f), 0};
     int size = 1;
@@ -155,53 +167,30 @@ vec3 traceSample(const PackedScene& scene, const Ray& cameraRay) {
         size = size - 1;
         TreeRay children[3];
         int count;
-        color = color + traceRay(scene, pending[size], children, count);
+        color = color + traceRay(scene, pending[size], aov, children, count);
         for (int i = count - 1; i >= 0; --i) {
             pending[size] = children[i];
             size = size + 1;
         }
     }
+    if (aov != gpu::kAovNone) return color;
     return toneMap(color * scene.uniforms.exposure.x, scene.uniforms.tracing.x);
 }
 
-// --- cli.md --aov: the debug output of the camera ray's own hit ---
-vec3 sampleAov(const PackedScene& scene, const Ray& ray, int aov) {
-    Hit hit;
-    if (!closestHit(scene, ray, 0.0f, hit)) {
-        return vec3(aov == gpu::kAovPrimitive ? float(gpu::kNoPrimitive) : 0.0f);
-    }
-    if (aov == gpu::kAovDepth) return vec3(hit.t);
-    if (aov == gpu::kAovPrimitive) return vec3(float(hit.primitive));
-
-    const Surface surface = hitSurface(scene, ray, hit);
-    if (aov == gpu::kAovNormal) return 0.5f * surface.normal + 0.5f;
-
-    // kAovShadow
-    float shadow;
-    shade(scene, ray, surface,
-          materialAtSurface(scene, scene.materials[surface.material], surface.texcoords,
-                            surface.color),
-          shadow);
-    const int lights = scene.uniforms.counts.w;
-    return vec3(lights == 0 ? 0.0f : shadow / float(lights));
-}
-
-// --- shading.md §1 and §5: n x n samples, each tone-mapped, then averaged ---
+// --- shading.md §1 and §5: n x n samples, each tone-mapped, then averaged; a debug output
+// from the first sample only (cli.md) ---
 vec3 renderPixel(const PackedScene& scene, int x, int y, int aov) {
     const int n = scene.uniforms.image.z;
-    if (aov != gpu::kAovNone) {
-        // cli.md: debug outputs use the first sample only.
-        const vec2 s = samplePosition(0, 0, n);
-        return sampleAov(scene, cameraRay(scene.uniforms, float(x) + s.x, float(y) + s.y), aov);
-    }
+    const int taken = aov == gpu::kAovNone ? n : 1;
     vec3 sum = vec3(0.0f);
-    for (int j = 0; j < n; ++j) {
-        for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < taken; ++j) {
+        for (int i = 0; i < taken; ++i) {
             const vec2 s = samplePosition(i, j, n);
-            sum = sum + traceSample(scene, cameraRay(scene.uniforms, float(x) + s.x, float(y) + s.y));
+            const Ray ray = cameraRay(scene.uniforms, float(x) + s.x, float(y) + s.y);
+            sum = sum + traceSample(scene, ray, aov);
         }
     }
-    return sum / float(n * n);
+    return sum / float(taken * taken);
 }
 
 }  // namespace reference

@@ -51,17 +51,17 @@ bool worthTracing(vec3 weight);
 int childRays(const PackedScene& scene, const TreeRay& parent, const Surface& surface,
               const Material& material, float alpha, TreeRay (&children)[3]);
 
-// What one ray of a sample's tree adds to the sample (shading.md §7), and its hit's children.
-vec3 traceRay(const PackedScene& scene, const TreeRay& tree, TreeRay (&children)[3], int& count);
+// What one ray of a sample's tree adds to the sample (shading.md §7), and its hit's children;
+// with `aov` other than gpu::kAovNone, the debug output of its hit and no children.
+vec3 traceRay(const PackedScene& scene, const TreeRay& tree, int aov, TreeRay (&children)[3],
+              int& count);
 
 // shading.md §5: a gpu::kToneMap* curve applied to an exposed colour.
 vec3 toneMap(vec3 c, int mode);
 
-// One camera ray's sample: its ray tree's colour, exposed and tone-mapped (shading.md §5, §7).
-vec3 traceSample(const PackedScene& scene, const Ray& cameraRay);
-
-// The debug output `aov` (a gpu::kAov* constant other than kAovNone) of a camera ray's hit.
-vec3 sampleAov(const PackedScene& scene, const Ray& ray, int aov);
+// One camera ray's sample: its ray tree's colour, exposed and tone-mapped (shading.md §5, §7);
+// or the debug output `aov` (a gpu::kAov* constant other than kAovNone) of its hit.
+vec3 traceSample(const PackedScene& scene, const Ray& cameraRay, int aov);
 
 // Pixel (x, y): the mean of its n x n tone-mapped samples, or the first sample's debug output.
 vec3 renderPixel(const PackedScene& scene, int x, int y, int aov);
