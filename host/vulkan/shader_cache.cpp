@@ -1,6 +1,8 @@
 #include "vulkan/shader_cache.h"
 
 #include <cstring>
+#include <span>
+#include <string_view>
 #include <optional>
 
 namespace umbra {
@@ -43,6 +45,18 @@ std::optional<std::vector<std::uint32_t>> spirvOf(const std::vector<std::byte>& 
     return spirv;
 }
 
+// The SPIR-V of the cache entry `name` under `key`, else `make()`'s, then stored there.
+template <typename Make>
+CachedSpirv loadOrMake(const DiskCache& cache, const std::string& key, Make make) {
+    const std::string name = "spirv-" + hashHex(key) + ".bin";
+    if (const auto payload = cache.load(name, key)) {
+        if (auto spirv = spirvOf(*payload)) return {std::move(*spirv), true};
+    }
+    CachedSpirv made{make(), false};
+    cache.store(name, key, std::as_bytes(std::span(made.spirv)));
+    return made;
+}
+
 }  // namespace
 
 std::string spirvCacheKey(const ShaderSources& sources, const std::string& entry,
@@ -57,14 +71,23 @@ CachedSpirv compileComputeShaderCached(const ShaderSources& sources, const std::
     // One read of the sources serves both the key and a compile on a miss, so that a file
     // edited in between cannot be stored under the key of its old text.
     const ShaderSources snapshot = sources.snapshot();
-    const std::string key = keyOf(snapshot, entry, defines);
-    const std::string name = "spirv-" + hashHex(key) + ".bin";
-    if (const auto payload = cache->load(name, key)) {
-        if (auto spirv = spirvOf(*payload)) return {std::move(*spirv), true};
+    return loadOrMake(*cache, keyOf(snapshot, entry, defines),
+                      [&] { return compileComputeShader(snapshot, entry, defines); });
+}
+
+CachedSpirv specializeSpirvCached(const std::vector<std::uint32_t>& spirv,
+                                  const std::vector<SpecializationValue>& values,
+                                  const DiskCache* cache) {
+    if (cache == nullptr) return {specializeSpirv(spirv, values), false};
+    std::string key = "umbra specialized SPIR-V\n";
+    addField(key, "specializer", specializerIdentity());
+    const std::string_view words(reinterpret_cast<const char*>(spirv.data()),
+                                 spirv.size() * sizeof(std::uint32_t));
+    addField(key, "spirv xxh3-128", hashHex(words));
+    for (const SpecializationValue& value : values) {
+        addField(key, "constant " + std::to_string(value.id), std::to_string(value.bits));
     }
-    CachedSpirv compiled{compileComputeShader(snapshot, entry, defines), false};
-    cache->store(name, key, std::as_bytes(std::span(compiled.spirv)));
-    return compiled;
+    return loadOrMake(*cache, key, [&] { return specializeSpirv(spirv, values); });
 }
 
 }  // namespace umbra

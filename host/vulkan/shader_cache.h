@@ -1,7 +1,7 @@
 #pragma once
-// The SPIR-V cache (README "Start-up cache"): compileComputeShader's result kept on disk
-// under a key of everything that decides it, so that a render of unchanged shaders skips
-// glslang entirely.
+// The SPIR-V cache (README "Start-up cache"): compileComputeShader's and specializeSpirv's
+// results kept on disk under a key of everything that decides them, so that a render of
+// unchanged shaders skips glslang and SPIRV-Tools entirely.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -25,7 +25,13 @@ CachedSpirv compileComputeShaderCached(const ShaderSources& sources, const std::
                                        const std::vector<ShaderDefine>& defines,
                                        const DiskCache* cache);
 
-// The key of that entry, as text: what the cache compares, in full, before using an entry.
+// specializeSpirv(spirv, values) through `cache`, as above: the entry stored under the key
+// of the SPIR-V's hash, the values in order and specializerIdentity().
+CachedSpirv specializeSpirvCached(const std::vector<std::uint32_t>& spirv,
+                                  const std::vector<SpecializationValue>& values,
+                                  const DiskCache* cache);
+
+// The key of compileComputeShaderCached's entry, as text: what the cache compares, in full, before using an entry.
 std::string spirvCacheKey(const ShaderSources& sources, const std::string& entry,
                           const std::vector<ShaderDefine>& defines);
 

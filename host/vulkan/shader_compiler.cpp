@@ -6,11 +6,14 @@
 #include <memory>
 #include <mutex>
 #include <sstream>
+#include <unordered_map>
 
 #include <glslang/Public/ResourceLimits.h>
 #include <glslang/Public/ShaderLang.h>
 #include <glslang/SPIRV/GlslangToSpv.h>
 #include <glslang/build_info.h>
+#include <spirv-tools/libspirv.h>
+#include <spirv-tools/optimizer.hpp>
 
 #include "base/embedded.h"
 #include "base/errors.h"
@@ -225,6 +228,46 @@ std::map<std::string, ShaderMember> reflectShaderMembers(const ShaderSources& so
         members[variable.name] = {variable.offset, variable.topLevelArrayStride};
     }
     return members;
+}
+
+// The passes of specializeSpirv, in order: what `spirv-opt --freeze-spec-const` and then
+// these flags do. Inlining first, so that each function's copy sees the constants its call
+// site passes; the dead-code passes run twice, because constant propagation finds more.
+namespace {
+constexpr const char* kSpecializationPasses =
+    "freeze-spec-const fold-spec-const-op-composite merge-return inline-entry-points-exhaustive "
+    "eliminate-dead-functions eliminate-local-single-block eliminate-local-single-store "
+    "eliminate-dead-branches eliminate-dead-code-aggressive merge-blocks ccp "
+    "eliminate-dead-branches eliminate-dead-code-aggressive";
+}  // namespace
+
+std::string specializerIdentity() {
+    return std::string("SPIRV-Tools ") + spvSoftwareVersionString() + ", Vulkan 1.1, passes " +
+           kSpecializationPasses;
+}
+
+std::vector<std::uint32_t> specializeSpirv(const std::vector<std::uint32_t>& spirv,
+                                           const std::vector<SpecializationValue>& values) {
+    std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> bits;
+    for (const SpecializationValue& value : values) bits[value.id] = {value.bits};
+    spvtools::Optimizer optimizer(SPV_ENV_VULKAN_1_1);
+    std::string firstError;
+    optimizer.SetMessageConsumer([&firstError](spv_message_level_t level, const char*,
+                                               const spv_position_t&, const char* message) {
+        if (level <= SPV_MSG_ERROR && firstError.empty()) firstError = message;
+    });
+    optimizer.RegisterPass(spvtools::CreateSetSpecConstantDefaultValuePass(bits));
+    std::vector<std::string> passes;
+    std::istringstream words(kSpecializationPasses);
+    for (std::string word; words >> word;) passes.push_back("--" + word);
+    if (!optimizer.RegisterPassesFromFlags(passes)) {
+        throw DeviceError("SPIRV-Tools does not know a specialization pass: " + firstError);
+    }
+    std::vector<std::uint32_t> specialized;
+    if (!optimizer.Run(spirv.data(), spirv.size(), &specialized)) {
+        throw DeviceError("specializing the shader failed: " + firstError);
+    }
+    return specialized;
 }
 
 }  // namespace umbra

@@ -52,6 +52,24 @@ std::vector<std::uint32_t> compileComputeShader(const ShaderSources& sources,
 // version and the target settings compileComputeShader uses, as one line of text.
 std::string compilerIdentity();
 
+// A specialization constant's id and the 32 bits of its value (a bool: 0 or 1).
+struct SpecializationValue {
+    std::uint32_t id = 0;
+    std::uint32_t bits = 0;
+};
+
+// `spirv` with these specialization constants fixed and what they leave dead removed, by
+// SPIRV-Tools: the constants frozen, every function inlined into the entry point, then
+// constant propagation and dead-branch and dead-code elimination. For lavapipe, whose
+// pipeline build inlines and processes the whole shader before its own passes drop the
+// paths a scene does not use (README "Start-up cache"). Throws DeviceError if SPIRV-Tools
+// fails, which would be a bug.
+std::vector<std::uint32_t> specializeSpirv(const std::vector<std::uint32_t>& spirv,
+                                           const std::vector<SpecializationValue>& values);
+
+// What else decides specializeSpirv's result: SPIRV-Tools' version and the passes, as text.
+std::string specializerIdentity();
+
 // Where glslang put a member of the shader's buffers and uniforms: `offset` inside its
 // struct, `stride` of the array it is in (0 if none). Names as glslang reflects them:
 // "spheres.centerRadius", "scene.image", "tile.origin". Only members the shader uses appear.

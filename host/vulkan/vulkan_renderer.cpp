@@ -288,6 +288,7 @@ struct VulkanRenderer::Impl {
     bool cpuDevice = false;  // lavapipe, llvmpipe's Vulkan: tilingFor
     vk::raii::DescriptorSetLayout setLayout = nullptr;
     vk::raii::PipelineLayout pipelineLayout = nullptr;
+    std::vector<std::uint32_t> spirv;  // raytrace.comp with --define's, before specialization
     vk::raii::ShaderModule module = nullptr;
     std::optional<DiskCache> cache;  // none with --no-cache or no folder to keep it in
     vulkan::PipelineCache pipelineCache;
@@ -308,10 +309,9 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
     if (options.cache) {
         if (auto folder = cacheFolderFromEnvironment()) cache.emplace(std::move(*folder));
     }
-    const std::vector<std::uint32_t> spirv =
-        compileComputeShaderCached(sources, "raytrace.comp", options.defines,
-                                   cache ? &*cache : nullptr)
-            .spirv;
+    spirv = compileComputeShaderCached(sources, "raytrace.comp", options.defines,
+                                       cache ? &*cache : nullptr)
+                .spirv;
     try {
         std::vector<vk::DescriptorSetLayoutBinding> bindings;
         for (const Binding& binding : kBindings) {
@@ -368,8 +368,23 @@ vk::raii::Pipeline VulkanRenderer::Impl::makePipeline(const SceneShape& shape) c
     const vk::SpecializationMapEntry entries[5] = {
         {0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}, {4, 16, 4}};
     const vk::SpecializationInfo specialization(5, entries, sizeof(constants), constants);
-    const vk::PipelineShaderStageCreateInfo stage({}, vk::ShaderStageFlagBits::eCompute, *module,
-                                                  "main", &specialization);
+    // lavapipe's pipeline build inlines and processes the whole shader before it drops what
+    // the constants make dead, so it takes time and memory in proportion to all of it: give
+    // it the shader specialized to this shape instead (README "Start-up cache"). The constants
+    // stay in `specialization`, where the frozen module ignores them.
+    vk::raii::ShaderModule specialized = nullptr;
+    if (cpuDevice) {
+        std::vector<SpecializationValue> values;
+        for (std::uint32_t id = 0; id < 5; ++id) values.push_back({id, constants[id]});
+        const std::vector<std::uint32_t> code =
+            specializeSpirvCached(spirv, values, cache ? &*cache : nullptr).spirv;
+        specialized =
+            vk::raii::ShaderModule(context.device, vk::ShaderModuleCreateInfo({}, code));
+        context.name(specialized, "raytrace.comp, specialized");
+    }
+    const vk::PipelineShaderStageCreateInfo stage({}, vk::ShaderStageFlagBits::eCompute,
+                                                  cpuDevice ? *specialized : *module, "main",
+                                                  &specialization);
     vk::raii::Pipeline pipeline(context.device, pipelineCache.object(),
                                 vk::ComputePipelineCreateInfo({}, stage, *pipelineLayout));
     context.name(pipeline, "umbra raytrace pipeline, surface tests " +
