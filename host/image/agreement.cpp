@@ -59,7 +59,7 @@ glm::vec3 heat(int levels) {
 
 }  // namespace
 
-Agreement compareImages(const Image& a, const Image& b) {
+Agreement compareImages(const Image& a, const Image& b, const AgreementBound& bound) {
     const EightBitPair bytes = eightBitPair(a, b);
     Agreement result;
     result.pixels = a.pixels.size();
@@ -90,9 +90,10 @@ Agreement compareImages(const Image& a, const Image& b) {
     result.psnr = sumSquared == 0 ? std::numeric_limits<double>::infinity()
                                   : 10.0 * std::log10(255.0 * 255.0 / meanSquared);
 
-    // shading.md §6.
-    result.agree = withinAgreementShare(result.pixelsOverTwo, result.pixels) &&
-                   result.meanAbsoluteDifferenceOfOthers < kAgreementMeanLevels;
+    // shading.md §6. The share is the division's correctly rounded result, as the bound is the
+    // nearest double to its decimal, so that exactly the bound (0.1%: 1 in 1000) passes.
+    result.agree = result.shareOverTwo <= bound.maxShareOver &&
+                   result.meanAbsoluteDifferenceOfOthers < bound.meanBelow;
     return result;
 }
 

@@ -22,6 +22,15 @@ constexpr bool withinAgreementShare(std::size_t count, std::size_t pixels) {
     return count * kAgreementShareDenominator <= pixels;
 }
 
+// The bound the images are held to: shading.md §6's by default, or one a caller names (`umbra
+// compare --max-over`, `--max-mad`), compared the same way: at most `maxShareOver` of the
+// pixels over kAgreementLevels, and a mean absolute difference of the others below
+// `meanBelow` levels.
+struct AgreementBound {
+    double maxShareOver = 1.0 / kAgreementShareDenominator;
+    double meanBelow = kAgreementMeanLevels;
+};
+
 struct Agreement {
     std::size_t pixels = 0;         // pixels compared
     std::size_t pixelsOverTwo = 0;  // pixels with some channel more than kAgreementLevels apart
@@ -31,11 +40,11 @@ struct Agreement {
     // §6); 0 when every pixel is over.
     double meanAbsoluteDifferenceOfOthers = 0.0;
     double psnr = 0.0;   // dB, over all channels of all pixels; +infinity for identical images
-    bool agree = false;  // within the share and below kAgreementMeanLevels
+    bool agree = false;  // within the bound's share and below its mean
 };
 
 // Compares two images of the same size and kind (throws InputError otherwise).
-Agreement compareImages(const Image& a, const Image& b);
+Agreement compareImages(const Image& a, const Image& b, const AgreementBound& bound = {});
 
 // Where two colour images differ, from the same backends' primitive and shadow outputs:
 // each pixel whose colour differs by any level is put down to the first cause that holds.

@@ -555,6 +555,30 @@ TEST(Agreement, WhenEveryPixelIsOverTwoLevelsTheMeanOfNoPixelsIsZero) {
     EXPECT_FALSE(one.agree);
 }
 
+// umbra compare --max-over / --max-mad: a named bound, compared as §6's own.
+TEST(Agreement, ANamedBoundIsComparedAsTheSpecsOwn) {
+    Image b = thousandGrey();
+    b.at(0, 0).x = levels(131);                                  // 2 pixels over 2 levels: 0.2%
+    b.at(1, 0).x = levels(131);
+    for (std::size_t i = 10; i < 40; ++i) b.pixels[i].y = levels(129);  // 30 / 2994 = 0.01002
+    EXPECT_FALSE(compareImages(thousandGrey(), b).agree);      // over §6's 0.1%
+    EXPECT_TRUE(compareImages(thousandGrey(), b, {0.002, 0.05}).agree);  // at most 0.2%: passes
+    EXPECT_FALSE(compareImages(thousandGrey(), b, {0.0019, 0.05}).agree);
+    EXPECT_FALSE(compareImages(thousandGrey(), b, {0.002, 30.0 / 2994.0}).agree);  // not below
+    EXPECT_TRUE(compareImages(thousandGrey(), b, {0.002, 0.0101}).agree);
+    EXPECT_FALSE(compareImages(thousandGrey(), thousandGrey(), {0.0, 0.0}).agree);  // nothing is below 0
+}
+
+// 3 in 3000 is exactly §6's 0.1%, though 0.001 * 3000 is not exactly 3 in doubles.
+TEST(Agreement, ExactlyTheShareAgreesAtAnySize) {
+    const Image a = solid(60, 50, glm::vec3(levels(128)));
+    Image b = a;
+    for (int x = 0; x < 3; ++x) b.at(x, 0).x = levels(140);
+    EXPECT_TRUE(compareImages(a, b).agree);
+    b.at(3, 0).x = levels(140);
+    EXPECT_FALSE(compareImages(a, b).agree);
+}
+
 TEST(Agreement, ComparesTheLinearEightBitValues) {
     // Both round to 128 linear (127.5 and 127.6): equal, though the floats differ.
     const Agreement result =
