@@ -1,8 +1,10 @@
 #include "scene/scene.h"
 
 #include <array>
+#include <filesystem>
 #include <iostream>
 #include <string>
+#include <system_error>
 
 #include "base/embedded.h"
 #include "base/errors.h"
@@ -55,6 +57,12 @@ std::string firstGltfFlag(const GltfOptions& gltf) {
 
 Scene loadScene(const std::filesystem::path& file, const Warnings& warn,
                 const GltfOptions& gltf) {
+    // A folder or a missing file is not a format, whatever its name ends with.
+    std::error_code error;
+    const std::filesystem::file_status status = std::filesystem::status(file, error);
+    if (error) failInput(file.string(), "cannot read: " + error.message());
+    if (std::filesystem::is_directory(status))
+        failInput(file.string(), "cannot read: is a directory");
     const std::string extension = lowercaseExtension(file);
     if (!gltf.empty() && extension != ".gltf" && extension != ".glb") {
         // cli.md: the glTF choices are for a glTF file rendered on its own.
