@@ -107,13 +107,14 @@ std::string describe(const GpuFlags& flags) {
     return text + "--workgroup " + flags.workgroup;
 }
 
-int runBench(const BenchOptions& options) {
+int runBench(const CLI::App& command, const BenchOptions& options) {
     const bool gpu = options.backend == "gpu";
     if (!gpu && !options.variants.empty()) {
         throw InputError("--variant: variants are shader variants, for --backend gpu only");
     }
     // Flags are checked before the scene is loaded and packed, which may take seconds.
     const std::vector<Variant> variants = gpu ? variantsOf(options) : std::vector<Variant>{};
+    warnUnusedFlags(command, options.backend, options.quiet);
 
     Scene scene = loadSceneOrDefault(options.scene, options.quiet, options.gltf.options);
     options.overrides.applyTo(scene);
@@ -179,8 +180,7 @@ Command addBenchCommand(CLI::App& app) {
     auto options = std::make_shared<BenchOptions>();
     CLI::App* bench = app.add_subcommand(
         "bench", "time a scene's frames: medians of upload, shader, read-back, rays per second");
-    bench->add_option("SCENE", options->scene, "a .json scene, or a .gltf / .glb / .obj model")
-        ->required();
+    bench->add_option("SCENE", options->scene, kSceneHelp)->required();
     bench
         ->add_option("--backend", options->backend,
                      "gpu (the Vulkan compute shader) or cpu (the CPU reference)")
@@ -203,7 +203,7 @@ Command addBenchCommand(CLI::App& app) {
         ->check(CLI::Range(0u, 1024u));
     bench->add_flag("--json", options->json, "print one JSON object instead of the table");
     bench->add_flag("-q,--quiet", options->quiet, "no progress line, no loader warnings");
-    return [options] { return runBench(*options); };
+    return [bench, options] { return runBench(*bench, *options); };
 }
 
 }  // namespace umbra::cli

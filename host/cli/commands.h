@@ -2,6 +2,7 @@
 // The sub-commands of cli.md. Each add* registers its flags on `app` and returns the
 // function that runs it once the command line has been parsed; it returns the exit status
 // or throws InputError / DeviceError.
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -23,6 +24,28 @@ Command addCompareCommand(CLI::App& app);
 Command addDevicesCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
 
+// What SCENE may be, for each command's help (cli.md).
+inline constexpr const char* kSceneHelp = "a .json scene, or a .gltf / .glb / .obj model";
+
+// Lets `app` and its commands keep the arguments they do not take, for unknownArgument: CLI11's
+// own error lists them all in one, after the positional they pushed aside.
+void keepUnknownArguments(CLI::App& app);
+
+// After parsing: the message for the first argument that no command took, if any: "unknown
+// flag --widht (did you mean --width?)", with the nearest flag of that command when one is
+// close, or "unexpected argument X".
+std::optional<std::string> unknownArgument(const CLI::App& app);
+
+// cli.md: an output that cannot be written is bad usage, found before rendering. Each throws
+// InputError ("cannot write TARGET: REASON") unless the file could be made there: its folder
+// exists and this process may write in it, and the file is not a folder. A report folder may be
+// missing, with its parents (it is made then), but not be a file.
+void checkOutputFile(const std::filesystem::path& file);
+void checkOutputFolder(const std::filesystem::path& folder);
+
+// A number (not NaN) in [low, high]; else "TEXT is not a WHAT in [LOW, HIGH]".
+CLI::Validator numberIn(double low, double high, const std::string& what);
+
 // The shader-experiment and device flags shared by render, compare and bench (cli.md).
 struct GpuFlags {
     std::optional<int> device;
@@ -34,6 +57,10 @@ struct GpuFlags {
     void addTo(CLI::App& command);
     GpuOptions options() const;  // throws InputError for a malformed value
 };
+
+// README: one warning line (not with `quiet`) naming the flags given to `command` that its
+// --backend does not use: --threads on the GPU, the GpuFlags on the CPU reference.
+void warnUnusedFlags(const CLI::App& command, const std::string& backend, bool quiet);
 
 // The flags shared by render, compare and bench that override the scene's values (cli.md):
 // image size, samples, exposure, tone map and secondary-ray depth. addTo checks each range

@@ -5,6 +5,11 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "base/errors.h"
 #include "cli/commands.h"
@@ -20,6 +25,8 @@ namespace {
 struct CompareOptions {
     std::string scene;
     std::string report;
+    bool json = false;
+    AgreementBound bound;  // --max-over, --max-mad
     SceneOverrides overrides;
     GltfFlags gltf;
     GpuFlags gpu;
@@ -40,7 +47,89 @@ BackendImages renderAll(Backend& backend, const PackedScene& packed) {
     return {with(Aov::None), with(Aov::Primitive), with(Aov::Shadow)};
 }
 
+// The report's files, written; a failure removes those written before it (cli.md: no partial
+// output).
+std::vector<std::filesystem::path> writeReport(const std::filesystem::path& folder,
+                                               const BackendImages& gpu, const BackendImages& cpu,
+                                               Encoding encoding) {
+    std::error_code error;
+    std::filesystem::create_directories(folder, error);
+    if (error) throw InputError("--report " + folder.string() + ": " + error.message());
+    const std::vector<std::filesystem::path> files = {folder / "gpu.png", folder / "cpu.png",
+                                                      folder / "diff.png"};
+    const Image images[] = {gpu.colour, cpu.colour, differenceHeatMap(gpu.colour, cpu.colour)};
+    const Encoding encodings[] = {encoding, encoding, Encoding::Linear};
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        try {
+            writeImage(images[i], files[i], encodings[i]);
+        } catch (const InputError&) {
+            for (std::size_t j = 0; j < i; ++j) std::filesystem::remove(files[j], error);
+            throw;
+        }
+    }
+    return files;
+}
+
+void printJson(const CompareOptions& options, const Scene& scene, const std::string& device,
+               const Agreement& agreement, const DifferenceCauses& causes,
+               const std::vector<std::filesystem::path>& report) {
+    nlohmann::json files = nlohmann::json::array();
+    for (const std::filesystem::path& file : report) files.push_back(file.string());
+    const nlohmann::json out = {
+        {"scene", options.scene.empty() ? nlohmann::json() : nlohmann::json(options.scene)},
+        {"width", scene.camera.width},
+        {"height", scene.camera.height},
+        {"samples", scene.samples},
+        {"gpu", device},
+        {"cpu", "reference"},
+        {"pixels", agreement.pixels},
+        {"pixelsOverTwo", agreement.pixelsOverTwo},
+        {"shareOverTwo", agreement.shareOverTwo},
+        {"largestDifference", agreement.largestDifference},
+        {"pixelsWithinTwo", agreement.pixels - agreement.pixelsOverTwo},
+        {"meanAbsoluteDifference", agreement.meanAbsoluteDifferenceOfOthers},
+        // JSON has no infinity: null for identical images.
+        {"psnr", std::isinf(agreement.psnr) ? nlohmann::json() : nlohmann::json(agreement.psnr)},
+        {"bound",
+         {{"levels", kAgreementLevels},
+          {"maxOver", options.bound.maxShareOver},
+          {"maxMad", options.bound.meanBelow}}},
+        {"differences",
+         {{"primitive", causes.primitive},
+          {"shadow", causes.shadow},
+          {"rounding", causes.rounding}}},
+        {"agree", agreement.agree},
+        {"report", files},
+    };
+    std::cout << out.dump(2) << '\n';
+}
+
+void printText(const std::string& device, const AgreementBound& bound, const Agreement& agreement,
+               const DifferenceCauses& causes, const std::vector<std::filesystem::path>& report) {
+    // shading.md §6: the mean leaves out the pixels over 2 levels, which the share counts.
+    const std::size_t pixelsWithinTwo = agreement.pixels - agreement.pixelsOverTwo;
+    std::cout << std::fixed << std::setprecision(4) << "gpu: " << device << "\ncpu: reference\n"
+              << "pixels over " << kAgreementLevels << " levels: " << agreement.pixelsOverTwo
+              << " of " << agreement.pixels << " (" << 100.0 * agreement.shareOverTwo
+              << "%, at most " << 100.0 * bound.maxShareOver << "%)\n"
+              << "largest difference: " << agreement.largestDifference << " levels\n"
+              << "mean absolute difference over all channels of the " << pixelsWithinTwo
+              << " pixels within " << kAgreementLevels
+              << " levels: " << agreement.meanAbsoluteDifferenceOfOthers << " levels (below "
+              << bound.meanBelow << ")\n"
+              << "PSNR: "
+              << (std::isinf(agreement.psnr) ? std::string("inf") : std::to_string(agreement.psnr))
+              << " dB\n"
+              << "pixels that differ: " << causes.primitive << " see another primitive, "
+              << causes.shadow << " another shadow, " << causes.rounding << " rounding only\n"
+              << (agreement.agree ? "agree" : "DISAGREE") << "\n";
+    if (!report.empty()) {
+        std::cout << "report: " << report.front().string() << ", cpu.png, diff.png\n";
+    }
+}
+
 int runCompare(const CompareOptions& options) {
+    if (!options.report.empty()) checkOutputFolder(options.report);
     Scene scene = loadSceneOrDefault(options.scene, false, options.gltf.options);
     options.overrides.applyTo(scene);
     const PackedScene packed = pack(scene);
@@ -50,47 +139,16 @@ int runCompare(const CompareOptions& options) {
     const BackendImages gpu = renderAll(*gpuBackend, packed);
     const BackendImages cpu = renderAll(*cpuBackend, packed);
 
-    const Agreement agreement = compareImages(gpu.colour, cpu.colour);
+    const Agreement agreement = compareImages(gpu.colour, cpu.colour, options.bound);
     const DifferenceCauses causes = classifyDifferences(gpu.colour, cpu.colour, gpu.primitive,
                                                         cpu.primitive, gpu.shadow, cpu.shadow);
-    // shading.md §6: the mean leaves out the pixels over 2 levels, which the share counts.
-    const std::size_t pixelsWithinTwo = agreement.pixels - agreement.pixelsOverTwo;
-    std::cout << std::fixed << std::setprecision(4) << "gpu: " << gpuBackend->device()
-              << "\ncpu: reference\n"
-              << "pixels over " << kAgreementLevels << " levels: " << agreement.pixelsOverTwo
-              << " of " << agreement.pixels << " (" << 100.0 * agreement.shareOverTwo
-              << "%, at most " << kAgreementSharePercent << "%)\n"
-              << "largest difference: " << agreement.largestDifference << " levels\n"
-              << "mean absolute difference over all channels of the " << pixelsWithinTwo
-              << " pixels within " << kAgreementLevels
-              << " levels: " << agreement.meanAbsoluteDifferenceOfOthers << " levels (below "
-              << kAgreementMeanLevels << ")\n"
-              << "PSNR: "
-              << (std::isinf(agreement.psnr) ? std::string("inf") : std::to_string(agreement.psnr))
-              << " dB\n"
-              << "pixels that differ: " << causes.primitive << " see another primitive, "
-              << causes.shadow << " another shadow, " << causes.rounding << " rounding only\n"
-              << (agreement.agree ? "agree" : "DISAGREE") << "\n";
-
-    if (!options.report.empty()) {
-        const std::filesystem::path folder = options.report;
-        std::error_code error;
-        std::filesystem::create_directories(folder, error);
-        if (error) throw InputError("--report " + folder.string() + ": " + error.message());
-        // cli.md: no partial output, so a failure removes what this report wrote before it.
-        const std::filesystem::path files[] = {folder / "gpu.png", folder / "cpu.png",
-                                               folder / "diff.png"};
-        const Image images[] = {gpu.colour, cpu.colour, differenceHeatMap(gpu.colour, cpu.colour)};
-        const Encoding encodings[] = {scene.encoding, scene.encoding, Encoding::Linear};
-        for (int i = 0; i < 3; ++i) {
-            try {
-                writeImage(images[i], files[i], encodings[i]);
-            } catch (const InputError&) {
-                for (int j = 0; j < i; ++j) std::filesystem::remove(files[j], error);
-                throw;
-            }
-        }
-        std::cout << "report: " << (folder / "gpu.png").string() << ", cpu.png, diff.png\n";
+    const std::vector<std::filesystem::path> report =
+        options.report.empty() ? std::vector<std::filesystem::path>{}
+                               : writeReport(options.report, gpu, cpu, scene.encoding);
+    if (options.json) {
+        printJson(options, scene, gpuBackend->device(), agreement, causes, report);
+    } else {
+        printText(gpuBackend->device(), options.bound, agreement, causes, report);
     }
     return agreement.agree ? kExitOk : kExitDisagree;
 }
@@ -101,8 +159,22 @@ Command addCompareCommand(CLI::App& app) {
     auto options = std::make_shared<CompareOptions>();
     CLI::App* compare = app.add_subcommand(
         "compare", "render a scene on both backends and print how well they agree");
-    compare->add_option("SCENE", options->scene, "a .json scene (default: the built-in one)");
-    compare->add_option("--report", options->report, "write gpu.png, cpu.png and diff.png here");
+    compare->add_option("SCENE", options->scene,
+                        std::string(kSceneHelp) + " (default: the built-in default scene)");
+    compare->add_option("--report", options->report,
+                        "write gpu.png, cpu.png and diff.png into DIR (made if missing)")
+        ->type_name("DIR");
+    compare->add_flag("--json", options->json, "print one JSON object instead of the text");
+    compare
+        ->add_option("--max-over", options->bound.maxShareOver,
+                     "agree with at most this fraction of the pixels over 2 levels (shading.md "
+                     "§6: 0.001)")
+        ->check(numberIn(0.0, 1.0, "a fraction"));
+    compare
+        ->add_option("--max-mad", options->bound.meanBelow,
+                     "agree with a mean absolute difference of the other pixels below this many "
+                     "levels (shading.md §6: 0.05)")
+        ->check(numberIn(0.0, 255.0, "a number of levels"));
     options->overrides.addTo(*compare);
     options->gltf.addTo(*compare);
     options->gpu.addTo(*compare);

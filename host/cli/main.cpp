@@ -2,12 +2,17 @@
 // (DESIGN.md "Errors"). No rendering logic lives here.
 #include <iostream>
 #include <new>
+#include <optional>
 #include <string>
 
 #include "cli/commands.h"
 #include "base/errors.h"
 
 namespace {
+
+const std::string kCommands = "render, compare, bench, devices";
+const std::string kNoCommand =
+    "no command given; commands: " + kCommands + " (umbra --help for more)";
 
 // cli.md: every error is one line on stderr beginning with "umbra: ".
 int fail(int status, std::string message) {
@@ -38,24 +43,30 @@ int main(int argc, char** argv) {
     const auto isCommand = [&app](const std::string& name) {
         return !app.get_subcommands([&](CLI::App* sub) { return sub->check_name(name); }).empty();
     };
-    if (argc > 1 && argv[1][0] != '-' && !isCommand(argv[1])) {
+    if (argc <= 1) return fail(kExitInput, kNoCommand);
+    if (argv[1][0] != '-' && !isCommand(argv[1])) {
         return fail(kExitInput, std::string("unknown command \"") + argv[1] +
-                                    "\" (commands: render, compare, bench, devices)");
+                                    "\" (commands: " + kCommands + ")");
     }
 
+    cli::keepUnknownArguments(app);
+    std::optional<std::string> usage;
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& success) {  // --help, --version
         return app.exit(success);
     } catch (const CLI::ParseError& error) {
-        return fail(kExitInput, error.what());
+        usage = error.what();
     }
+    // An argument that no command takes is named first: CLI11's own error may blame another.
+    if (const std::optional<std::string> unknown = cli::unknownArgument(app)) usage = unknown;
+    if (usage) return fail(kExitInput, *usage);
 
     try {
         for (const auto& [name, run] : commands) {
             if (app.get_subcommand(name)->parsed()) return run();
         }
-        return fail(kExitInput, "no command given (try umbra --help)");
+        return fail(kExitInput, kNoCommand);
     } catch (const InputError& error) {
         return fail(kExitInput, error.what());
     } catch (const DeviceError& error) {

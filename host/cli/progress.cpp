@@ -11,6 +11,19 @@ namespace {
 constexpr std::chrono::milliseconds kInterval{100};
 }  // namespace
 
+std::optional<double> secondsLeft(ProgressPoint first, ProgressPoint now) {
+    const double done = now.done - first.done;
+    const double seconds = now.seconds - first.seconds;
+    if (!(done > 0.0) || !(seconds > 0.0)) return std::nullopt;
+    return (1.0 - now.done) * seconds / done;
+}
+
+std::string secondsText(double seconds) {
+    char text[32];
+    std::snprintf(text, sizeof text, seconds < 100.0 ? "%.3g s" : "%.0f s", seconds);
+    return text;
+}
+
 ProgressLine::ProgressLine(std::string label, bool quiet)
     : label_(std::move(label)),
       enabled_(!quiet && ::isatty(STDERR_FILENO) == 1),
@@ -28,12 +41,13 @@ std::function<void(double)> ProgressLine::callback() {
 
 void ProgressLine::show(double done) {
     const auto now = std::chrono::steady_clock::now();
+    const ProgressPoint point{done, std::chrono::duration<double>(now - start_).count()};
+    if (!first_) first_ = point;
     if (now - lastShown_ < kInterval && done < 1.0) return;
     lastShown_ = now;
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const double remaining = done > 0.0 ? elapsed * (1.0 - done) / done : 0.0;
-    std::fprintf(stderr, "\r\033[K%s %3.0f%%, %.1f s left", label_.c_str(), 100.0 * done,
-                 remaining);
+    std::fprintf(stderr, "\r\033[K%s %3.0f%%", label_.c_str(), 100.0 * done);
+    if (const std::optional<double> left = secondsLeft(*first_, point); left && done < 1.0)
+        std::fprintf(stderr, ", %.1f s left", *left);
     std::fflush(stderr);
     shown_ = true;
 }

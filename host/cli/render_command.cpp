@@ -46,12 +46,15 @@ std::filesystem::path outputPath(const RenderOptions& options) {
     return stem + ".png";
 }
 
-int runRender(const RenderOptions& options) {
+int runRender(const CLI::App& command, const RenderOptions& options) {
+    const auto start = std::chrono::steady_clock::now();
     const std::filesystem::path output = outputPath(options);
     if (!isImageExtension(output)) {
         throw InputError("-o " + output.string() + ": unknown image format \"" +
                          output.extension().string() + "\" (use .png, .ppm or .pfm)");
     }
+    checkOutputFile(output);
+    warnUnusedFlags(command, options.backend, options.quiet);
     Scene scene = loadSceneOrDefault(options.scene, options.quiet, options.gltf.options);
     options.overrides.applyTo(scene);
     if (options.encoding) {
@@ -69,7 +72,6 @@ int runRender(const RenderOptions& options) {
     RenderSettings settings;
     settings.aov = options.aov ? kAovNames.at(*options.aov) : Aov::None;
 
-    const auto start = std::chrono::steady_clock::now();
     Image image;
     std::string backend;
     {
@@ -81,17 +83,16 @@ int runRender(const RenderOptions& options) {
         image = renderer->render(packed, settings, &stats);
         backend = renderer->device();
         if (stats.shader.clock == Clock::Device) {
-            backend += ", shader " + std::to_string(stats.shader.seconds) + " s (" +
+            backend += ", shader " + secondsText(stats.shader.seconds) + " (" +
                        clockName(stats.shader.clock) + ")";
         }
     }
-    const std::chrono::duration<double> seconds = std::chrono::steady_clock::now() - start;
-
     writeImage(image, output, scene.encoding);
+    const std::chrono::duration<double> seconds = std::chrono::steady_clock::now() - start;
     if (!options.quiet) {
         std::cout << "wrote " << output.string() << " (" << image.width << "x" << image.height
                   << ", " << scene.samples << (scene.samples == 1 ? " sample" : " samples") << ", "
-                  << backend << ", " << seconds.count() << " s)\n";
+                  << backend << ", total " << secondsText(seconds.count()) << ")\n";
     }
     return kExitOk;
 }
@@ -102,7 +103,7 @@ Command addRenderCommand(CLI::App& app) {
     auto options = std::make_shared<RenderOptions>();
     CLI::App* render = app.add_subcommand("render", "render a scene to an image");
     render->add_option("SCENE", options->scene,
-                       "a .json scene (default: the built-in default scene)");
+                       std::string(kSceneHelp) + " (default: the built-in default scene)");
     render->add_option("-o,--output", options->output,
                        "output image: .png, .ppm or .pfm (default: SCENE's name with .png)");
     render
@@ -124,7 +125,7 @@ Command addRenderCommand(CLI::App& app) {
     render->add_flag("-q,--quiet", options->quiet, "print nothing but errors");
     render->add_flag("-v,--verbose", options->verbose,
                      "also print the BVH's size, depth, SAH cost and build time");
-    return [options] { return runRender(*options); };
+    return [render, options] { return runRender(*render, *options); };
 }
 
 }  // namespace umbra::cli

@@ -10,6 +10,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -21,6 +23,7 @@
 #include "base/errors.h"
 #include "cache/disk_cache.h"
 #include "cli/commands.h"
+#include "cli/progress.h"
 #include "scene/scene.h"
 #include "vulkan/shader_cache.h"
 
@@ -80,6 +83,24 @@ protected:
     fs::path write(const std::string& name, const std::string& text) const {
         std::ofstream(folder_ / name, std::ios::binary) << text;
         return folder_ / name;
+    }
+
+    // A copy of the shaders in "shaders", for --shader-dir.
+    void copyShaders() const {
+        fs::create_directories(folder_ / "shaders");
+        for (const auto& entry : fs::directory_iterator(UMBRA_SOURCE_DIR "/shaders")) {
+            fs::copy_file(entry.path(), folder_ / "shaders" / entry.path().filename());
+        }
+    }
+
+    // Shaders in "shaders" that darken every lit colour by half, so that compare disagrees.
+    void writeDarkerShaders() const {
+        copyShaders();
+        std::string comp = readFile(folder_ / "shaders" / "raytrace.comp");
+        const std::string from = "return tree.weight * (alpha * lit);";
+        ASSERT_NE(comp.find(from), std::string::npos);
+        comp.replace(comp.find(from), from.size(), "return tree.weight * (alpha * lit * 0.5);");
+        write("shaders/raytrace.comp", comp);
     }
 
     // The files in the folder, to check that a failure left nothing behind.
@@ -144,7 +165,14 @@ TEST_F(Cli, VersionPrintsTheVersion) {
     EXPECT_NE(result.out.find("umbra 0."), std::string::npos) << result.out;
 }
 
-TEST_F(Cli, NoCommandIsBadUsage) { expectOneLineError(run({}), 2, "subcommand"); }
+// Issue 15: the commands are named, in one line.
+TEST_F(Cli, NoCommandIsBadUsageListingTheCommands) {
+    const Result result = run({});
+    expectOneLineError(result, 2, "no command given");
+    EXPECT_EQ(result.err,
+              "umbra: no command given; commands: render, compare, bench, devices (umbra --help "
+              "for more)\n");
+}
 
 TEST_F(Cli, UnknownCommandIsBadUsage) { expectOneLineError(run({"paint"}), 2, "paint"); }
 
@@ -498,15 +526,7 @@ TEST_F(Cli, CompareAgreesAndWritesAReport) {
 
 TEST_F(Cli, CompareOfADifferentShaderDisagrees) {
     // A shader variant that darkens every lit colour: compare must notice and exit 1.
-    fs::create_directories(folder_ / "shaders");
-    for (const auto& entry : fs::directory_iterator(UMBRA_SOURCE_DIR "/shaders")) {
-        fs::copy_file(entry.path(), folder_ / "shaders" / entry.path().filename());
-    }
-    std::string comp = readFile(folder_ / "shaders" / "raytrace.comp");
-    const std::string from = "return tree.weight * (alpha * lit);";
-    ASSERT_NE(comp.find(from), std::string::npos);
-    comp.replace(comp.find(from), from.size(), "return tree.weight * (alpha * lit * 0.5);");
-    write("shaders/raytrace.comp", comp);
+    writeDarkerShaders();
     const Result result = run({"compare", scenePath("sphere-shadow.json"), "--width", "32",
                                "--height", "24", "--shader-dir", "shaders"});
     EXPECT_EQ(result.status, 1) << result.out << result.err;
@@ -514,10 +534,7 @@ TEST_F(Cli, CompareOfADifferentShaderDisagrees) {
 }
 
 TEST_F(Cli, BrokenShaderIsBadInputWithItsLine) {
-    fs::create_directories(folder_ / "shaders");
-    for (const auto& entry : fs::directory_iterator(UMBRA_SOURCE_DIR "/shaders")) {
-        fs::copy_file(entry.path(), folder_ / "shaders" / entry.path().filename());
-    }
+    copyShaders();
     write("shaders/camera.glsl", "#error this shader is broken\n");
     expectOneLineError(run({"render", "--shader-dir", "shaders", "--width", "8"}), 2,
                        "camera.glsl:1");
@@ -1006,6 +1023,273 @@ TEST_F(Cli, AnimationTimePosesTheFox) {
     EXPECT_NE(running, still);
     EXPECT_EQ(image({"--time", "1000", "--animation", "2"}),
               image({"--time", "2000", "--animation", "2"}));
+}
+
+// ---- Issue 15: what a new user hits -------------------------------------------------------
+
+// An unknown flag is named alone, not with the scene after it, with the nearest flag of that
+// command when one is close.
+TEST_F(Cli, UnknownFlagIsNamedAloneWithTheNearestFlagOfItsCommand) {
+    const std::pair<std::vector<std::string>, std::string> cases[] = {
+        {{"render", "--widht", "100", "Box.gltf"}, "--widht (did you mean --width?)"},
+        {{"render", "Box.gltf", "--widht=100"}, "--widht (did you mean --width?)"},
+        {{"render", "-width", "100"}, "-width (did you mean --width?)"},
+        {{"render", "--tonemap", "aces"}, "--tonemap (did you mean --tone-map?)"},
+        {{"render", "--colour", "red"}, "--colour"},  // nothing close
+        {{"render", "-x"}, "-x"},                     // not -o, -q or -v
+        {{"compare", "--reprot", "out"}, "--reprot (did you mean --report?)"},
+        {{"compare", "--max-ovre", "0.1"}, "--max-ovre (did you mean --max-over?)"},
+        {{"bench", "--frams", "3", "scene.json"}, "--frams (did you mean --frames?)"},
+        {{"bench", "--frams", "3"}, "--frams (did you mean --frames?)"},  // before "SCENE is required"
+        {{"--versoin"}, "--versoin (did you mean --version?)"},
+    };
+    for (const auto& [args, named] : cases) {
+        const Result result = run(args);
+        expectOneLineError(result, 2, named);
+        EXPECT_EQ(result.err, "umbra: unknown flag " + named + "\n") << args.back();
+    }
+    expectOneLineError(run({"render", "a.json", "b.json"}), 2, "unexpected argument b.json");
+    EXPECT_TRUE(files().empty());
+}
+
+TEST_F(Cli, HelpSaysEveryKindOfScene) {
+    for (const char* command : {"render", "compare", "bench"}) {
+        const Result result = run({command, "--help"});
+        EXPECT_EQ(result.status, 0) << command;
+        EXPECT_NE(result.out.find("a .json scene, or a .gltf / .glb / .obj model"),
+                  std::string::npos)
+            << command << ":\n"
+            << result.out;
+    }
+}
+
+TEST_F(Cli, AFolderAsSceneIsBadInputSayingSo) {
+    fs::create_directories(folder_ / "scenes");
+    fs::create_directories(folder_ / "box.gltf");
+    for (const std::string command : {"render", "compare", "bench"}) {
+        for (const std::string scene : {"scenes", "box.gltf"}) {
+            const Result result = run({command, scene});
+            expectOneLineError(result, 2, scene + ": cannot read: is a directory");
+        }
+    }
+    expectOneLineError(run({"render", "nowhere"}), 2, "nowhere: cannot read: No such file");
+}
+
+// cli.md: an output that cannot be written is found before rendering: before the scene is
+// even read (bad.json's error would name its radius).
+TEST_F(Cli, AnOutputThatCannotBeWrittenIsBadUsageBeforeRendering) {
+    write("bad.json", kBadRadiusScene);
+    write("file", "not a folder");
+    fs::create_directories(folder_ / "folder.png");
+    const std::pair<std::string, std::string> cases[] = {
+        {"missing/out.png", "cannot write missing/out.png: missing: no such folder"},
+        {"file/out.png", "cannot write file/out.png: file: not a folder"},
+        {"folder.png", "cannot write folder.png: is a folder"},
+    };
+    for (const auto& [output, message] : cases) {
+        const Result result = run({"render", "bad.json", "-o", output});
+        expectOneLineError(result, 2, message);
+        EXPECT_EQ(result.out, "");
+    }
+    EXPECT_EQ(files().size(), 3u);
+}
+
+// README: --report DIR is made if missing, with its parents; a file there, or above it, is
+// bad usage before anything is rendered or printed.
+TEST_F(Cli, CompareReportIntoAFileIsBadUsageBeforeRendering) {
+    write("report.txt", "a file");
+    for (const std::string report : {"report.txt", "report.txt/sub"}) {
+        const Result result = run({"compare", "--width", "8", "--height", "6", "--report", report});
+        expectOneLineError(result, 2, "cannot write " + report + ": ");
+        EXPECT_EQ(result.out, "") << report;
+    }
+    EXPECT_EQ(readFile(folder_ / "report.txt"), "a file");
+    const Result made =
+        run({"compare", "--width", "8", "--height", "6", "--report", "new/nested/report"});
+    EXPECT_EQ(made.status, 0) << made.err;
+    EXPECT_TRUE(fs::exists(folder_ / "new/nested/report/diff.png"));
+}
+
+// The figures of the text: the time of the shader and the whole run, each labelled, to three
+// significant figures.
+TEST_F(Cli, RenderLabelsEveryNumberOfItsLastLine) {
+    const Result result = run({"render", "--width", "16", "--height", "12", "-o", "out.ppm"});
+    EXPECT_EQ(result.status, 0) << result.err;
+    const std::regex line(
+        R"(wrote out\.ppm \(16x12, 4 samples, .+, shader ([0-9.e-]+) s \(GPU timestamps\), total ([0-9.]+) s\)\n)");
+    std::smatch match;
+    ASSERT_TRUE(std::regex_match(result.out, match, line)) << result.out;
+    for (const std::string& number : {match[1].str(), match[2].str()}) {
+        const std::size_t first = number.find_first_not_of("0.");
+        const std::string significant = number.substr(first, number.find('e') - first);
+        EXPECT_LE(std::count_if(significant.begin(), significant.end(), ::isdigit), 3) << number;
+    }
+    const Result cpu = run({"render", "--backend", "cpu", "--width", "16", "--height", "12"});
+    EXPECT_NE(cpu.out.find(" threads, total "), std::string::npos) << cpu.out;
+}
+
+// README: a flag the backend does not use is said in one warning line, not an error.
+TEST_F(Cli, FlagsTheBackendDoesNotUseAreWarnedAbout) {
+    const std::vector<std::string> small = {"--width", "8", "--height", "6", "-o", "out.ppm"};
+    const auto render = [&](std::vector<std::string> args) {
+        args.insert(args.begin(), "render");
+        args.insert(args.end(), small.begin(), small.end());
+        const Result result = run(args);
+        EXPECT_EQ(result.status, 0) << result.err;
+        return result.err;
+    };
+    EXPECT_EQ(render({"--threads", "2"}),
+              "umbra: warning: --threads is not used by --backend gpu, ignored\n");
+    EXPECT_EQ(render({"--backend", "cpu", "--define", "X=1", "--workgroup", "16x8"}),
+              "umbra: warning: --define, --workgroup are not used by --backend cpu, ignored\n");
+    EXPECT_EQ(render({"--backend", "cpu", "--device", "0", "--shader-dir", "x", "--no-cache"}),
+              "umbra: warning: --device, --shader-dir, --no-cache are not used by --backend cpu, "
+              "ignored\n");
+    EXPECT_EQ(render({"--backend", "cpu", "--no-cache", "-q"}), "");
+    EXPECT_EQ(render({"--backend", "cpu", "--threads", "2"}), "");
+    EXPECT_EQ(render({"--workgroup", "16x8"}), "");
+
+    const fs::path scene = write("bench.json", kBenchScene);
+    const Result cpu = run(benchArgs(scene, {"--backend", "cpu", "--workgroup", "4x4"}));
+    EXPECT_EQ(cpu.status, 0) << cpu.err;
+    EXPECT_EQ(cpu.err, "umbra: warning: --workgroup is not used by --backend cpu, ignored\n");
+    const Result gpu = run(benchArgs(scene, {"--threads", "1", "--json"}));
+    EXPECT_EQ(gpu.status, 0) << gpu.err;
+    EXPECT_EQ(gpu.err, "umbra: warning: --threads is not used by --backend gpu, ignored\n");
+    EXPECT_TRUE(nlohmann::json::parse(gpu.out).is_object());  // stdout stays JSON
+}
+
+// The text's figures, read back: "pixels over 2 levels: K of N (P%, at most B%)" and so on.
+struct CompareText {
+    std::size_t over = 0, pixels = 0, within = 0;
+    double share = 0.0, maxShare = 0.0, mad = 0.0, maxMad = 0.0;
+    int largest = 0;
+    std::optional<double> psnr;  // none for "inf"
+    bool agree = false;
+};
+
+CompareText parseCompareText(const std::string& out) {
+    const std::regex figures(
+        R"(pixels over 2 levels: (\d+) of (\d+) \(([0-9.]+)%, at most ([0-9.]+)%\)
+largest difference: (\d+) levels
+mean absolute difference over all channels of the (\d+) pixels within 2 levels: ([0-9.]+) levels \(below ([0-9.]+)\)
+PSNR: (inf|[0-9.]+) dB
+[^\n]*
+(agree|DISAGREE)
+)");
+    std::smatch m;
+    CompareText text;
+    EXPECT_TRUE(std::regex_search(out, m, figures)) << out;
+    if (m.empty()) return text;
+    text.over = std::stoul(m[1]);
+    text.pixels = std::stoul(m[2]);
+    text.share = std::stod(m[3]) / 100.0;
+    text.maxShare = std::stod(m[4]) / 100.0;
+    text.largest = std::stoi(m[5]);
+    text.within = std::stoul(m[6]);
+    text.mad = std::stod(m[7]);
+    text.maxMad = std::stod(m[8]);
+    if (m[9] != "inf") text.psnr = std::stod(m[9]);
+    text.agree = m[10] == "agree";
+    return text;
+}
+
+// shading.md §6's figures as one JSON object, the same as the text's.
+TEST_F(Cli, CompareJsonHasTheFiguresOfTheText) {
+    writeDarkerShaders();  // figures that are not all 0
+    const std::vector<std::string> args = {"compare",  scenePath("sphere-shadow.json"),
+                                           "--width",  "32",
+                                           "--height", "24",
+                                           "--shader-dir", "shaders",
+                                           "--max-over", "0.5",
+                                           "--max-mad", "30"};
+    const Result textRun = run(args);
+    std::vector<std::string> jsonArgs = args;
+    jsonArgs.push_back("--json");
+    const Result jsonRun = run(jsonArgs);
+    EXPECT_EQ(jsonRun.status, textRun.status) << jsonRun.err;
+    const CompareText text = parseCompareText(textRun.out);
+    nlohmann::json json;
+    ASSERT_NO_THROW(json = nlohmann::json::parse(jsonRun.out)) << jsonRun.out;
+    EXPECT_EQ(json["width"], 32);
+    EXPECT_EQ(json["height"], 24);
+    EXPECT_EQ(json["pixels"], 32 * 24);
+    EXPECT_EQ(json["pixels"], text.pixels);
+    EXPECT_EQ(json["pixelsOverTwo"], text.over);
+    EXPECT_GT(text.over, 0u);
+    EXPECT_NEAR(json["shareOverTwo"].get<double>(), text.share, 1e-6);
+    EXPECT_EQ(json["largestDifference"], text.largest);
+    EXPECT_EQ(json["pixelsWithinTwo"], text.within);
+    EXPECT_NEAR(json["meanAbsoluteDifference"].get<double>(), text.mad, 1e-4);
+    ASSERT_TRUE(text.psnr.has_value());
+    EXPECT_NEAR(json["psnr"].get<double>(), *text.psnr, 1e-4);
+    EXPECT_EQ(json["bound"], nlohmann::json({{"levels", 2}, {"maxOver", 0.5}, {"maxMad", 30.0}}));
+    EXPECT_DOUBLE_EQ(text.maxShare, 0.5);
+    EXPECT_DOUBLE_EQ(text.maxMad, 30.0);
+    EXPECT_EQ(json["agree"], text.agree);
+    EXPECT_EQ(json["agree"], textRun.status == 0);
+    EXPECT_TRUE(json["gpu"].is_string());
+    EXPECT_EQ(json["scene"], scenePath("sphere-shadow.json"));
+}
+
+// --max-over and --max-mad state the bound: tight enough, the default scene (which agrees
+// under shading.md §6) disagrees; loose enough, a shader that halves every colour agrees.
+TEST_F(Cli, CompareBoundsDecideAgreement) {
+    const std::vector<std::string> small = {"compare", "--width", "32", "--height", "24"};
+    const auto compare = [&](const std::vector<std::string>& more) {
+        std::vector<std::string> args = small;
+        args.insert(args.end(), more.begin(), more.end());
+        return run(args);
+    };
+    EXPECT_EQ(compare({}).status, 0);
+    const Result tight = compare({"--max-over", "0", "--max-mad", "0", "--json"});
+    EXPECT_EQ(tight.status, 1) << tight.err;
+    EXPECT_EQ(nlohmann::json::parse(tight.out)["agree"], false) << tight.out;
+    EXPECT_NE(compare({"--max-mad", "0"}).out.find("(below 0.0000)\nPSNR"), std::string::npos);
+
+    writeDarkerShaders();
+    const std::vector<std::string> darker = {"--shader-dir", "shaders"};
+    EXPECT_EQ(compare(darker).status, 1);
+    std::vector<std::string> loose = darker;
+    for (const char* flag : {"--max-over", "1", "--max-mad", "255"}) loose.push_back(flag);
+    const Result agrees = compare(loose);
+    EXPECT_EQ(agrees.status, 0) << agrees.out << agrees.err;
+    EXPECT_NE(agrees.out.find("\nagree\n"), std::string::npos) << agrees.out;
+
+    for (const auto& [flag, value] : std::vector<std::pair<std::string, std::string>>{
+             {"--max-over", "-0.1"}, {"--max-over", "nan"}, {"--max-over", "2"},
+             {"--max-mad", "-1"}, {"--max-mad", "nan"}, {"--max-mad", "inf"}}) {
+        expectOneLineError(compare({flag, value}), 2, flag + ": " + value + " is not ");
+    }
+}
+
+using umbra::cli::secondsLeft;
+using umbra::cli::secondsText;
+
+// The progress line's estimate (progress.h), as a pure function: the rate from the first
+// report, not from before it.
+TEST(CliProgress, TheEstimateIsFromTheWorkDoneSinceTheFirstReport) {
+    // The first tile reported 10% after 1 s of set-up; 40% more took 2 s more: 0.2 per
+    // second, so the last 50% takes 2.5 s (from the start it would be 50% in 3 s: 3 s left).
+    EXPECT_DOUBLE_EQ(secondsLeft({0.1, 1.0}, {0.5, 3.0}).value(), 2.5);
+    // The issue's render: 1 s of pipeline creation, then 8% a tile every 0.02 s.
+    EXPECT_NEAR(secondsLeft({0.08, 1.0}, {0.16, 1.02}).value(), 0.84 * 0.02 / 0.08, 1e-12);
+    EXPECT_DOUBLE_EQ(secondsLeft({0.25, 1.0}, {1.0, 2.0}).value(), 0.0);
+}
+
+TEST(CliProgress, NoEstimateBeforeThereIsARate) {
+    EXPECT_FALSE(secondsLeft({0.1, 1.0}, {0.1, 1.0}).has_value());  // the first report itself
+    EXPECT_FALSE(secondsLeft({0.1, 1.0}, {0.1, 2.0}).has_value());  // no progress since
+    EXPECT_FALSE(secondsLeft({0.1, 1.0}, {0.2, 1.0}).has_value());  // no time since
+}
+
+TEST(CliProgress, SecondsAreShownToThreeSignificantFigures) {
+    EXPECT_EQ(secondsText(0.842625), "0.843 s");
+    EXPECT_EQ(secondsText(1.23286), "1.23 s");
+    EXPECT_EQ(secondsText(0.0123456), "0.0123 s");
+    EXPECT_EQ(secondsText(13.76), "13.8 s");
+    EXPECT_EQ(secondsText(2.0), "2 s");
+    EXPECT_EQ(secondsText(1234.4), "1234 s");
 }
 
 }  // namespace
