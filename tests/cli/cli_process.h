@@ -75,6 +75,24 @@ protected:
         return folder_ / name;
     }
 
+    // A copy of the shaders in "shaders", for --shader-dir.
+    void copyShaders() const {
+        fs::create_directories(folder_ / "shaders");
+        for (const auto& entry : fs::directory_iterator(UMBRA_SOURCE_DIR "/shaders")) {
+            fs::copy_file(entry.path(), folder_ / "shaders" / entry.path().filename());
+        }
+    }
+
+    // Shaders in "shaders" that darken every lit colour by half, so that compare disagrees.
+    void writeDarkerShaders() const {
+        copyShaders();
+        std::string comp = readFile(folder_ / "shaders" / "raytrace.comp");
+        const std::string from = "return tree.weight * (alpha * lit);";
+        ASSERT_NE(comp.find(from), std::string::npos);
+        comp.replace(comp.find(from), from.size(), "return tree.weight * (alpha * lit * 0.5);");
+        write("shaders/raytrace.comp", comp);
+    }
+
     // The files in the folder, to check that a failure left nothing behind.
     std::vector<std::string> files() const {
         std::vector<std::string> names;
