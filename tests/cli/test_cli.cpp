@@ -623,6 +623,16 @@ bool startsWith(const std::string& text, const std::string& prefix) {
     return text.rfind(prefix, 0) == 0;
 }
 
+// What one render on lavapipe leaves in the cache (README "Start-up cache"): the pipeline
+// cache, the SPIR-V, and the SPIR-V specialized to the scene's shape; nothing else (no
+// "….tmp-XXXXXX").
+void expectOneRendersEntries(const std::vector<std::string>& names) {
+    ASSERT_EQ(names.size(), 3u);
+    EXPECT_TRUE(startsWith(names[0], "pipeline-")) << names[0];
+    EXPECT_TRUE(startsWith(names[1], "spirv-")) << names[1];
+    EXPECT_TRUE(startsWith(names[2], "spirv-")) << names[2];
+}
+
 TEST_F(Cli, NoCacheOnRenderCompareAndBenchWritesNothingIntoTheCacheFolder) {
     const fs::path cache = folder_ / "cache";
     const std::string environment = "UMBRA_CACHE_DIR=" + quote(cache.string());
@@ -642,10 +652,7 @@ TEST_F(Cli, NoCacheOnRenderCompareAndBenchWritesNothingIntoTheCacheFolder) {
 
     const Result cached = run(with({"render", "-q"}), environment);
     EXPECT_EQ(cached.status, 0) << cached.err;
-    const std::vector<std::string> names = cacheFiles(cache);
-    ASSERT_EQ(names.size(), 2u);
-    EXPECT_TRUE(startsWith(names[0], "pipeline-")) << names[0];
-    EXPECT_TRUE(startsWith(names[1], "spirv-")) << names[1];
+    expectOneRendersEntries(cacheFiles(cache));
 }
 
 // A render from a warm cache, and one from a cache whose every file is damaged, give the
@@ -662,7 +669,7 @@ TEST_F(Cli, WarmAndDamagedCachesGiveTheSameImage) {
     };
     const std::string cold = render("cold.ppm");
     const std::vector<std::string> names = cacheFiles(cache);
-    ASSERT_EQ(names.size(), 2u);
+    ASSERT_NO_FATAL_FAILURE(expectOneRendersEntries(names));
     std::vector<std::string> whole;
     for (const std::string& name : names) whole.push_back(readFile(cache / name));
     EXPECT_EQ(render("warm.ppm"), cold);
@@ -692,7 +699,7 @@ TEST_F(Cli, AnUnusableCacheFolderStillRendersSilently) {
     EXPECT_EQ(readFile(folder_ / "file"), "not a folder");
 }
 
-// Three processes rendering at once into one cold cache all store the same two entries:
+// Three processes rendering at once into one cold cache all store the same three entries:
 // what is left is one whole entry each, no temporary file, and a hit for the next compile.
 TEST_F(Cli, ProcessesStoringAtOnceLeaveWholeEntries) {
     const fs::path cache = folder_ / "cache";
@@ -711,10 +718,7 @@ TEST_F(Cli, ProcessesStoringAtOnceLeaveWholeEntries) {
     EXPECT_EQ(readFile(folder_ / "b.ppm"), image);
     EXPECT_EQ(readFile(folder_ / "c.ppm"), image);
 
-    const std::vector<std::string> names = cacheFiles(cache);
-    ASSERT_EQ(names.size(), 2u);  // no "….tmp-XXXXXX" left
-    EXPECT_TRUE(startsWith(names[0], "pipeline-")) << names[0];
-    EXPECT_TRUE(startsWith(names[1], "spirv-")) << names[1];
+    expectOneRendersEntries(cacheFiles(cache));
     const umbra::DiskCache disk(cache);
     const umbra::CachedSpirv again =
         umbra::compileComputeShaderCached(umbra::ShaderSources(), "raytrace.comp", {}, &disk);

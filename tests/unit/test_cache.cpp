@@ -230,6 +230,23 @@ TEST_F(CacheFolder, SecondCompileIsAHitWithIdenticalSpirv) {
     EXPECT_EQ(entries("spirv-").size(), 1u);
 }
 
+TEST_F(CacheFolder, ASecondSpecializationIsAHitAndAnotherShapeMisses) {
+    const DiskCache cache(folder_);
+    const std::vector<std::uint32_t> spirv =
+        compileComputeShader(ShaderSources(), "raytrace.comp", {});
+    const std::vector<SpecializationValue> shape = {{0, 8}, {1, 8}, {2, 0}, {3, 0}, {4, 1}};
+    const CachedSpirv first = specializeSpirvCached(spirv, shape, &cache);
+    EXPECT_FALSE(first.hit);
+    EXPECT_EQ(first.spirv, specializeSpirv(spirv, shape));
+    const CachedSpirv second = specializeSpirvCached(spirv, shape, &cache);
+    EXPECT_TRUE(second.hit);
+    EXPECT_EQ(second.spirv, first.spirv);
+    std::vector<SpecializationValue> wider = shape;
+    wider[0].bits = 16;
+    EXPECT_FALSE(specializeSpirvCached(spirv, wider, &cache).hit);
+    EXPECT_EQ(entries("spirv-").size(), 2u);
+}
+
 TEST_F(CacheFolder, AChangedOrAddedDefineMisses) {
     const DiskCache cache(folder_);
     const auto compile = [&](std::vector<ShaderDefine> defines) {
@@ -341,15 +358,17 @@ TEST_F(CacheFolder, ARenderStoresTheSpirvAndThePipelineCacheAndRendersTheSameFro
     EXPECT_FALSE(fs::exists(folder_));  // --no-cache neither reads nor writes
     const Image first = renderWith(true);
     EXPECT_EQ(first.pixels, uncached.pixels);
-    ASSERT_EQ(entries("spirv-").size(), 1u);
+    // The SPIR-V and, on lavapipe, the SPIR-V specialized to the scene's shape.
+    ASSERT_EQ(entries("spirv-").size(), 2u);
     ASSERT_EQ(entries("pipeline-").size(), 1u);
-    EXPECT_EQ(entries().size(), 2u);
-    const std::string spirv = readFile(folder_ / entries("spirv-")[0]);
-    const std::string pipeline = readFile(folder_ / entries("pipeline-")[0]);
+    EXPECT_EQ(entries().size(), 3u);
+    std::vector<std::string> files;
+    for (const std::string& name : entries()) files.push_back(readFile(folder_ / name));
     EXPECT_EQ(renderWith(true).pixels, uncached.pixels);
     // Nothing new to store: the files are as they were.
-    EXPECT_EQ(readFile(folder_ / entries("spirv-")[0]), spirv);
-    EXPECT_EQ(readFile(folder_ / entries("pipeline-")[0]), pipeline);
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        EXPECT_EQ(readFile(folder_ / entries()[i]), files[i]) << entries()[i];
+    }
 }
 
 // Each damaged SPIR-V and pipeline cache file is ignored (the pipeline cache's Vulkan
@@ -357,9 +376,7 @@ TEST_F(CacheFolder, ARenderStoresTheSpirvAndThePipelineCacheAndRendersTheSameFro
 // files are whole again afterwards.
 TEST_F(CacheFolder, CorruptTruncatedOrForeignCacheFilesStillRenderTheSameImage) {
     const Image expected = renderWith(true);
-    const fs::path spirvEntry = folder_ / entries("spirv-")[0];
     const fs::path pipelineEntry = folder_ / entries("pipeline-")[0];
-    const std::string spirv = readFile(spirvEntry);
     const std::string pipeline = readFile(pipelineEntry);
     const auto parts = keyAndPayload(pipeline);
     const std::string& pipelineKey = parts.first;
@@ -374,21 +391,26 @@ TEST_F(CacheFolder, CorruptTruncatedOrForeignCacheFilesStillRenderTheSameImage) 
         EXPECT_TRUE(other.store("f.bin", pipelineKey, bytes(data)));
         return readFile(root_ / "other" / "f.bin");
     };
-    const std::vector<std::pair<std::string, std::string>> damage = {
-        {spirv.substr(0, spirv.size() / 2), pipeline.substr(0, pipeline.size() - 1)},
-        {std::string(100, '\0'), std::string()},
-        {spirv.substr(0, 40) + std::string(spirv.size() - 40, 'x'), foreignEntry(4)},
-        {spirv, foreignEntry(8)},   // vendorID
-        {spirv, foreignEntry(12)},  // deviceID
-        {spirv, foreignEntry(20)},  // pipelineCacheUUID
-        {spirv, foreignEntry(0)},   // headerSize
-    };
-    for (const auto& [spirvDamage, pipelineDamage] : damage) {
-        writeFile(spirvEntry, spirvDamage);
-        writeFile(pipelineEntry, pipelineDamage);
-        EXPECT_EQ(renderWith(true).pixels, expected.pixels);
-        EXPECT_EQ(readFile(spirvEntry), spirv);
-        EXPECT_EQ(readFile(pipelineEntry), pipeline);
+    // The SPIR-V and the specialized SPIR-V, each damaged in turn.
+    for (const std::string& name : entries("spirv-")) {
+        const fs::path spirvEntry = folder_ / name;
+        const std::string spirv = readFile(spirvEntry);
+        const std::vector<std::pair<std::string, std::string>> damage = {
+            {spirv.substr(0, spirv.size() / 2), pipeline.substr(0, pipeline.size() - 1)},
+            {std::string(100, '\0'), std::string()},
+            {spirv.substr(0, 40) + std::string(spirv.size() - 40, 'x'), foreignEntry(4)},
+            {spirv, foreignEntry(8)},   // vendorID
+            {spirv, foreignEntry(12)},  // deviceID
+            {spirv, foreignEntry(20)},  // pipelineCacheUUID
+            {spirv, foreignEntry(0)},   // headerSize
+        };
+        for (const auto& [spirvDamage, pipelineDamage] : damage) {
+            writeFile(spirvEntry, spirvDamage);
+            writeFile(pipelineEntry, pipelineDamage);
+            EXPECT_EQ(renderWith(true).pixels, expected.pixels) << name;
+            EXPECT_EQ(readFile(spirvEntry), spirv) << name;
+            EXPECT_EQ(readFile(pipelineEntry), pipeline) << name;
+        }
     }
 }
 

@@ -61,6 +61,47 @@ TEST(ShaderCompiler, BuiltInShaderCompilesToSpirv) {
     EXPECT_EQ(spirv[0], 0x07230203u);  // the SPIR-V magic number
 }
 
+// The opcodes of `spirv`'s instructions, with OpDecorate's decoration as opcode * 1000 + it.
+std::vector<std::uint32_t> opcodesOf(const std::vector<std::uint32_t>& spirv) {
+    constexpr std::uint32_t kOpDecorate = 71;
+    std::vector<std::uint32_t> opcodes;
+    for (std::size_t i = 5; i < spirv.size();) {
+        const std::uint32_t words = spirv[i] >> 16;
+        const std::uint32_t opcode = spirv[i] & 0xffffu;
+        opcodes.push_back(opcode == kOpDecorate ? opcode * 1000 + spirv[i + 2] : opcode);
+        i += words == 0 ? 1 : words;
+    }
+    return opcodes;
+}
+
+// What a CPU device gets (specializeSpirv): the constants frozen and the code they leave dead
+// gone, for a scene of spheres under a directional light and for one with every feature.
+TEST(ShaderCompiler, SpecializedSpirvHasNoSpecializationConstantsAndLessCode) {
+    constexpr std::uint32_t kOpSpecConstantTrue = 48, kOpSpecConstantOp = 52;
+    constexpr std::uint32_t kSpecIdDecoration = 71 * 1000 + 1;
+    const auto specializable = [&](const std::vector<std::uint32_t>& spirv) {
+        int count = 0;
+        for (std::uint32_t opcode : opcodesOf(spirv)) {
+            count += (opcode >= kOpSpecConstantTrue && opcode <= kOpSpecConstantOp) ||
+                     opcode == kSpecIdDecoration;
+        }
+        return count;
+    };
+    const std::vector<std::uint32_t> spirv =
+        compileComputeShader(ShaderSources(), "raytrace.comp", {});
+    EXPECT_GT(specializable(spirv), 5);
+    const std::uint32_t spheres = gpu::kSceneSpheres | gpu::kSceneDirectionalLights;
+    const std::vector<std::uint32_t> small =
+        specializeSpirv(spirv, {{0, 8}, {1, 8}, {2, 0}, {3, 0}, {4, spheres}});
+    const std::vector<std::uint32_t> everything = specializeSpirv(
+        spirv, {{0, 8}, {1, 8}, {2, gpu::kSurfaceTestsAll}, {3, 1}, {4, gpu::kSceneFeaturesAll}});
+    EXPECT_EQ(specializable(small), 0);
+    EXPECT_EQ(specializable(everything), 0);
+    EXPECT_EQ(small[0], 0x07230203u);
+    EXPECT_LT(small.size(), spirv.size() * 2 / 3);
+    EXPECT_LT(small.size(), everything.size());
+}
+
 // The built-in shaders are the shaders/ folder as it is: every file of it (its .comp, .glsl
 // and .h), no other, with the same text.
 TEST(ShaderCompiler, EveryShaderFileIsBuiltIn) {
@@ -133,12 +174,11 @@ TEST_F(ShaderFolder, MissingIncludeIsAnInputError) {
 
 TEST_F(ShaderFolder, ShaderDirAndDefineChangeTheImage) {
     // A variant that paints misses magenta when UMBRA_TEST_MAGENTA is defined.
-    edit("raytrace.comp",
-         "if (!closestHit(tree.ray, 0.0, hit)) return tree.weight * vec3(scene.background);",
+    edit("raytrace.comp", "return tree.weight * vec3(scene.background);",
          "#ifdef UMBRA_TEST_MAGENTA\n"
-         "    if (!closestHit(tree.ray, 0.0, hit)) return vec3(1.0, 0.0, 1.0);\n"
+         "        return vec3(1.0, 0.0, 1.0);\n"
          "#endif\n"
-         "    if (!closestHit(tree.ray, 0.0, hit)) return tree.weight * vec3(scene.background);");
+         "        return tree.weight * vec3(scene.background);");
     Scene scene = test::onePixelScene();
     scene.background = {0.0f, 0.5f, 0.0f};
     const PackedScene packed = pack(scene);
