@@ -6,21 +6,27 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# The `fuzz` preset (README "Fuzzing"): only the loaders, pack and the BVH, built with clang's
+# libFuzzer and sanitizers, and the fuzz targets of tests/fuzz; no Vulkan, CLI or test suite.
+option(UMBRA_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang)" OFF)
+
 include(cmake/warnings.cmake)
 include(cmake/embed.cmake)
 include(cmake/modules.cmake)
 
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(CLI11 2.1 REQUIRED)
 find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
-find_package(glslang REQUIRED CONFIG)
-find_package(VulkanHeaders REQUIRED CONFIG)
 find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
-find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+if(NOT UMBRA_FUZZ)
+  find_package(CLI11 2.1 REQUIRED)
+  find_package(glslang REQUIRED CONFIG)
+  find_package(VulkanHeaders REQUIRED CONFIG)
+  find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+endif()
 
 # Text that ships inside the binary, so that umbra works from any folder: the default scene
 # (in umbra_scene) and every file of shaders/ (in umbra_vulkan), listed from the folder.
@@ -32,6 +38,7 @@ umbra_embed_files(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded/default_scene.cpp
   FUNCTION defaultSceneFiles
   FILES ${CMAKE_CURRENT_SOURCE_DIR}/scenes/default.json)
+if(NOT UMBRA_FUZZ)
 umbra_embed_files(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded/shaders.cpp
   FUNCTION shaderFiles
@@ -39,6 +46,8 @@ umbra_embed_files(
 
 # The modules, upstream first (cmake/modules.cmake). Each links only what is upstream of
 # it, and sees only the headers of what it links.
+
+endif()
 
 # host/base: the error types of the exit codes, the output encoding, the embedded files'
 # declarations.
@@ -50,6 +59,7 @@ add_library(umbra_layout INTERFACE)
 umbra_expose(umbra_layout INTERFACE shaders)
 target_link_libraries(umbra_layout INTERFACE glm::glm)
 
+if(NOT UMBRA_FUZZ)
 # host/image: the float image, its 8-bit encodings and writers, the agreement figures.
 add_library(umbra_image STATIC
   host/image/image.cpp
@@ -58,6 +68,7 @@ add_library(umbra_image STATIC
 umbra_expose(umbra_image PUBLIC host/image)
 target_include_directories(umbra_image SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(umbra_image PUBLIC umbra_base glm::glm)
+endif()
 
 # host/scene: the scene model and its loaders.
 add_library(umbra_scene STATIC
@@ -88,6 +99,15 @@ add_library(umbra_pack STATIC
   host/bvh/bvh.cpp)
 umbra_expose(umbra_pack PUBLIC host/pack host/bvh)
 target_link_libraries(umbra_pack PUBLIC umbra_scene umbra_layout Threads::Threads)
+
+if(UMBRA_FUZZ)
+  foreach(module umbra_scene umbra_pack)
+    umbra_project_warnings(${module})
+    umbra_exact_floating_point(${module})
+  endforeach()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 # host/backend: what every backend is asked and what it reports (the Backend interface).
 add_library(umbra_backend STATIC

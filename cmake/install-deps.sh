@@ -17,6 +17,8 @@ packages=(
   libtinygltf-dev libpng-dev libjpeg62-turbo-dev
   # the start-up cache's hashes (XXH3)
   libxxhash-dev
+  # the fuzz preset (tests/fuzz): clang with its sanitizer runtimes and libFuzzer
+  clang-14 libclang-rt-14-dev libfuzzer-14-dev
 )
 
 missing=()

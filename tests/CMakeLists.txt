@@ -93,3 +93,6 @@ target_link_libraries(umbra_parity_tests PRIVATE
 target_compile_definitions(umbra_parity_tests PRIVATE
   UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 umbra_test_target(umbra_parity_tests)
+
+# The fuzz targets replayed on their regression inputs and seeds (tests/fuzz).
+add_subdirectory(fuzz)
