@@ -76,12 +76,32 @@ std::vector<double> AccessorReader::floats(int index, int components,
     spend(numbers, name);
     const int size = componentSize(accessor.componentType, name);
     const std::size_t element = static_cast<std::size_t>(size * components);
-    // The view's range is checked before the values are allocated: a count that the buffer
-    // does not hold costs nothing.
+    // Every range (the view's, the sparse block's indices and values) is checked before the
+    // values are allocated: a count that the buffers do not hold costs nothing.
     std::pair<const unsigned char*, std::size_t> view{nullptr, 0};
     if (accessor.bufferView >= 0) {
         view = elements(accessor.bufferView, accessor.byteOffset, accessor.count, element, true,
                         name);
+    } else {
+        checkZeros(accessor, name);
+    }
+    std::vector<std::uint32_t> targets;
+    std::pair<const unsigned char*, std::size_t> substitutes{nullptr, 0};
+    if (accessor.sparse.isSparse) {
+        const auto& sparse = accessor.sparse;
+        if (sparse.count < 0 || static_cast<std::size_t>(sparse.count) > accessor.count) {
+            fail(name + ": sparse count is out of range");
+        }
+        if (sparse.indices.byteOffset < 0 || sparse.values.byteOffset < 0) {
+            fail(name + ": a sparse byteOffset is negative");
+        }
+        const auto count = static_cast<std::size_t>(sparse.count);
+        substitutes =
+            elements(sparse.values.bufferView, static_cast<std::size_t>(sparse.values.byteOffset),
+                     count, element, false, name + " sparse values");
+        targets =
+            integers(sparse.indices.bufferView, static_cast<std::size_t>(sparse.indices.byteOffset),
+                     count, sparse.indices.componentType, name + " sparse indices");
     }
     std::vector<double> values(accessor.count * static_cast<std::size_t>(components), 0.0);
     if (accessor.bufferView >= 0) {
@@ -94,32 +114,17 @@ std::vector<double> AccessorReader::floats(int index, int components,
             }
         }
     }
-    if (accessor.sparse.isSparse) {
-        const auto& sparse = accessor.sparse;
-        if (sparse.count < 0 || static_cast<std::size_t>(sparse.count) > accessor.count) {
-            fail(name + ": sparse count is out of range");
+    const auto [data, stride] = substitutes;
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+        if (targets[k] >= accessor.count) {
+            fail(name + ": sparse index " + std::to_string(targets[k]) + " is past its " +
+                 std::to_string(accessor.count) + " elements");
         }
-        if (sparse.indices.byteOffset < 0 || sparse.values.byteOffset < 0) {
-            fail(name + ": a sparse byteOffset is negative");
-        }
-        const auto count = static_cast<std::size_t>(sparse.count);
-        const std::vector<std::uint32_t> targets =
-            integers(sparse.indices.bufferView, static_cast<std::size_t>(sparse.indices.byteOffset),
-                     count, sparse.indices.componentType, name + " sparse indices");
-        const auto [data, stride] =
-            elements(sparse.values.bufferView, static_cast<std::size_t>(sparse.values.byteOffset),
-                     count, element, false, name + " sparse values");
-        for (std::size_t k = 0; k < count; ++k) {
-            if (targets[k] >= accessor.count) {
-                fail(name + ": sparse index " + std::to_string(targets[k]) + " is past its " +
-                     std::to_string(accessor.count) + " elements");
-            }
-            for (int c = 0; c < components; ++c) {
-                values[targets[k] * static_cast<std::size_t>(components) +
-                       static_cast<std::size_t>(c)] =
-                    component(data + k * stride + static_cast<std::size_t>(c * size),
-                              accessor.componentType, accessor.normalized);
-            }
+        for (int c = 0; c < components; ++c) {
+            values[targets[k] * static_cast<std::size_t>(components) +
+                   static_cast<std::size_t>(c)] =
+                component(data + k * stride + static_cast<std::size_t>(c * size),
+                          accessor.componentType, accessor.normalized);
         }
     }
     return values;
@@ -139,7 +144,10 @@ std::vector<std::uint32_t> AccessorReader::indices(int index) const {
         if (accessor.normalized) fail(name + " must not be normalized");
         return result;
     }
-    if (accessor.bufferView < 0) return std::vector<std::uint32_t>(accessor.count, 0);
+    if (accessor.bufferView < 0) {
+        checkZeros(accessor, name);
+        return std::vector<std::uint32_t>(accessor.count, 0);
+    }
     return integers(accessor.bufferView, accessor.byteOffset, accessor.count,
                     accessor.componentType, name);
 }
@@ -152,6 +160,19 @@ void AccessorReader::spend(std::size_t numbers, const std::string& name) const {
         fail("the model reads more than " + std::to_string(budget) +
              " numbers from its accessors (at " + name +
              "; an accessor read for many node instances, morph targets or channels)");
+    }
+}
+
+// README "Limits": zeros cost nothing in the file, so their count is bounded by what the
+// file brings, before they are allocated.
+void AccessorReader::checkZeros(const tinygltf::Accessor& accessor, const std::string& name) const {
+    if (bufferBytes == 0) {
+        for (const tinygltf::Buffer& buffer : model.buffers) bufferBytes += buffer.data.size();
+    }
+    if (accessor.count > std::max(kMaxZeroAccessorCount, bufferBytes)) {
+        fail(name + " has " + std::to_string(accessor.count) +
+             " elements and no buffer view, more than the larger of 65536 and the " +
+             std::to_string(bufferBytes) + " bytes of the model's buffers");
     }
 }
 
@@ -241,9 +262,10 @@ std::vector<std::uint32_t> AccessorReader::integers(int viewIndex, std::size_t o
     }
     const auto size = static_cast<std::size_t>(componentSize(type, name));
     spend(count, name);
-    std::vector<std::uint32_t> result(count);
-    if (count == 0) return result;
+    if (count == 0) return {};
+    // The range first: a count that the view does not hold costs nothing.
     const auto [data, stride] = elements(viewIndex, offset, count, size, true, name);
+    std::vector<std::uint32_t> result(count);
     for (std::size_t i = 0; i < count; ++i) {
         result[i] = static_cast<std::uint32_t>(component(data + i * stride, type, false));
     }

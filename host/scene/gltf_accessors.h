@@ -18,6 +18,10 @@ inline constexpr std::size_t kMaxAccessorCount = std::size_t{1} << 26;
 // A bound on the numbers of one accessor read as floats (2 GiB of doubles): 2^26 VEC4s, or
 // 2^24 MAT4s.
 inline constexpr std::size_t kMaxAccessorNumbers = std::size_t{1} << 28;
+// A bound on the elements of an accessor without a buffer view (zeros, perhaps with sparse
+// substitutes), which cost nothing in the file: the larger of this and the bytes of the
+// model's buffers, so that what they allocate grows with the file.
+inline constexpr std::size_t kMaxZeroAccessorCount = std::size_t{1} << 16;
 // A bound on the numbers one reader reads in all: a file that names a large accessor from
 // many node instances, morph targets or animation channels is refused rather than read for
 // hours.
@@ -58,11 +62,13 @@ private:
     std::vector<std::uint32_t> integers(int viewIndex, std::size_t offset, std::size_t count,
                                         int type, const std::string& name) const;
     void spend(std::size_t numbers, const std::string& name) const;
+    void checkZeros(const tinygltf::Accessor& accessor, const std::string& name) const;
 
     const tinygltf::Model& model;
     std::string fileName;
     std::size_t budget;
     mutable std::size_t numbersRead = 0;  // against the budget, before each read allocates
+    mutable std::size_t bufferBytes = 0;  // of all the model's buffers, once needed
 };
 
 }  // namespace umbra

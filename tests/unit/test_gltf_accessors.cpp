@@ -159,6 +159,64 @@ TEST(GltfAccessors, SparseValuesReplaceTheirElements) {
     EXPECT_EQ(message, "m.gltf: accessor 0 (weights): sparse index 9 is past its 4 elements");
 }
 
+// README "Limits": an accessor or sparse block that claims more elements than its 16-byte
+// buffer holds is refused by its ranges, checked before anything is allocated for it.
+TEST(GltfAccessors, ClaimsBeyondTheBufferAreRefusedBeforeAllocating) {
+    std::vector<unsigned char> bytes;
+    append<float>(bytes, {1, 2, 3, 4});
+    tinygltf::Model model = modelOver(bytes);
+    const int huge = addAccessor(model, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3,
+                                 std::size_t{1} << 31);
+    EXPECT_EQ(errorOf([&] { AccessorReader(model, "m.gltf").floats(huge, 3, "POSITION"); }),
+              "m.gltf: accessor 0 has more than 2^26 elements");
+    const int most = addAccessor(model, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3,
+                                 std::size_t{1} << 26);
+    EXPECT_EQ(errorOf([&] { AccessorReader(model, "m.gltf").floats(most, 3, "POSITION"); }),
+              "m.gltf: accessor 1 (POSITION) reads past the end of buffer view 0 (805306368 > "
+              "16 bytes)");
+
+    // Zeros (no buffer view) cost nothing in the file: at most 65536, or the buffers' bytes.
+    auto& zeros = model.accessors[static_cast<std::size_t>(most)];
+    zeros.bufferView = -1;
+    EXPECT_EQ(errorOf([&] { AccessorReader(model, "m.gltf").floats(most, 3, "POSITION"); }),
+              "m.gltf: accessor 1 (POSITION) has 67108864 elements and no buffer view, more than "
+              "the larger of 65536 and the 16 bytes of the model's buffers");
+    zeros.type = TINYGLTF_TYPE_SCALAR;
+    zeros.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    EXPECT_EQ(errorOf([&] { AccessorReader(model, "m.gltf").indices(most); }),
+              "m.gltf: accessor 1 (indices) has 67108864 elements and no buffer view, more than "
+              "the larger of 65536 and the 16 bytes of the model's buffers");
+    zeros.type = TINYGLTF_TYPE_VEC3;
+    zeros.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+
+    // A sparse block of 65536 indices and values over those 16 bytes.
+    zeros.count = 65536;
+    zeros.sparse.isSparse = true;
+    zeros.sparse.count = 65536;
+    zeros.sparse.indices.bufferView = 0;
+    zeros.sparse.indices.byteOffset = 0;
+    zeros.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    zeros.sparse.values.bufferView = 0;
+    zeros.sparse.values.byteOffset = 0;
+    EXPECT_EQ(errorOf([&] { AccessorReader(model, "m.gltf").floats(most, 3, "POSITION"); }),
+              "m.gltf: accessor 1 (POSITION) sparse values reads past the end of buffer view 0 "
+              "(786432 > 16 bytes)");
+    zeros.sparse.count = 1 << 30;
+    EXPECT_EQ(errorOf([&] { AccessorReader(model, "m.gltf").floats(most, 3, "POSITION"); }),
+              "m.gltf: accessor 1 (POSITION): sparse count is out of range");
+    // The sparse indices' range too, when the values are there (65536 floats in view 1).
+    zeros.sparse.count = 65536;
+    zeros.type = TINYGLTF_TYPE_SCALAR;
+    model.buffers[0].data.resize(std::size_t{256} << 10);
+    tinygltf::BufferView wide = model.bufferViews[0];
+    wide.byteLength = std::size_t{256} << 10;
+    model.bufferViews.push_back(wide);
+    zeros.sparse.values.bufferView = 1;
+    EXPECT_EQ(errorOf([&] { AccessorReader(model, "m.gltf").floats(most, 1, "weights"); }),
+              "m.gltf: accessor 1 (weights) sparse indices reads past the end of buffer view 0 "
+              "(262144 > 16 bytes)");
+}
+
 TEST(GltfAccessors, IndicesOfEachUnsignedType) {
     std::vector<unsigned char> bytes;
     append<std::uint8_t>(bytes, {0, 1, 2, 0});
