@@ -205,10 +205,43 @@ std::uint64_t unsignedOr(const nlohmann::json& object, const char* key, std::uin
     return it->get<std::uint64_t>();
 }
 
+// README "Limits": tinygltf copies JSON values (extras, extensions) recursively, so arrays and
+// objects nested far deeper than glTF's own structure would overflow the stack.
+constexpr int kMaxJsonDepth = 512;
+
+// Whether `json`'s arrays and objects nest deeper than kMaxJsonDepth (brackets inside strings
+// do not count; the text need not be valid JSON).
+bool nestsTooDeep(std::string_view json) {
+    int depth = 0;
+    bool inString = false;
+    for (std::size_t i = 0; i < json.size(); ++i) {
+        const char c = json[i];
+        if (inString) {
+            if (c == '\\') {
+                ++i;
+            } else if (c == '"') {
+                inString = false;
+            }
+        } else if (c == '"') {
+            inString = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > kMaxJsonDepth) return true;
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+    return false;
+}
+
 // tinygltf forms a pointer into a buffer for an image's bufferView before checking its
-// range, and takes extensionsRequired without looking: both are checked here first.
+// range, and takes extensionsRequired without looking: both are checked here first, and
+// nesting that its recursion could not take.
 void precheck(const std::string& json, const std::string& fileName) {
     const auto fail = [&](const std::string& what) { failInput(fileName, what); };
+    if (nestsTooDeep(json)) {
+        fail("its JSON nests arrays and objects more than " + std::to_string(kMaxJsonDepth) +
+             " deep");
+    }
     const nlohmann::json root = nlohmann::json::parse(json, nullptr, false);
     if (!root.is_object()) return;  // tinygltf says what is wrong
     if (const auto it = root.find("extensionsRequired"); it != root.end() && it->is_array()) {

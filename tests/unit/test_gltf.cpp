@@ -292,6 +292,22 @@ TEST_F(Gltf, NodeCycleIsAnError) {
     EXPECT_NE(message.find("model.gltf: node 0 is its own ancestor"), std::string::npos) << message;
 }
 
+// README "Limits": tinygltf copies extras and extensions recursively; JSON nested 20,000 deep
+// overflowed its stack (found by tests/fuzz's gltf target) and is refused before it parses.
+TEST_F(Gltf, JsonNestedMoreThan512DeepIsRefused) {
+    const auto nested = [](int depth) {
+        return R"(,"extras":{"a":")" + std::string(600, '[') + R"(","b":)" +
+               std::string(static_cast<std::size_t>(depth) - 2, '[') +
+               std::string(static_cast<std::size_t>(depth) - 2, ']') + "}";
+    };
+    // 512 deep with the root and extras: brackets inside a string do not count.
+    EXPECT_EQ(load(triangleModel(R"({"mesh":0})", "0", nested(512))).mesh.triangles.size(), 1u);
+    const std::string refused =
+        (folder / "model.gltf").string() + ": its JSON nests arrays and objects more than 512 deep";
+    EXPECT_EQ(error(triangleModel(R"({"mesh":0})", "0", nested(20'000))), refused);
+    EXPECT_EQ(error(triangleModel(R"({"mesh":0})", "0", nested(513))), refused);
+}
+
 std::string externalBuffer(const std::string& uri) {
     return R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
            R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"buffers":[{"byteLength":36,"uri":")" +
