@@ -29,6 +29,9 @@ namespace {
 
 // A bound on node instances: a file may reuse a subtree many times.
 constexpr std::size_t kMaxNodeInstances = std::size_t{1} << 20;
+// A bound on the depth of the node hierarchy (README "Limits"): the scene is visited
+// recursively, and a joint's world transform walks up to its root.
+constexpr std::size_t kMaxNodeDepth = 1024;
 
 // ---- The scene graph ----------------------------------------------------------------------
 
@@ -68,7 +71,7 @@ public:
         onPath.assign(model.nodes.size(), false);
         locals.assign(model.nodes.size(), std::nullopt);
         for (int root : model.scenes[static_cast<std::size_t>(sceneIndex)].nodes) {
-            visit(root, glm::dmat4(1.0), "scene " + std::to_string(sceneIndex));
+            visit(root, glm::dmat4(1.0), "scene " + std::to_string(sceneIndex), 1);
         }
         chooseCamera(sceneIndex);
         if (needsDefaultMaterial) {
@@ -189,7 +192,7 @@ private:
         return t * r * s;
     }
 
-    void visit(int index, const glm::dmat4& parent, const std::string& from) {
+    void visit(int index, const glm::dmat4& parent, const std::string& from, std::size_t depth) {
         if (index < 0 || static_cast<std::size_t>(index) >= model.nodes.size()) {
             reader.fail(from + " names node " + std::to_string(index) + ", but the file has " +
                         std::to_string(model.nodes.size()));
@@ -197,6 +200,7 @@ private:
         const auto i = static_cast<std::size_t>(index);
         const std::string name = "node " + std::to_string(index);
         if (onPath[i]) reader.fail(name + " is its own ancestor (a cycle in the node hierarchy)");
+        if (depth > kMaxNodeDepth) failTooDeep(index);
         if (++instances > kMaxNodeInstances) {
             reader.fail("the node hierarchy has more than 2^20 node instances");
         }
@@ -227,8 +231,13 @@ private:
             addLight(value.GetNumberAsInt(), world, name);
         }
         onPath[i] = true;
-        for (int child : node.children) visit(child, world, name);
+        for (int child : node.children) visit(child, world, name, depth + 1);
         onPath[i] = false;
+    }
+
+    [[noreturn]] void failTooDeep(int index) const {
+        reader.fail("node " + std::to_string(index) + " is more than " +
+                    std::to_string(kMaxNodeDepth) + " nodes deep in the node hierarchy");
     }
 
     static vec3 origin(const glm::dmat4& world) { return vec3(glm::dvec3(world[3])); }
@@ -321,6 +330,7 @@ private:
             light.innerAngle = static_cast<float>(inner * 180.0 / std::acos(-1.0));
             light.outerAngle = static_cast<float>(outer * 180.0 / std::acos(-1.0));
         }
+        if (result.lights.size() >= kMaxLights) reader.fail(name + ": " + kTooManyLights);
         result.lights.push_back(light);
     }
 
@@ -354,6 +364,7 @@ private:
                 reader.fail("node " + std::to_string(index) +
                             " is its own ancestor (a cycle in the node hierarchy)");
             }
+            if (chain.size() >= kMaxNodeDepth) failTooDeep(index);
             chain.push_back(node);
         }
         glm::dmat4 world(1.0);

@@ -2,6 +2,7 @@
 // The meaning of a scene, whatever file it came from (DESIGN.md "The flow"). Loaders fill
 // it in; pack() flattens it for the backends. Defaults are scene-format.md's.
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -187,6 +188,12 @@ inline constexpr int kMaxImageSize = 16384;  // scene-format.md: width, height i
 inline constexpr int kMaxSamples = 1024;     // umbra's own cap (32x32): the spec gives none
 inline constexpr int kMaxDepth = 8;          // scene-format.md: maxDepth in 0..8
 inline constexpr float kMaxExposure = 20.0f;  // scene-format.md: exposure in [-20, 20] stops
+// umbra's own cap on a scene's lights (README "Limits"): each costs a shadow ray per hit, so
+// far more would never finish, and a small file must not be able to ask for them.
+inline constexpr std::size_t kMaxLights = 65536;
+// The message of a refusal for more than kMaxLights lights.
+inline constexpr const char* kTooManyLights =
+    "more than 65536 lights, umbra's limit (each costs a shadow ray per hit)";
 
 // n for samples = n*n (shading.md §1), or 0 when samples is not a perfect square in
 // 1..kMaxSamples.

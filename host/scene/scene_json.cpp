@@ -143,6 +143,12 @@ private:
         }
         // Only the innermost open container grows, so the pointers in `open` stay valid.
         Open& parent = open.back();
+        // README "Limits": refused while the text is read, before a file of 10^7 "{}" has
+        // cost a gigabyte of tree.
+        if (open.size() == 2 && open[0].key == "lights" && parent.value->is_array() &&
+            parent.value->size() == kMaxLights) {
+            failInput(fileName, std::string("lights: ") + kTooManyLights);
+        }
         if (parent.value->is_array()) {
             parent.value->push_back(std::move(value));
             return parent.value->back();

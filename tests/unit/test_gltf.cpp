@@ -292,6 +292,37 @@ TEST_F(Gltf, NodeCycleIsAnError) {
     EXPECT_NE(message.find("model.gltf: node 0 is its own ancestor"), std::string::npos) << message;
 }
 
+// README "Limits": the scene is visited recursively, so its depth is bounded (a chain of
+// 100,000 nodes would overflow the stack).
+TEST_F(Gltf, NodeTreesMoreThan1024DeepAreRefused) {
+    const auto chain = [](int length) {
+        std::string nodes;
+        for (int i = 0; i + 1 < length; ++i) nodes += R"({"children":[)" + std::to_string(i + 1) + "]},";
+        return nodes + R"({"mesh":0})";
+    };
+    EXPECT_EQ(load(triangleModel(chain(1024), "0")).mesh.triangles.size(), 1u);
+    EXPECT_EQ(error(triangleModel(chain(100'000), "0")),
+              (folder / "model.gltf").string() +
+                  ": node 1024 is more than 1024 nodes deep in the node hierarchy");
+}
+
+// README "Limits": each light costs a shadow ray per hit; one light node instanced 65537
+// times is refused.
+TEST_F(Gltf, MoreThan65536PunctualLightsAreRefused) {
+    const auto instances = [](int count) {
+        std::string roots = "0";
+        for (int i = 1; i < count; ++i) roots += ",1";
+        return triangleModel(R"({"mesh":0},{"extensions":{"KHR_lights_punctual":{"light":0}}})",
+                             roots,
+                             R"(,"extensions":{"KHR_lights_punctual":{"lights":[{"type":"point"}]}})");
+    };
+    EXPECT_EQ(load(instances(65537)).lights.size(), 65536u);
+    EXPECT_EQ(error(instances(65538)),
+              (folder / "model.gltf").string() +
+                  ": node 1: more than 65536 lights, umbra's limit (each costs a shadow ray per "
+                  "hit)");
+}
+
 // README "Limits": tinygltf copies extras and extensions recursively; JSON nested 20,000 deep
 // overflowed its stack (found by tests/fuzz's gltf target) and is refused before it parses.
 TEST_F(Gltf, JsonNestedMoreThan512DeepIsRefused) {

@@ -442,6 +442,18 @@ TEST(SceneJson, TextThatIsNotJsonIsReportedWithLineAndColumn) {
     expectError("{'camera': 1}", "not valid JSON", "line 1");
 }
 
+// README "Limits": each light costs a shadow ray per hit. Refused while the text is read.
+TEST(SceneJson, MoreThan65536LightsAreRefused) {
+    std::string lights;
+    for (int i = 0; i < 10'000'000; ++i) lights += i == 0 ? "{}" : ",{}";
+    expectError(withLight(lights), "lights", "more than 65536 lights, umbra's limit");
+    const std::string light = R"({"type": "directional", "direction": [0, -1, 0]})";
+    std::string most = light;
+    for (std::size_t i = 1; i < kMaxLights; ++i) most += "," + light;
+    EXPECT_EQ(parse(withLight(most)).lights.size(), kMaxLights);
+    expectError(withLight(most + ",{}"), "lights", "more than 65536 lights, umbra's limit");
+}
+
 TEST(SceneJson, EmptyTextIsNotJson) {
     expectError("", "not valid JSON", "the text is empty");
     expectError("  \n\t ", "not valid JSON", "the text is empty");
