@@ -23,6 +23,9 @@ namespace {
 
 constexpr std::string_view kSpaces = " \t\r\v\f";
 constexpr auto npos = std::string_view::npos;
+// The corners of one face (README "Limits"): far beyond any real polygon, and a bound on what
+// one line can cost before its fan of triangles is counted against kMaxModelTriangles.
+constexpr std::size_t kMaxFaceCorners = 65536;
 
 // ---- One-line messages --------------------------------------------------------------------
 
@@ -381,6 +384,10 @@ private:
         corners.clear();
         for (std::string_view token = nextToken(arguments); !token.empty();
              token = nextToken(arguments)) {
+            if (corners.size() == kMaxFaceCorners) {
+                lines.fail("a face has more than " + std::to_string(kMaxFaceCorners) +
+                           " vertices, umbra's limit");
+            }
             corners.push_back(corner(token));
         }
         if (corners.size() < 3) {

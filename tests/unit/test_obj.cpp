@@ -202,6 +202,19 @@ TEST_F(Obj, PolygonOfNCornersGivesNMinusTwoTriangles) {
     EXPECT_TRUE(same(mesh.triangles[3].vertices[2], {-1.0f, 0.5f, 0.0f}));
 }
 
+// README "Limits": a face of 10^6 corners is refused at its 65537th, before its fan of
+// triangles is built.
+TEST_F(Obj, FacesOfMoreThan65536CornersAreRefused) {
+    const auto face = [](int corners) {
+        // 1 2 3 2 3 ...: a fan of triangles alternately facing either way.
+        std::string text = std::string(kTriangle) + "f 1";
+        for (int i = 1; i < corners; ++i) text += i % 2 == 1 ? " 2" : " 3";
+        return text + "\n";
+    };
+    EXPECT_EQ(load(face(65536)).triangles.size(), 65534u);
+    expectError(face(1'000'000), 4, "a face has more than 65536 vertices, umbra's limit");
+}
+
 TEST_F(Obj, CrlfTabsCommentsAndBlankLinesAreFine) {
     const Mesh mesh = load(
         "# a comment\r\n\r\n  v\t0 0 0 \r\nv 1 0 0 # trailing comment\r\n"
