@@ -194,12 +194,7 @@ TextureImage decodeJpeg(std::string_view bytes, const std::string& name) {
     JpegErrors errors{};
     const auto allocate = [](TextureImage& out, unsigned width, unsigned height,
                              JpegErrors& e) noexcept {
-        if (width == 0 || height == 0 || width > kMaxTextureSide || height > kMaxTextureSide ||
-            std::uint64_t{width} * height > kMaxTextureTexels) {
-            std::snprintf(e.message, sizeof e.message, "%ux%u is larger than umbra's limit", width,
-                          height);
-            return false;
-        }
+        if (!sizeAllowed(width, height, e.message, sizeof e.message)) return false;
         try {
             out.rgba.resize(std::size_t{width} * height * 4);
         } catch (...) {

@@ -1,8 +1,10 @@
 // shading.md §3a: texture decoding (libpng, libjpeg-turbo), the sRGB table, bilinear
 // filtering with each wrap mode, texture coordinates and vertex colours, on both backends.
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -79,6 +81,51 @@ TEST(DecodeImage, TexturesAboveTheLimitAreRefused) {
     // Refused from the header, before libjpeg sizes its own buffers by it.
     expectRefused(test::encodeJpeg(kMaxTextureSide + 1, 1, 3, row), "wide.jpg",
                   "larger than umbra's limit");
+}
+
+// PNG's chunk checksum (ISO 3309 CRC-32), for a header edited in a test.
+std::uint32_t crc32(std::string_view bytes) {
+    std::uint32_t crc = 0xffffffffu;
+    for (const char byte : bytes) {
+        crc ^= static_cast<unsigned char>(byte);
+        for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+    }
+    return ~crc;
+}
+
+void putBigEndian(std::string& bytes, std::size_t at, std::uint32_t value, int size) {
+    for (int i = 0; i < size; ++i) {
+        bytes[at + static_cast<std::size_t>(i)] =
+            static_cast<char>((value >> (8 * (size - 1 - i))) & 0xffu);
+    }
+}
+
+// README "Limits": a small file whose header claims 65535 x 65535 pixels (16 GiB of RGBA) is
+// refused from the header, before anything is allocated or decoded. libjpeg itself stops at
+// 65500 per side, so the JPEG claims that.
+TEST(DecodeImage, HeadersOf65535By65535AreRefusedBeforeDecoding) {
+    const std::string why = "65535x65535 is larger than umbra's limit of 16384 per side and 2^26 "
+                            "texels";
+    std::string png = test::encodePng(2, 2, 3, std::vector<std::uint8_t>(12, 9));
+    // IHDR: length (4), "IHDR" (4), width (4) at 16, height (4) at 20, ..., its CRC at 29.
+    ASSERT_EQ(png.substr(12, 4), "IHDR");
+    putBigEndian(png, 16, 65535, 4);
+    putBigEndian(png, 20, 65535, 4);
+    putBigEndian(png, 29, crc32(std::string_view(png).substr(12, 17)), 4);
+    expectRefused(png, "huge.png", why);
+
+    std::vector<std::uint8_t> rgb(16 * 8 * 3, 100);
+    std::string jpeg = test::encodeJpeg(16, 8, 3, rgb);
+    const std::size_t sof = jpeg.find("\xff\xc0");
+    ASSERT_NE(sof, std::string::npos);
+    // SOF0: marker (2), length (2), precision (1), height (2), width (2).
+    putBigEndian(jpeg, sof + 5, 65500, 2);
+    putBigEndian(jpeg, sof + 7, 65500, 2);
+    expectRefused(jpeg, "huge.jpg",
+                  "65500x65500 is larger than umbra's limit of 16384 per side and 2^26 texels");
+    putBigEndian(jpeg, sof + 5, 65535, 2);
+    putBigEndian(jpeg, sof + 7, 65535, 2);
+    expectRefused(jpeg, "huge.jpg", "Maximum supported image dimension is 65500 pixels");
 }
 
 TEST(DecodeImage, TruncatedJpegIsRefusedNotPaddedWithGrey) {
