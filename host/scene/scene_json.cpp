@@ -637,6 +637,11 @@ void readMesh(const Object& o, const MaterialIndex& materials, const MeshFiles& 
     } catch (const InputError& error) {
         fileNode.fail(error.what());  // "objects[2].file: models/box.obj:12: ..."
     }
+    // README "Limits": one model's bound holds for the scene too, or a small scene naming
+    // one large model many times would hold them all.
+    if (mesh.triangles.size() > kMaxModelTriangles - scene.triangles.size()) {
+        fileNode.fail("the scene's meshes have more than 2^26 triangles, umbra's limit");
+    }
     if (!transformMesh(mesh, transformMatrix(transform))) {
         o.self().failAt("transform",
                         "moves a vertex of " + quotedText(file) + " out of float range");
