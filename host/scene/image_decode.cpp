@@ -1,10 +1,13 @@
 #include "scene/image_decode.h"
 
 #include <csetjmp>
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include <jerror.h>
@@ -121,7 +124,28 @@ bool decodePngInto(PngSource& source, TextureImage& image) {
     return true;
 }
 
+// README "Limits": libpng allocates a text or profile chunk by the length in its header
+// before reading it (a 342-byte file claimed a 2 GB iTXt chunk), so every chunk up to IEND
+// must fit in what follows its header: length, type, data and CRC.
+void checkPngChunkLengths(std::string_view bytes, const std::string& name) {
+    std::size_t at = 8;
+    while (bytes.size() - at >= 8) {
+        std::uint32_t length = 0;
+        for (std::size_t i = 0; i < 4; ++i) {
+            length = length << 8 | static_cast<unsigned char>(bytes[at + i]);
+        }
+        const std::string_view type = bytes.substr(at + 4, 4);
+        if (length > bytes.size() - at - 8 || bytes.size() - at - 8 - length < 4) {
+            refuse(name, "its " + quotedText(type) + " chunk claims " + std::to_string(length) +
+                             " bytes, more than the file holds");
+        }
+        if (type == "IEND") return;
+        at += std::size_t{12} + length;
+    }
+}
+
 TextureImage decodePng(std::string_view bytes, const std::string& name) {
+    checkPngChunkLengths(bytes, name);
     PngSource source;
     source.bytes = bytes;
     TextureImage image;

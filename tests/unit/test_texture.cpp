@@ -128,6 +128,17 @@ TEST(DecodeImage, HeadersOf65535By65535AreRefusedBeforeDecoding) {
     expectRefused(jpeg, "huge.jpg", "Maximum supported image dimension is 65500 pixels");
 }
 
+// README "Limits": a chunk's header claiming 2 GB (found by tests/fuzz's image target: libpng
+// allocated it before reading) is refused before libpng reads the file.
+TEST(DecodeImage, PngChunkClaimingGigabytesIsRefused) {
+    const std::string png = test::encodePng(2, 2, 3, std::vector<std::uint8_t>(12, 9));
+    // After the signature (8) and IHDR (25): an iTXt chunk whose length says 0x7a000000.
+    std::string bomb = png.substr(0, 33) + std::string("\x7a\x00\x00\x00iTXt", 8) +
+                       std::string(64, 'c') + png.substr(33);
+    expectRefused(bomb, "bomb.png",
+                  "its \"iTXt\" chunk claims 2046820352 bytes, more than the file holds");
+}
+
 TEST(DecodeImage, TruncatedJpegIsRefusedNotPaddedWithGrey) {
     std::vector<std::uint8_t> rgb;
     for (int i = 0; i < 64 * 64; ++i) rgb.insert(rgb.end(), {std::uint8_t(i), std::uint8_t(i / 64), 7});
