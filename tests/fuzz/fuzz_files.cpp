@@ -1,10 +1,10 @@
 #include "fuzz_files.h"
 
+#include <unistd.h>
 #include <cstdlib>
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
-#include <unistd.h>
 
 namespace umbra::fuzz {
 namespace fs = std::filesystem;

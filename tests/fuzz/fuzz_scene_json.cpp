@@ -13,9 +13,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string_view text(reinterpret_cast<const char*>(data), size);
     try {
-        const umbra::Scene scene = umbra::parseSceneJson(text, "fuzz.json",
-                                                         umbra::fuzz::workFolder(),
-                                                         [](const std::string&) {});
+        const umbra::Scene scene = umbra::parseSceneJson(
+            text, "fuzz.json", umbra::fuzz::workFolder(), [](const std::string&) {});
         (void)umbra::pack(scene);
     } catch (const umbra::InputError&) {
         // a refusal is the loader's answer to bad input; anything else escaping is a bug

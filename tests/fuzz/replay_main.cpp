@@ -36,10 +36,9 @@ int main(int argc, char** argv) {
     for (const fs::path& input : inputs) {
         std::ifstream in(input, std::ios::binary);
         const std::string bytes{std::istreambuf_iterator<char>(in), {}};
-        std::cout << "replay: " << input.filename().string() << " (" << bytes.size()
-                  << " bytes)" << std::endl;
-        LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()),
-                               bytes.size());
+        std::cout << "replay: " << input.filename().string() << " (" << bytes.size() << " bytes)"
+                  << std::endl;
+        LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
     }
     std::cout << "replay: " << inputs.size() << " inputs, none crashed\n";
     return 0;
