@@ -143,6 +143,12 @@ private:
         }
         // Only the innermost open container grows, so the pointers in `open` stay valid.
         Open& parent = open.back();
+        // README "Limits": refused while the text is read, before a file of 10^7 "{}" has
+        // cost a gigabyte of tree.
+        if (open.size() == 2 && open[0].key == "lights" && parent.value->is_array() &&
+            parent.value->size() == kMaxLights) {
+            failInput(fileName, std::string("lights: ") + kTooManyLights);
+        }
         if (parent.value->is_array()) {
             parent.value->push_back(std::move(value));
             return parent.value->back();
@@ -630,6 +636,11 @@ void readMesh(const Object& o, const MaterialIndex& materials, const MeshFiles& 
                     : loadObj(files.baseDir / file, files.warn);
     } catch (const InputError& error) {
         fileNode.fail(error.what());  // "objects[2].file: models/box.obj:12: ..."
+    }
+    // README "Limits": one model's bound holds for the scene too, or a small scene naming
+    // one large model many times would hold them all.
+    if (mesh.triangles.size() > kMaxModelTriangles - scene.triangles.size()) {
+        fileNode.fail("the scene's meshes have more than 2^26 triangles, umbra's limit");
     }
     if (!transformMesh(mesh, transformMatrix(transform))) {
         o.self().failAt("transform",
