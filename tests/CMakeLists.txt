@@ -72,6 +72,9 @@ umbra_test_target(umbra_unit_tests)
 # The CLI as a process: exit codes, the one-line errors, output files; and the flags that
 # the commands share (umbra_cli), tested directly.
 add_executable(umbra_cli_tests cli/test_cli.cpp cli/test_faults.cpp)
+# GCC 12 at -O1 with the sanitizers (the asan preset) warns of a maybe-uninitialized member
+# inside libstdc++'s own std::regex, which test_cli.cpp uses to read the CLI's text back.
+set_source_files_properties(cli/test_cli.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 target_link_libraries(umbra_cli_tests PRIVATE
   umbra_cli umbra_test_environment GTest::gtest_main nlohmann_json::nlohmann_json
   ${CMAKE_DL_LIBS})
