@@ -289,7 +289,7 @@ struct VulkanRenderer::Impl {
     vk::raii::DescriptorSetLayout setLayout = nullptr;
     vk::raii::PipelineLayout pipelineLayout = nullptr;
     std::vector<std::uint32_t> spirv;  // raytrace.comp with --define's, before specialization
-    vk::raii::ShaderModule module = nullptr;
+    vk::raii::ShaderModule module = nullptr;  // the plain SPIR-V, for a GPU's driver
     std::optional<DiskCache> cache;  // none with --no-cache or no folder to keep it in
     vulkan::PipelineCache pipelineCache;
     // One pipeline per SceneShape that scenes have had, built when a scene first needs it.
@@ -328,8 +328,11 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
             context.device, vk::PipelineLayoutCreateInfo({}, *setLayout, pushRange));
         context.name(pipelineLayout, "umbra raytrace pipeline layout");
 
-        module = vk::raii::ShaderModule(context.device, vk::ShaderModuleCreateInfo({}, spirv));
-        context.name(module, "raytrace.comp");
+        // A CPU device gets a module per scene shape instead (makePipeline).
+        if (!cpuDevice) {
+            module = vk::raii::ShaderModule(context.device, vk::ShaderModuleCreateInfo({}, spirv));
+            context.name(module, "raytrace.comp");
+        }
 
         pipelineCache =
             vulkan::PipelineCache(context.device, context.physicalDevice.getProperties(), cache);
