@@ -155,6 +155,17 @@ target_link_libraries(umbra_vulkan
   PRIVATE Vulkan::Headers ${CMAKE_DL_LIBS}
           glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
 
+# host/regions: a render split into regions and put back together (parts, their sidecars,
+# the plan of a job array).
+add_library(umbra_regions STATIC
+  host/regions/part.cpp
+  host/regions/assemble.cpp
+  host/regions/plan.cpp)
+umbra_expose(umbra_regions PUBLIC host/regions)
+target_link_libraries(umbra_regions
+  PUBLIC umbra_reference
+  PRIVATE umbra_cache nlohmann_json::nlohmann_json)
+
 # host/cli: the sub-commands; main.cpp is the executable.
 add_library(umbra_cli STATIC
   host/cli/common.cpp
@@ -163,10 +174,12 @@ add_library(umbra_cli STATIC
   host/cli/compare_command.cpp
   host/cli/devices_command.cpp
   host/cli/bench_command.cpp
-  host/cli/bench_report.cpp)
+  host/cli/bench_report.cpp
+  host/cli/plan_command.cpp
+  host/cli/assemble_command.cpp)
 umbra_expose(umbra_cli PUBLIC host/cli)
 target_link_libraries(umbra_cli
-  PUBLIC umbra_reference umbra_vulkan CLI11::CLI11
+  PUBLIC umbra_reference umbra_vulkan umbra_regions CLI11::CLI11
   PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(umbra_cli PRIVATE UMBRA_VERSION="${PROJECT_VERSION}")
 
@@ -175,7 +188,7 @@ target_link_libraries(umbra PRIVATE umbra_cli)
 target_compile_definitions(umbra PRIVATE UMBRA_VERSION="${PROJECT_VERSION}")
 
 foreach(module umbra_image umbra_scene umbra_pack umbra_backend umbra_reference umbra_cache
-               umbra_vulkan umbra_cli umbra)
+               umbra_vulkan umbra_regions umbra_cli umbra)
   umbra_project_warnings(${module})
 endforeach()
 foreach(module umbra_image umbra_scene umbra_pack umbra_reference)

@@ -220,13 +220,15 @@ static_assert(offsetof(SceneUniforms, srgbToLinear) == 192);
 #endif
 
 // Push constants of one dispatch. The image is rendered in tiles (DESIGN.md "Vulkan"), into
-// a buffer that holds a band of rows [z, w) (so that no buffer exceeds
-// maxStorageBufferRange); pixel (x, y) is element (y - z) * width + x of the band.
+// a buffer that holds a band: the pixels [x, z) x [y, w) of the full image, a region's
+// columns (cli.md --region) and some of its rows, so that no buffer exceeds
+// maxStorageBufferRange. Pixel (px, py) is element (py - y) * (z - x) + (px - x) of the band.
 struct TileConstants {
-    ivec4 origin;  // xy = the tile's first pixel, z = the band's first row, w = its end row
+    ivec4 origin;  // xy = the tile's first pixel of the full image
+    ivec4 band;    // xy = the band's first pixel, zw = its end column and end row
 };
 #ifdef __cplusplus
-static_assert(sizeof(TileConstants) == 16);
+static_assert(sizeof(TileConstants) == 32);
 #endif
 
 struct Sphere {

@@ -306,14 +306,15 @@ void countRays(uint n) {
     if (before + n < before) atomicAdd(counter.rays.y, 1u);
 }
 
-// One invocation per pixel of the tile; the image buffer holds the rows [z, w) of the band
-// (layout.h TileConstants). No early return: every invocation must reach both barriers.
+// One invocation per pixel of the tile; the image buffer holds the band of pixels
+// tile.band (layout.h TileConstants). No early return: every invocation must reach both
+// barriers.
 void main() {
     if (gl_LocalInvocationIndex == 0u) workgroupRays = 0u;
     barrier();
     ivec2 pixel = tile.origin.xy + ivec2(gl_GlobalInvocationID.xy);
-    if (pixel.x < scene.image.x && pixel.y < tile.origin.w) {
-        int index = (pixel.y - tile.origin.z) * scene.image.x + pixel.x;
+    if (pixel.x < tile.band.z && pixel.y < tile.band.w) {
+        int index = (pixel.y - tile.band.y) * (tile.band.z - tile.band.x) + pixel.x - tile.band.x;
         pixels[index] = vec4(renderPixel(pixel.x, pixel.y, scene.options.x), 1.0);
         atomicAdd(workgroupRays, raysCast);
     }

@@ -61,17 +61,18 @@ add_executable(umbra_unit_tests
   unit/test_ray_count.cpp
   unit/test_backend.cpp
   unit/test_cache.cpp
-  unit/test_procedural_mesh.cpp)
+  unit/test_procedural_mesh.cpp
+  unit/test_regions.cpp)
 target_include_directories(umbra_unit_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(umbra_unit_tests PRIVATE
-  umbra_test_support umbra_test_environment Vulkan::Headers ${CMAKE_DL_LIBS})
+  umbra_test_support umbra_regions umbra_test_environment Vulkan::Headers ${CMAKE_DL_LIBS})
 target_compile_definitions(umbra_unit_tests PRIVATE
   UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 umbra_test_target(umbra_unit_tests)
 
 # The CLI as a process: exit codes, the one-line errors, output files; and the flags that
 # the commands share (umbra_cli), tested directly.
-add_executable(umbra_cli_tests cli/test_cli.cpp cli/test_faults.cpp)
+add_executable(umbra_cli_tests cli/test_cli.cpp cli/test_faults.cpp cli/test_regions.cpp)
 # GCC 12 at -O1 with the sanitizers (the asan preset) warns of a maybe-uninitialized member
 # inside libstdc++'s own std::regex, which test_cli.cpp uses to read the CLI's text back.
 set_source_files_properties(cli/test_cli.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "base/errors.h"
+
 namespace umbra {
 
 int aovConstant(Aov aov) {
@@ -48,11 +50,32 @@ std::string clockName(Clock clock) {
     return "none";
 }
 
+std::string regionText(const Region& region) {
+    return std::to_string(region.x) + "," + std::to_string(region.y) + "," +
+           std::to_string(region.width) + "," + std::to_string(region.height);
+}
+
+Region regionOf(const PackedScene& scene, const RenderSettings& settings) {
+    const Region whole{0, 0, scene.width(), scene.height()};
+    if (!settings.region) return whole;
+    const Region& region = *settings.region;
+    // Compared without adding, so that no sum can overflow.
+    if (region.x < 0 || region.y < 0 || region.width <= 0 || region.height <= 0 ||
+        region.x >= whole.width || region.y >= whole.height ||
+        region.width > whole.width - region.x || region.height > whole.height - region.y) {
+        throw InputError("--region " + regionText(region) + ": not a rectangle inside the " +
+                         std::to_string(whole.width) + "x" + std::to_string(whole.height) +
+                         " image");
+    }
+    return region;
+}
+
 Image Backend::render(const PackedScene& scene, const RenderSettings& settings,
                       RenderStats* stats) {
     RenderStats own;
     RenderStats& out = stats ? *stats : own;
     out = RenderStats{};
+    regionOf(scene, settings);  // refuses a bad region before the backend starts
     const auto start = std::chrono::steady_clock::now();
     Image image = renderImage(scene, settings, out);
     out.total = {std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),

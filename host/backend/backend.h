@@ -4,6 +4,7 @@
 // which backend it holds.
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "image/image.h"
@@ -24,7 +25,17 @@ struct RenderSettings {
     // kept is used only by a render that says keepScene too, of the same object with the same
     // arrays (address and size); a render without it drops what was kept.
     bool keepScene = false;
+    // cli.md --region: only these pixels of the full image, returned as an image of the
+    // region's size whose pixels are the full render's there; absent: the whole image.
+    std::optional<Region> region;
 };
+
+// The pixels that `settings` asks of `scene`: its region, or the whole image. Throws
+// InputError for a region that is empty or not inside the image.
+Region regionOf(const PackedScene& scene, const RenderSettings& settings);
+
+// "X,Y,W,H", as --region writes it.
+std::string regionText(const Region& region);
 
 // The gpu::kAov* constant of the shaders.
 int aovConstant(Aov aov);

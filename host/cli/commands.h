@@ -23,6 +23,8 @@ Command addRenderCommand(CLI::App& app);
 Command addCompareCommand(CLI::App& app);
 Command addDevicesCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
+Command addPlanCommand(CLI::App& app);
+Command addAssembleCommand(CLI::App& app);
 
 // What SCENE may be, for each command's help (cli.md).
 inline constexpr const char* kSceneHelp = "a .json scene, or a .gltf / .glb / .obj model";

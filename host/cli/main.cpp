@@ -14,7 +14,7 @@
 
 namespace {
 
-const std::string kCommands = "render, compare, bench, devices";
+const std::string kCommands = "render, compare, bench, devices, plan, assemble";
 const std::string kNoCommand =
     "no command given; commands: " + kCommands + " (umbra --help for more)";
 
@@ -68,6 +68,8 @@ int main(int argc, char** argv) {
         {"compare", cli::addCompareCommand(app)},
         {"bench", cli::addBenchCommand(app)},
         {"devices", cli::addDevicesCommand(app)},
+        {"plan", cli::addPlanCommand(app)},
+        {"assemble", cli::addAssembleCommand(app)},
     };
 
     // CLI11 would call a misspelt command a missing one; name it instead.

@@ -1,4 +1,5 @@
 // `umbra render` (cli.md): load, override, pack, render on a backend, write.
+#include <charconv>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include "cli/progress.h"
 #include "image/write.h"
 #include "pack/pack.h"
+#include "regions/part.h"
 
 namespace umbra::cli {
 
@@ -25,6 +27,7 @@ struct RenderOptions {
     GltfFlags gltf;
     std::optional<std::string> encoding;
     std::optional<std::string> aov;
+    std::optional<std::string> region;  // X,Y,W,H
     GpuFlags gpu;
     unsigned threads = 0;
     bool quiet = false;
@@ -37,6 +40,26 @@ const std::map<std::string, Aov> kAovNames = {
     {"primitive", Aov::Primitive},
     {"shadow", Aov::Shadow},
 };
+
+// --region X,Y,W,H: four integers, the size positive; whether it lies inside the image is
+// checked once the image's size is known (regionOf).
+Region parseRegion(const std::string& text) {
+    Region region;
+    int* fields[] = {&region.x, &region.y, &region.width, &region.height};
+    const char* at = text.data();
+    const char* end = text.data() + text.size();
+    for (std::size_t i = 0; i < std::size(fields); ++i) {
+        const auto [next, error] = std::from_chars(at, end, *fields[i]);
+        const bool last = i + 1 == std::size(fields);
+        if (error != std::errc() || next == at || (last ? next != end : next == end || *next != ',')) {
+            throw InputError("--region " + text + ": expected X,Y,W,H (four integers)");
+        }
+        at = next + 1;
+    }
+    if (region.x < 0 || region.y < 0 || region.width <= 0 || region.height <= 0)
+        throw InputError("--region " + text + ": X and Y must be >= 0, W and H > 0");
+    return region;
+}
 
 std::filesystem::path outputPath(const RenderOptions& options) {
     if (!options.output.empty()) return options.output;
@@ -54,6 +77,14 @@ int runRender(const CLI::App& command, const RenderOptions& options) {
                          output.extension().string() + "\" (use .png, .ppm or .pfm)");
     }
     checkOutputFile(output);
+    const std::optional<Region> region =
+        options.region ? std::optional(parseRegion(*options.region)) : std::nullopt;
+    if (region && options.aov == "depth" && isEightBitExtension(output)) {
+        // toEightBit scales depth by the image's largest t, which a region does not know.
+        throw InputError("--region with --aov depth needs a .pfm output: 8-bit depth is scaled "
+                         "by the whole image's largest t (assemble PFM parts into the 8-bit image)");
+    }
+    if (region) checkOutputFile(sidecarPath(output));
     warnUnusedFlags(command, options.backend, options.quiet);
     Scene scene = loadSceneOrDefault(options.scene, options.quiet, options.gltf.options);
     options.overrides.applyTo(scene);
@@ -71,9 +102,12 @@ int runRender(const CLI::App& command, const RenderOptions& options) {
 
     RenderSettings settings;
     settings.aov = options.aov ? kAovNames.at(*options.aov) : Aov::None;
+    settings.region = region;
+    const Region pixels = regionOf(packed, settings);  // a region outside the image: exit 2 now
 
     Image image;
     std::string backend;
+    std::string device;
     {
         ProgressLine progress("umbra: rendering", options.quiet);
         settings.progress = progress.callback();
@@ -81,16 +115,36 @@ int runRender(const CLI::App& command, const RenderOptions& options) {
             makeBackend(options.backend, options.gpu, options.threads);
         RenderStats stats;
         image = renderer->render(packed, settings, &stats);
-        backend = renderer->device();
+        device = renderer->device();
+        backend = device;
         if (stats.shader.clock == Clock::Device) {
             backend += ", shader " + secondsText(stats.shader.seconds) + " (" +
                        clockName(stats.shader.clock) + ")";
         }
     }
-    writeImage(image, output, scene.encoding);
+    if (region) {
+        PartInfo part;
+        part.render = renderFingerprint(packed, settings.aov, scene.encoding);
+        part.width = packed.width();
+        part.height = packed.height();
+        part.region = pixels;
+        part.aov = settings.aov;
+        part.encoding = scene.encoding;
+        part.scene = options.scene.empty() ? "the built-in default scene" : options.scene;
+        part.backend = options.backend;
+        part.device = device;
+        part.umbraVersion = UMBRA_VERSION;
+        writePart(image, output, part);
+    } else {
+        writeImage(image, output, scene.encoding);
+    }
     const std::chrono::duration<double> seconds = std::chrono::steady_clock::now() - start;
     if (!options.quiet) {
         std::cout << "wrote " << output.string() << " (" << image.width << "x" << image.height
+                  << (region ? " region " + regionText(pixels) + " of " +
+                                   std::to_string(packed.width()) + "x" +
+                                   std::to_string(packed.height())
+                             : std::string())
                   << ", " << scene.samples << (scene.samples == 1 ? " sample" : " samples") << ", "
                   << backend << ", total " << secondsText(seconds.count()) << ")\n";
     }
@@ -119,6 +173,9 @@ Command addRenderCommand(CLI::App& app) {
         ->add_option("--aov", options->aov,
                      "write a debug output instead: depth, normal, primitive or shadow")
         ->check(CLI::IsMember({"depth", "normal", "primitive", "shadow"}));
+    render->add_option("--region", options->region,
+                       "X,Y,W,H: render only that rectangle of the full image (row 0 at the top), "
+                       "with a sidecar OUT.json for umbra assemble");
     options->gpu.addTo(*render);
     render->add_option("--threads", options->threads, "CPU reference threads (default: every core)")
         ->check(CLI::Range(0u, 1024u));

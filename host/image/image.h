@@ -18,6 +18,15 @@ enum class ImageKind {
     Shadow,     // fraction of lights visible
 };
 
+// A rectangle of an image's pixels (cli.md --region): (x, y) its first pixel, row 0 at the top.
+struct Region {
+    int x = 0;
+    int y = 0;
+    int width = 0;
+    int height = 0;
+    bool operator==(const Region&) const = default;
+};
+
 struct Image {
     int width = 0;
     int height = 0;

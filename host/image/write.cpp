@@ -130,20 +130,17 @@ void collectBytes(void* context, void* data, int size) {
     bytes->insert(bytes->end(), begin, begin + size);
 }
 
-void writePng(TemporaryFile& out, const Image& image, Encoding encoding, const fs::path& file) {
-    const std::vector<std::uint8_t> rgb = toEightBit(image, encoding);
+void writePng(TemporaryFile& out, const std::vector<std::uint8_t>& rgb, int width, int height,
+              const fs::path& file) {
     std::vector<std::uint8_t> png;
-    if (stbi_write_png_to_func(collectBytes, &png, image.width, image.height, 3, rgb.data(),
-                               image.width * 3) == 0)
+    if (stbi_write_png_to_func(collectBytes, &png, width, height, 3, rgb.data(), width * 3) == 0)
         failWrite(file, "PNG encoding failed");
     out.write(png.data(), png.size());
 }
 
 // Binary PPM (P6), maxval 255.
-void writePpm(TemporaryFile& out, const Image& image, Encoding encoding) {
-    const std::vector<std::uint8_t> rgb = toEightBit(image, encoding);
-    out.write("P6\n" + std::to_string(image.width) + " " + std::to_string(image.height) +
-              "\n255\n");
+void writePpm(TemporaryFile& out, const std::vector<std::uint8_t>& rgb, int width, int height) {
+    out.write("P6\n" + std::to_string(width) + " " + std::to_string(height) + "\n255\n");
     out.write(rgb.data(), rgb.size());
 }
 
@@ -176,6 +173,11 @@ bool isImageExtension(const fs::path& file) {
     return formatOf(file).has_value();
 }
 
+bool isEightBitExtension(const fs::path& file) {
+    const std::optional<Format> format = formatOf(file);
+    return format && *format != Format::Pfm;
+}
+
 void writeImage(const Image& image, const fs::path& file, Encoding encoding) {
     const std::optional<Format> format = formatOf(file);
     if (!format)
@@ -189,18 +191,35 @@ void writeImage(const Image& image, const fs::path& file, Encoding encoding) {
 
     // shading.md §5: 8-bit images clamp to [0, 1] before encoding (toEightBit), and the
     // encoding is for colour only; PFM holds the floats as they are.
-    TemporaryFile out(file);
-    switch (*format) {
-        case Format::Png:
-            writePng(out, image, encoding, file);
-            break;
-        case Format::Ppm:
-            writePpm(out, image, encoding);
-            break;
-        case Format::Pfm:
-            writePfm(out, image);
-            break;
+    if (*format != Format::Pfm) {
+        writeEightBitImage(toEightBit(image, encoding), image.width, image.height, file);
+        return;
     }
+    TemporaryFile out(file);
+    writePfm(out, image);
+    out.commit();
+}
+
+void writeEightBitImage(const std::vector<std::uint8_t>& rgb, int width, int height,
+                        const fs::path& file) {
+    const std::optional<Format> format = formatOf(file);
+    if (!format || *format == Format::Pfm)
+        throw InputError(file.string() + ": 8-bit pixels are written as .png or .ppm");
+    if (width <= 0 || height <= 0) failWrite(file, "the image is empty");
+    if (rgb.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3)
+        throw std::logic_error("writeEightBitImage: byte count does not match width * height * 3");
+    TemporaryFile out(file);
+    if (*format == Format::Png) {
+        writePng(out, rgb, width, height, file);
+    } else {
+        writePpm(out, rgb, width, height);
+    }
+    out.commit();
+}
+
+void writeTextFile(const std::string& text, const fs::path& file) {
+    TemporaryFile out(file);
+    out.write(text);
     out.commit();
 }
 

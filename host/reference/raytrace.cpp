@@ -205,12 +205,14 @@ std::string ReferenceRenderer::device() const {
 Image ReferenceRenderer::renderImage(const PackedScene& scene, const RenderSettings& settings,
                                      RenderStats& stats) {
     const auto start = std::chrono::steady_clock::now();
-    Image image(scene.width(), scene.height(), imageKindOf(settings.aov));
+    const Region region = regionOf(scene, settings);
+    Image image(region.width, region.height, imageKindOf(settings.aov));
     const int aov = aovConstant(settings.aov);
     const unsigned threads = std::min<unsigned>(threads_, static_cast<unsigned>(image.height));
 
     // Rows are handed out one at a time; every pixel depends only on the scene, so the
-    // order (and the thread count) cannot change the result.
+    // order (and the thread count) cannot change the result. Image pixel (x, y) is the full
+    // image's pixel (region.x + x, region.y + y).
     std::atomic<int> nextRow{0};
     std::atomic<std::uint64_t> rays{0};
     auto work = [&](bool reportProgress) {
@@ -219,7 +221,7 @@ Image ReferenceRenderer::renderImage(const PackedScene& scene, const RenderSetti
             for (int x = 0; x < image.width; ++x) {
                 // raytrace.comp main(): raysCast starts at 0 in every invocation.
                 reference::raysCast = 0;
-                image.at(x, y) = reference::renderPixel(scene, x, y, aov);
+                image.at(x, y) = reference::renderPixel(scene, region.x + x, region.y + y, aov);
                 threadRays += reference::raysCast;
             }
             if (reportProgress && settings.progress) {

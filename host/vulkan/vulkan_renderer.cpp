@@ -261,7 +261,7 @@ struct VulkanRenderer::Impl {
     // The steps of one render, in order.
     std::vector<SceneArray> sceneArrays(const PackedScene& scene) const;  // kBindings' order
     Banding bandingFor(int width, int height) const;
-    Tiling tilingFor(const PackedScene& scene) const;
+    Tiling tilingFor(const PackedScene& scene, const Region& region) const;
     const vk::raii::Pipeline& pipelineFor(const PackedScene& scene);
     vk::raii::Pipeline makePipeline(const SceneShape& shape) const;
     void checkMemory(std::span<const SceneArray> arrays, const Banding& banding) const;
@@ -271,8 +271,8 @@ struct VulkanRenderer::Impl {
     Descriptors bindDescriptors(const RenderBuffers& buffers) const;
     Timing dispatchTile(const vk::raii::Pipeline& pipeline, const Descriptors& descriptors,
                         const gpu::TileConstants& tile, int width, int height);
-    Timing readBand(const RenderBuffers& buffers, int bandStart, int bandEnd, bool last,
-                    Image& image);
+    Timing readBand(const RenderBuffers& buffers, const Region& region, int bandStart,
+                    int bandEnd, bool last, Image& image);
     std::uint64_t raysCounted(const RenderBuffers& buffers) const;
 
     void checkOptions() const;
@@ -473,7 +473,7 @@ int likelyRaysPerSample(const PackedScene& scene) {
 
 }  // namespace
 
-Tiling VulkanRenderer::Impl::tilingFor(const PackedScene& scene) const {
+Tiling VulkanRenderer::Impl::tilingFor(const PackedScene& scene, const Region& region) const {
     const double samplesPerSide =
         scene.uniforms.image.z * std::sqrt(static_cast<double>(likelyRaysPerSample(scene)));
     const int tileSize = cpuDevice ? kCpuDeviceTileSize : kTileSize;
@@ -481,8 +481,8 @@ Tiling VulkanRenderer::Impl::tilingFor(const PackedScene& scene) const {
     Tiling tiling;
     tiling.width = std::max(1, side / options.workgroupWidth) * options.workgroupWidth;
     tiling.height = std::max(1, side / options.workgroupHeight) * options.workgroupHeight;
-    tiling.total = ((scene.width() + tiling.width - 1) / tiling.width) *
-                   ((scene.height() + tiling.height - 1) / tiling.height);
+    tiling.total = ((region.width + tiling.width - 1) / tiling.width) *
+                   ((region.height + tiling.height - 1) / tiling.height);
     return tiling;
 }
 
@@ -647,10 +647,10 @@ Timing VulkanRenderer::Impl::dispatchTile(const vk::raii::Pipeline& pipeline,
     return {secondsSince(start), Clock::Host};
 }
 
-// Copies rows bandStart..bandEnd of the image band into `image`; with the last band, the
-// ray counter too.
-Timing VulkanRenderer::Impl::readBand(const RenderBuffers& buffers, int bandStart, int bandEnd,
-                                      bool last, Image& image) {
+// Copies rows bandStart..bandEnd (of the full image) of the image band into `image`, the
+// image of `region`; with the last band, the ray counter too.
+Timing VulkanRenderer::Impl::readBand(const RenderBuffers& buffers, const Region& region,
+                                      int bandStart, int bandEnd, bool last, Image& image) {
     const auto start = std::chrono::steady_clock::now();
     const int width = image.width;
     const vk::DeviceSize bytes =
@@ -669,7 +669,8 @@ Timing VulkanRenderer::Impl::readBand(const RenderBuffers& buffers, int bandStar
     const auto* pixels = static_cast<const glm::vec4*>(buffers.bandReadback.mapped);
     for (int y = bandStart; y < bandEnd; ++y) {
         for (int x = 0; x < width; ++x) {
-            image.at(x, y) = glm::vec3(pixels[static_cast<std::size_t>(y - bandStart) * width + x]);
+            image.at(x, y - region.y) =
+                glm::vec3(pixels[static_cast<std::size_t>(y - bandStart) * width + x]);
         }
     }
     return {secondsSince(start), Clock::Host};
@@ -726,13 +727,12 @@ double VulkanRenderer::Impl::elapsedSeconds() const {
 
 Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSettings& settings,
                                    RenderStats& stats) {
-    const int width = scene.width();
-    const int height = scene.height();
-    Image image(width, height, imageKindOf(settings.aov));
+    const Region region = regionOf(scene, settings);
+    Image image(region.width, region.height, imageKindOf(settings.aov));
     const std::vector<SceneArray> arrays = sceneArrays(scene);
-    const Banding banding = bandingFor(width, height);
+    const Banding banding = bandingFor(region.width, region.height);
     checkMemory(arrays, banding);
-    const Tiling tiling = tilingFor(scene);
+    const Tiling tiling = tilingFor(scene, region);
     const vk::raii::Pipeline& pipeline = pipelineFor(scene);
 
     gpu::SceneUniforms uniforms = scene.uniforms;
@@ -752,15 +752,18 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
         stats.upload = upload(buffers, uniforms, arrays, !reuse);
 
         // Tiles, band by band; each band read back before the next.
+        const int columnEnd = region.x + region.width;
+        const int rowEnd = region.y + region.height;
         int tilesDone = 0;
-        for (int bandStart = 0; bandStart < height; bandStart += banding.rows) {
-            const int bandEnd = std::min(height, bandStart + banding.rows);
+        for (int bandStart = region.y; bandStart < rowEnd; bandStart += banding.rows) {
+            const int bandEnd = std::min(rowEnd, bandStart + banding.rows);
             for (int y = bandStart; y < bandEnd; y += tiling.height) {
-                for (int x = 0; x < width; x += tiling.width) {
-                    const gpu::TileConstants tile{glm::ivec4(x, y, bandStart, bandEnd)};
+                for (int x = region.x; x < columnEnd; x += tiling.width) {
+                    const gpu::TileConstants tile{glm::ivec4(x, y, 0, 0),
+                                                  glm::ivec4(region.x, bandStart, columnEnd, bandEnd)};
                     accumulate(stats.shader,
                                dispatchTile(pipeline, descriptors, tile,
-                                            std::min(tiling.width, width - x),
+                                            std::min(tiling.width, columnEnd - x),
                                             std::min(tiling.height, bandEnd - y)));
                     if (settings.progress) {
                         settings.progress(std::min(1.0, double(++tilesDone) / tiling.total));
@@ -769,7 +772,7 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
                 }
             }
             accumulate(stats.readback,
-                       readBand(buffers, bandStart, bandEnd, bandEnd == height, image));
+                       readBand(buffers, region, bandStart, bandEnd, bandEnd == rowEnd, image));
         }
         stats.rays = raysCounted(buffers);
         if (!settings.keepScene) kept.reset();
