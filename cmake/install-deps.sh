@@ -19,6 +19,9 @@ packages=(
   libxxhash-dev
   # the fuzz preset (tests/fuzz): clang with its sanitizer runtimes and libFuzzer
   clang-14 libclang-rt-14-dev libfuzzer-14-dev
+  # tests/slurm: a one-node Slurm cluster (controller, node daemon, sbatch/squeue), its munge
+  # authentication, and jq for the parity sweep's summary
+  slurmctld slurmd slurm-client munge jq
 )
 
 missing=()
