@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Renders an animation on a Slurm cluster, one frame per array task (render-frames.sbatch).
+# The frame times come from one `umbra plan --frames` here, so the times are umbra's (its
+# --fps/--start rules, the animation's length) and not re-derived in shell arithmetic.
+# FRAMES_DIR must be on a file system every node sees.
+#
+#   tools/slurm/submit-frames.sh SCENE FRAMES FRAMES_DIR [RENDER_ARGS...]
+#
+# RENDER_ARGS (--width, --height, --samples, --animation K, ...) go to `umbra plan` and to every
+# frame (not --time: the plan gives each frame its own). Prints the array's job id on stdout.
+# Environment: UMBRA, UMBRA_BACKEND, UMBRA_CPUS as for submit-render.sh; UMBRA_START (the first
+# frame's time, plan's --time, default 0) and UMBRA_FPS (plan's --fps, default 24);
+# UMBRA_FRAME_FORMAT=png|ppm|pfm.
+set -euo pipefail
+
+die() { echo "submit-frames: $*" >&2; exit 2; }
+
+[ $# -ge 3 ] || die "usage: submit-frames.sh SCENE FRAMES FRAMES_DIR [RENDER_ARGS...]"
+scene=$1 count=$2 frames=$3
+shift 3
+[[ $count =~ ^[1-9][0-9]*$ ]] || die "FRAMES must be a positive integer, not '$count'"
+[ -e "$scene" ] || die "no scene $scene"
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+umbra=${UMBRA:-umbra}
+backend=${UMBRA_BACKEND:-gpu}
+command -v "$umbra" >/dev/null || die "no umbra binary '$umbra' (set UMBRA)"
+command -v sbatch >/dev/null || die "no sbatch on PATH"
+
+case $backend in
+  gpu) resources=(--gres=gpu:1) ;;
+  cpu) resources=(--cpus-per-task="${UMBRA_CPUS:-1}") ;;
+  *) die "UMBRA_BACKEND must be gpu or cpu, not '$backend'" ;;
+esac
+# The first frame's time is always given: plan's --animation K needs a --time beside it.
+plan_args=(--time "${UMBRA_START:-0}")
+[ -z "${UMBRA_FPS:-}" ] || plan_args+=(--fps "$UMBRA_FPS")
+
+absolute() { case $1 in /*) echo "$1" ;; *) echo "$PWD/$1" ;; esac }
+scene=$(absolute "$scene") frames=$(absolute "$frames")
+case $umbra in */*) umbra=$(absolute "$umbra") ;; esac
+
+mkdir -p "$frames/logs"
+plan=$frames/plan.txt
+"$umbra" plan "$scene" --frames "$count" "${plan_args[@]}" "$@" >"$plan.tmp" || die "umbra plan failed"
+mv "$plan.tmp" "$plan"
+lines=$(grep -c . "$plan") || true
+[ "$lines" -eq "$count" ] || die "umbra plan printed $lines lines for $count frames"
+
+export UMBRA=$umbra UMBRA_BACKEND=$backend
+array=$(sbatch --parsable --array="0-$((count - 1))" "${resources[@]}" \
+  --output="$frames/logs/frame_%A_%a.log" \
+  "$here/render-frames.sbatch" "$scene" "$plan" "$frames" "$@") || die "sbatch of the frame array failed"
+array=${array%%;*}
+
+echo "submit-frames: $count frames in job $array -> $frames" >&2
+echo "$array"
