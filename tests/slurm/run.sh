@@ -8,8 +8,9 @@
 #   - the same through the GPU flavour (--gres=gpu:1 on a fake gres, lavapipe underneath)
 #     assembles into an image of the right size;
 #   - a parity sweep's summary says what `umbra compare --json` says on each scene directly;
-#   - a sweep over a broken scene fails its task and its summary (afterany) visibly, while the
-#     good scene beside it is still reported;
+#   - a sweep over a broken scene fails its task and its summary (afterany) visibly, while a
+#     disagreement beside it (compare exits 1 under a bound of 0) is reported and fails nothing;
+#   - a region task that fails leaves its assembly (afterok) cancelled, never run;
 #   - an animation, one frame per task, equals `umbra render --time T` frame by frame.
 # The cluster is stopped, every daemon by its pid file, however the test ends.
 #
@@ -164,7 +165,7 @@ slurmd -f "$tmp/slurm.conf" -N "$node" || die "slurmd did not start: $(tail -n 1
 
 diagnose() {
   echo "--- squeue" >&2; squeue >&2 || true
-  echo "--- scontrol show job" >&2; scontrol show job >&2 || true
+  echo "--- scontrol show job" >&2; scontrol show job -o >&2 || true
   echo "--- jobcomp (sacct has no database here)" >&2; cat "$tmp/log/jobcomp.log" >&2 2>/dev/null || true
   echo "--- sinfo" >&2; sinfo -R >&2 || true
   echo "--- slurmctld.log" >&2; tail -n 30 "$tmp/log/slurmctld.log" >&2 || true
@@ -208,8 +209,20 @@ read -r sweep_array sweep_summary < <(UMBRA_GRES='' \
 mkdir -p "$tmp/broken-scenes"
 echo '{"camera": "not a camera"}' >"$tmp/broken-scenes/broken.json"
 cp scenes/sphere-shadow.json "$tmp/broken-scenes/good.json"
+# A mean difference below 0 levels is never met: the good scene disagrees, even at 0.
+broken_args=("${compare_args[@]}" --max-mad 0)
 read -r broken_array broken_summary < <(UMBRA_GRES='' \
-  "$tools/submit-parity.sh" "$tmp/broken-scenes" 2 "$work/broken" "${compare_args[@]}")
+  "$tools/submit-parity.sh" "$tmp/broken-scenes" 2 "$work/broken" "${broken_args[@]}")
+
+# An umbra whose second region task fails, as a node going bad would.
+cat >"$tmp/flaky-umbra" <<FLAKY
+#!/usr/bin/env bash
+[ "\${SLURM_ARRAY_TASK_ID:-}" != 1 ] || { echo "umbra: flaky task" >&2; exit 1; }
+exec "$umbra" "\$@"
+FLAKY
+chmod +x "$tmp/flaky-umbra"
+read -r flaky_array flaky_assembly < <(UMBRA="$tmp/flaky-umbra" UMBRA_BACKEND=cpu \
+  "$tools/submit-render.sh" "$region_scene" 2 "$work/flaky/image.png" "${region_args[@]}")
 
 frames_scene=scenes/models/gltf/Fox/glTF/Fox.gltf
 frames_args=(--width 48 --height 32 --samples 1)
@@ -217,7 +230,8 @@ frames_array=$(UMBRA_BACKEND=cpu UMBRA_CPUS=1 UMBRA_FPS=2 \
   "$tools/submit-frames.sh" "$frames_scene" 3 "$work/frames" "${frames_args[@]}")
 
 for job in "$png_array" "$png_assembly" "$ppm_array" "$ppm_assembly" "$gpu_array" "$gpu_assembly" \
-  "$sweep_array" "$sweep_summary" "$broken_array" "$broken_summary" "$frames_array"; do
+  "$sweep_array" "$sweep_summary" "$broken_array" "$broken_summary" "$flaky_array" "$flaky_assembly" \
+  "$frames_array"; do
   [[ $job =~ ^[0-9]+$ ]] || fail "a submit script printed '$job', not a job id"
 done
 
@@ -246,6 +260,9 @@ expect_state "$sweep_array" COMPLETED "parity sweep"
 expect_state "$sweep_summary" COMPLETED "its summary"
 expect_state "$broken_array" "COMPLETED FAILED" "sweep with a broken scene: one task fails"
 expect_state "$broken_summary" FAILED "its summary: runs (afterany) and fails"
+expect_state "$flaky_array" "COMPLETED FAILED" "regions with a failing task"
+expect_state "$flaky_assembly" CANCELLED "their assembly: never run"
+[ ! -e "$work/flaky/image.png" ] || fail "an image was assembled from a failed region render"
 expect_state "$frames_array" COMPLETED "animation frames"
 
 # --- the results against one machine ------------------------------------------------------
@@ -257,34 +274,46 @@ for format in png ppm; do
     fail "the assembled $format differs from a single render"
 done
 
+for log in "$work/gpu/image.png.slurm/logs"/region_*.log; do
+  grep -q '(GPU 0)' "$log" || fail "the GPU region task of $log was given no GPU by Slurm"
+done
 # PNG: width and height are the big-endian words at bytes 16 and 20 (IHDR).
 png_size=$(od -An -tu1 -j16 -N8 "$work/gpu/image.png" | xargs)
 [ "$png_size" = "0 0 0 96 0 0 0 64" ] || fail "the GPU image's IHDR size bytes are '$png_size', not 96x64"
 
-# The sweep: agreement count, and every disagreement with compare's own figures.
-summary=$work/parity/summary.json
-mapfile -t scenes < "$work/parity/scenes.txt"
-[ "$(jq .scenes "$summary")" -eq "${#scenes[@]}" ] || fail "the summary counts $(jq .scenes "$summary") scenes, not ${#scenes[@]}"
-[ "$(jq '.failed | length' "$summary")" -eq 0 ] || fail "the sweep failed on: $(jq -c .failed "$summary")"
-agree=0 disagree='[]'
-for scene in "${scenes[@]}"; do
-  status=0
-  direct=$("$umbra" compare "$scene" --json "${compare_args[@]}") || status=$?
-  case $status in
-    0) agree=$((agree + 1)) ;;
-    1) disagree=$(jq -c --argjson r "$direct" '. + [$r | {scene, largestDifference, meanAbsoluteDifference, pixelsOverTwo, shareOverTwo, psnr}]' <<<"$disagree") ;;
-    *) fail "umbra compare $scene exited $status" ;;
-  esac
-done
-[ "$(jq .agree "$summary")" -eq "$agree" ] || fail "the summary says $(jq .agree "$summary") agree, compare says $agree"
-ours=$(jq -c '[.disagree[] | {scene, largestDifference, meanAbsoluteDifference, pixelsOverTwo, shareOverTwo, psnr}]' "$summary")
-[ "$ours" = "$disagree" ] || fail "the summary's disagreements $ours are not compare's $disagree"
-
-broken=$work/broken/summary.json
-[ -f "$broken" ] || fail "the broken sweep's summary was not written"
-jq -e '.agree == 1 and (.failed | length) == 1 and (.failed[0].scene | endswith("broken.json"))
-  and (.failed[0].error | startswith("exit 2"))' "$broken" >/dev/null ||
-  fail "the broken sweep's summary is $(jq -c . "$broken")"
+# A sweep's summary against `umbra compare --json` run here on each of its scenes: the agree
+# count, every disagreement with compare's own figures, and the scenes compare cannot do.
+check_summary() {
+  local out=$1 summary=$1/summary.json scene status direct agree=0 disagree='[]' failed='[]' ours
+  shift
+  [ -f "$summary" ] || fail "no summary $summary"
+  mapfile -t scenes <"$out/scenes.txt"
+  [ "$(jq .scenes "$summary")" -eq "${#scenes[@]}" ] ||
+    fail "$summary counts $(jq .scenes "$summary") scenes, not ${#scenes[@]}"
+  for scene in "${scenes[@]}"; do
+    status=0
+    direct=$("$umbra" compare "$scene" --json "$@" 2>/dev/null) || status=$?
+    case $status in
+      0) agree=$((agree + 1)) ;;
+      1) disagree=$(jq -c --argjson r "$direct" '. + [$r | {scene, largestDifference,
+           meanAbsoluteDifference, pixelsOverTwo, shareOverTwo, psnr}]' <<<"$disagree") ;;
+      *) failed=$(jq -c --arg s "$scene" --arg e "exit $status" '. + [{scene: $s, error: $e}]' <<<"$failed") ;;
+    esac
+  done
+  [ "$(jq .agree "$summary")" -eq "$agree" ] || fail "$summary says $(jq .agree "$summary") agree, compare says $agree"
+  ours=$(jq -c '[.disagree[] | {scene, largestDifference, meanAbsoluteDifference, pixelsOverTwo, shareOverTwo, psnr}]' "$summary")
+  [ "$ours" = "$disagree" ] || fail "$summary's disagreements $ours are not compare's $disagree"
+  # The sweep's error line is "exit N: umbra's last line"; compare here gives the "exit N".
+  ours=$(jq -c '[.failed[] | {scene, error: (.error | split(":")[0])}]' "$summary")
+  [ "$ours" = "$failed" ] || fail "$summary's failures $ours are not compare's $failed"
+  echo "slurm test: $out: $agree agree, $(jq length <<<"$disagree") disagree, $(jq length <<<"$failed") failed, as compare says" >&2
+}
+check_summary "$work/parity" "${compare_args[@]}"
+check_summary "$work/broken" "${broken_args[@]}"
+jq -e '.disagree | length == 1' "$work/broken/summary.json" >/dev/null ||
+  fail "the broken sweep should have one disagreement: $(jq -c . "$work/broken/summary.json")"
+jq -e '.failed | length == 1' "$work/broken/summary.json" >/dev/null ||
+  fail "the broken sweep should have one failure: $(jq -c . "$work/broken/summary.json")"
 
 mapfile -t times < "$work/frames/plan.txt"
 [ "${#times[@]}" -eq 3 ] || fail "the frame plan has ${#times[@]} lines, not 3"
@@ -296,4 +325,4 @@ for ((k = 0; k < 3; k++)); do
 done
 
 passed=true
-echo "slurm test: passed (regions CPU and GPU, parity $agree/${#scenes[@]} agree, broken sweep reported, 3 frames)" >&2
+echo "slurm test: passed (regions on CPU and GPU, a failed region never assembled, two parity sweeps, 3 frames)" >&2

@@ -40,5 +40,6 @@ esac
 
 mkdir -p "$frames"
 frame=$(printf '%s/frame_%04d.%s' "$frames" "$task" "$format")
-echo "render-frames: task $task on $(hostname): $scene ${task_args[*]} -> $frame" >&2
+# Which GPU Slurm handed out (SLURM_JOB_GPUS is unset without --gres), for the log.
+echo "render-frames: task $task on $(hostname)${SLURM_JOB_GPUS:+ (GPU $SLURM_JOB_GPUS)}: $scene ${task_args[*]} -> $frame" >&2
 exec "$umbra" render "$scene" "$@" "${task_args[@]}" "${backend_args[@]}" -q -o "$frame"

@@ -46,5 +46,6 @@ esac
 
 mkdir -p "$parts"
 part=$(printf '%s/part_%04d.%s' "$parts" "$task" "$format")
-echo "render-region: task $task on $(hostname): $scene ${task_args[*]} -> $part" >&2
+# Which GPU Slurm handed out (SLURM_JOB_GPUS is unset without --gres), for the log.
+echo "render-region: task $task on $(hostname)${SLURM_JOB_GPUS:+ (GPU $SLURM_JOB_GPUS)}: $scene ${task_args[*]} -> $part" >&2
 exec "$umbra" render "$scene" "$@" "${task_args[@]}" "${backend_args[@]}" -q -o "$part"
