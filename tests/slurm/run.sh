@@ -171,9 +171,9 @@ diagnose() {
   echo "--- slurmctld.log" >&2; tail -n 30 "$tmp/log/slurmctld.log" >&2 || true
   echo "--- slurmd.log" >&2; tail -n 30 "$tmp/log/slurmd.log" >&2 || true
   local log
-  for log in $(find "$tmp/work" -name '*.log' 2>/dev/null); do
+  while IFS= read -r log; do
     echo "--- $log" >&2; cat "$log" >&2
-  done
+  done < <(find "$tmp/work" -name '*.log' 2>/dev/null)
 }
 fail() { echo "slurm test: $*" >&2; diagnose; exit 1; }
 
