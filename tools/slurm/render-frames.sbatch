@@ -2,7 +2,7 @@
 #SBATCH --job-name=umbra-frames
 #SBATCH --ntasks=1
 # One task of a job array that renders an animation, one frame per task: task K renders at the
-# time on line K+1 of a plan written by `umbra plan SCENE --frames F [--fps R] [--start S]`
+# time on line K+1 of a plan written by `umbra plan SCENE --frames F [--fps R] [--time START]`
 # (submit-frames.sh writes it and submits this). Frames are independent, so there is nothing to
 # assemble: frame_0000.png, frame_0001.png, ... are the result, ready for an encoder, and a
 # failed frame is rerun alone with sbatch --array=K.
