@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Renders an animation on a Slurm cluster, one frame per array task (render-frames.sbatch).
 # The frame times come from one `umbra plan --frames` here, so the times are umbra's (its
-# --fps/--start rules, the animation's length) and not re-derived in shell arithmetic.
+# --fps and --time arithmetic), not re-derived in shell.
 # FRAMES_DIR must be on a file system every node sees.
 #
 #   tools/slurm/submit-frames.sh SCENE FRAMES FRAMES_DIR [RENDER_ARGS...]
