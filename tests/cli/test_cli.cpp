@@ -74,7 +74,7 @@ TEST_F(Cli, NoCommandIsBadUsageListingTheCommands) {
     const Result result = run({});
     expectOneLineError(result, 2, "no command given");
     EXPECT_EQ(result.err,
-              "umbra: no command given; commands: render, compare, bench, devices (umbra --help "
+              "umbra: no command given; commands: render, compare, bench, devices, plan, assemble (umbra --help "
               "for more)\n");
 }
 
