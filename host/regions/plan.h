@@ -20,7 +20,7 @@ struct CostMap {
 
 // The cost map of `scene` over at most `cells` x `cells` cells (fewer where the image has
 // fewer pixels). Deterministic, so every task that plans gets the same regions.
-CostMap estimateCost(const PackedScene& scene, int cells = 64);
+CostMap estimateCost(const PackedScene& scene, int cells = 128);
 
 // `tasks` regions that tile the width x height image, of about equal cost by `costs`: the image
 // is cut in two across its longer side where the cost divides as the tasks do, and each side
