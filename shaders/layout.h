@@ -224,7 +224,7 @@ static_assert(offsetof(SceneUniforms, srgbToLinear) == 192);
 // columns (cli.md --region) and some of its rows, so that no buffer exceeds
 // maxStorageBufferRange. Pixel (px, py) is element (py - y) * (z - x) + (px - x) of the band.
 struct TileConstants {
-    ivec4 origin;  // xy = the tile's first pixel of the full image
+    ivec4 origin;  // xy = the tile's first pixel of the full image; zw unused
     ivec4 band;    // xy = the band's first pixel, zw = its end column and end row
 };
 #ifdef __cplusplus

@@ -1,6 +1,7 @@
 #include "backend/backend.h"
 
 #include <chrono>
+#include <utility>
 
 #include "base/errors.h"
 
@@ -20,6 +21,29 @@ int aovConstant(Aov aov) {
             return gpu::kAovShadow;
     }
     return gpu::kAovNone;
+}
+
+namespace {
+
+constexpr std::pair<Aov, const char*> kOutputNames[] = {
+    {Aov::None, "color"},         {Aov::Depth, "depth"},   {Aov::Normal, "normal"},
+    {Aov::Primitive, "primitive"}, {Aov::Shadow, "shadow"},
+};
+
+}  // namespace
+
+std::string outputName(Aov aov) {
+    for (const auto& [each, name] : kOutputNames) {
+        if (each == aov) return name;
+    }
+    return "color";
+}
+
+std::optional<Aov> aovNamed(std::string_view name) {
+    for (const auto& [aov, each] : kOutputNames) {
+        if (each == name) return aov;
+    }
+    return std::nullopt;
 }
 
 ImageKind imageKindOf(Aov aov) {

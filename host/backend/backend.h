@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "image/image.h"
 #include "pack/pack.h"
@@ -39,6 +40,11 @@ std::string regionText(const Region& region);
 
 // The gpu::kAov* constant of the shaders.
 int aovConstant(Aov aov);
+
+// What the image holds, by cli.md's --aov names: "color" for the lit colour, "depth",
+// "normal", "primitive", "shadow"; and back (nothing for another name).
+std::string outputName(Aov aov);
+std::optional<Aov> aovNamed(std::string_view name);
 
 // What the pixels of that output mean.
 ImageKind imageKindOf(Aov aov);

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <new>
 #include <system_error>
 
 #include <xxhash.h>
@@ -87,14 +88,32 @@ std::optional<fs::path> cacheFolderFromEnvironment() {
     return std::nullopt;
 }
 
-std::string hashHex(std::string_view bytes) {
-    const XXH128_hash_t hash = XXH3_128bits(bytes.data(), bytes.size());
+namespace {
+
+std::string hexOf(const XXH128_hash_t& hash) {
     static constexpr char kDigits[] = "0123456789abcdef";
     std::string hex;
     for (const std::uint64_t half : {hash.high64, hash.low64}) {
         for (int shift = 60; shift >= 0; shift -= 4) hex += kDigits[(half >> shift) & 0xf];
     }
     return hex;
+}
+
+}  // namespace
+
+std::string hashHex(std::string_view bytes) {
+    return hexOf(XXH3_128bits(bytes.data(), bytes.size()));
+}
+
+std::string hashHex(std::span<const std::string_view> pieces) {
+    XXH3_state_t* state = XXH3_createState();
+    if (state == nullptr) throw std::bad_alloc();
+    XXH3_128bits_reset(state);
+    for (const std::string_view piece : pieces)
+        XXH3_128bits_update(state, piece.data(), piece.size());
+    const XXH128_hash_t hash = XXH3_128bits_digest(state);
+    XXH3_freeState(state);
+    return hexOf(hash);
 }
 
 std::optional<std::vector<std::byte>> DiskCache::load(const std::string& name,

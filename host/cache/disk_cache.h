@@ -21,6 +21,8 @@ std::optional<std::filesystem::path> cacheFolderFromEnvironment();
 // 128 bits of XXH3 over `bytes`, as 32 hexadecimal digits: names entries, and stands for a
 // file's contents inside a key.
 std::string hashHex(std::string_view bytes);
+// The same over the pieces one after another, as if joined, without joining them.
+std::string hashHex(std::span<const std::string_view> pieces);
 
 class DiskCache {
 public:

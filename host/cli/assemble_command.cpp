@@ -26,9 +26,8 @@ int runAssemble(const AssembleOptions& options) {
     const std::vector<std::filesystem::path> parts(options.parts.begin(), options.parts.end());
     const Assembly assembly = assembleParts(parts, output);
     if (!options.quiet) {
-        std::cout << "wrote " << output.string() << " (" << assembly.width << "x"
-                  << assembly.height << " from " << parts.size()
-                  << (parts.size() == 1 ? " part" : " parts") << ")\n";
+        std::cout << "wrote " << output.string() << " (" << assembly.width << "x" << assembly.height
+                  << " from " << parts.size() << (parts.size() == 1 ? " part" : " parts") << ")\n";
     }
     return kExitOk;
 }

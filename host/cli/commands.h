@@ -84,7 +84,9 @@ struct SceneOverrides {
 struct GltfFlags {
     GltfOptions options;
 
-    void addTo(CLI::App& command);
+    // `animationNeedsTime`: --animation only with --time (umbra plan's --frames gives the
+    // times instead, and checks that itself).
+    void addTo(CLI::App& command, bool animationNeedsTime = true);
 };
 
 // The backend that --backend names: "gpu", on the device and with the shader of `gpu`, or

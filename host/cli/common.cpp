@@ -212,7 +212,7 @@ const CLI::Validator kSeconds(
 
 }  // namespace
 
-void GltfFlags::addTo(CLI::App& command) {
+void GltfFlags::addTo(CLI::App& command, bool animationNeedsTime) {
     command
         .add_option("--camera", options.camera,
                     "glTF on its own: the N-th camera of its scene, depth first (default 0)")
@@ -227,11 +227,12 @@ void GltfFlags::addTo(CLI::App& command) {
                         "glTF on its own: pose it as the animation has it at SECONDS (default: "
                         "the static pose, no animation)")
             ->check(kSeconds);
-    command
-        .add_option("--animation", options.animation,
-                    "glTF on its own, with --time: which animation (default 0)")
-        ->check(CLI::NonNegativeNumber)
-        ->needs(time);
+    CLI::Option* animation =
+        command
+            .add_option("--animation", options.animation,
+                        "glTF on its own, with --time: which animation (default 0)")
+            ->check(CLI::NonNegativeNumber);
+    if (animationNeedsTime) animation->needs(time);
 }
 
 void keepUnknownArguments(CLI::App& app) {

@@ -41,11 +41,16 @@ std::string numberText(double value) {
 int runPlan(const PlanOptions& options) {
     GltfOptions gltf = options.gltf.options;
     if (options.frames) {
-        const std::string extension = options.scene.empty() ? "" : lowercaseExtension(options.scene);
+        const std::string extension =
+            options.scene.empty() ? "" : lowercaseExtension(options.scene);
         if (extension != ".gltf" && extension != ".glb")
             throw InputError("--frames: the frames of an animation need a .gltf or .glb scene");
         if (!gltf.time) gltf.time = 0.0;  // the first frame
+    } else if (gltf.animation && !gltf.time) {
+        throw InputError("--animation needs --time or --frames");
     }
+    if (options.frames && static_cast<long long>(*options.frames) * options.tasks > (1 << 20))
+        throw InputError("--frames times --tasks is more than 2^20 tasks");
     Scene scene = loadSceneOrDefault(options.scene, options.quiet, gltf);
     options.overrides.applyTo(scene);
     const PackedScene packed = pack(scene);
@@ -61,12 +66,13 @@ int runPlan(const PlanOptions& options) {
         const CostMap costs = estimateCost(packed);
         const std::vector<Region> planned =
             planRegions(costs, packed.width(), packed.height(), options.tasks);
-        const double total =
-            regionCost(costs, packed.width(), packed.height(), {0, 0, packed.width(), packed.height()});
+        const double total = regionCost(costs, packed.width(), packed.height(),
+                                        {0, 0, packed.width(), packed.height()});
         for (std::size_t i = 0; i < planned.size(); ++i) {
             regions.push_back("--region " + regionText(planned[i]));
             if (options.verbose && !options.quiet) {
-                const double share = regionCost(costs, packed.width(), packed.height(), planned[i]) / total;
+                const double share =
+                    regionCost(costs, packed.width(), packed.height(), planned[i]) / total;
                 std::cerr << "umbra: task " << i << ": region " << regionText(planned[i]) << ", "
                           << numberText(std::round(share * 10000.0) / 100.0)
                           << "% of the expected cost\n";
@@ -106,7 +112,7 @@ Command addPlanCommand(CLI::App& app) {
     plan->add_option("--fps", options->fps, "frames per second of --frames (default 24)")
         ->check(numberIn(1e-3, 1e6, "a frame rate"));
     options->overrides.addTo(*plan);
-    options->gltf.addTo(*plan);
+    options->gltf.addTo(*plan, false);
     plan->add_flag("-q,--quiet", options->quiet, "print nothing but the plan and errors");
     plan->add_flag("-v,--verbose", options->verbose,
                    "also print each region's share of the expected cost on stderr");

@@ -3,7 +3,6 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -14,6 +13,7 @@
 #include "image/write.h"
 #include "pack/pack.h"
 #include "regions/part.h"
+#include "scene/scene_files.h"
 
 namespace umbra::cli {
 
@@ -34,13 +34,6 @@ struct RenderOptions {
     bool verbose = false;
 };
 
-const std::map<std::string, Aov> kAovNames = {
-    {"depth", Aov::Depth},
-    {"normal", Aov::Normal},
-    {"primitive", Aov::Primitive},
-    {"shadow", Aov::Shadow},
-};
-
 // --region X,Y,W,H: four integers, the size positive; whether it lies inside the image is
 // checked once the image's size is known (regionOf).
 Region parseRegion(const std::string& text) {
@@ -51,7 +44,8 @@ Region parseRegion(const std::string& text) {
     for (std::size_t i = 0; i < std::size(fields); ++i) {
         const auto [next, error] = std::from_chars(at, end, *fields[i]);
         const bool last = i + 1 == std::size(fields);
-        if (error != std::errc() || next == at || (last ? next != end : next == end || *next != ',')) {
+        const bool separated = last ? next == end : next != end && *next == ',';
+        if (error != std::errc() || next == at || !separated) {
             throw InputError("--region " + text + ": expected X,Y,W,H (four integers)");
         }
         at = next + 1;
@@ -59,6 +53,14 @@ Region parseRegion(const std::string& text) {
     if (region.x < 0 || region.y < 0 || region.width <= 0 || region.height <= 0)
         throw InputError("--region " + text + ": X and Y must be >= 0, W and H > 0");
     return region;
+}
+
+// PartInfo::render's shader variant: the GPU flags that change the shader, in order.
+std::string shaderVariant(const std::string& backend, const GpuFlags& gpu) {
+    if (backend != "gpu") return "";
+    std::string variant = gpu.shaderDir.empty() ? "" : "--shader-dir " + gpu.shaderDir;
+    for (const std::string& define : gpu.defines) variant += " --define " + define;
+    return variant;
 }
 
 std::filesystem::path outputPath(const RenderOptions& options) {
@@ -81,8 +83,14 @@ int runRender(const CLI::App& command, const RenderOptions& options) {
         options.region ? std::optional(parseRegion(*options.region)) : std::nullopt;
     if (region && options.aov == "depth" && isEightBitExtension(output)) {
         // toEightBit scales depth by the image's largest t, which a region does not know.
-        throw InputError("--region with --aov depth needs a .pfm output: 8-bit depth is scaled "
-                         "by the whole image's largest t (assemble PFM parts into the 8-bit image)");
+        throw InputError(
+            "--region with --aov depth needs a .pfm output: 8-bit depth is scaled by the whole "
+            "image's largest t (assemble PFM parts into the 8-bit image)");
+    }
+    if (region && lowercaseExtension(output) == ".png" &&
+        static_cast<std::uint64_t>(region->width) * region->height > kMaxPngPartPixels) {
+        throw InputError("--region " + *options.region + ": a PNG part holds at most 2^26 "
+                         "pixels, what umbra assemble reads back (use .ppm or .pfm)");
     }
     if (region) checkOutputFile(sidecarPath(output));
     warnUnusedFlags(command, options.backend, options.quiet);
@@ -101,7 +109,7 @@ int runRender(const CLI::App& command, const RenderOptions& options) {
     }
 
     RenderSettings settings;
-    settings.aov = options.aov ? kAovNames.at(*options.aov) : Aov::None;
+    settings.aov = options.aov ? *aovNamed(*options.aov) : Aov::None;  // CLI11 checked the name
     settings.region = region;
     const Region pixels = regionOf(packed, settings);  // a region outside the image: exit 2 now
 
@@ -124,7 +132,8 @@ int runRender(const CLI::App& command, const RenderOptions& options) {
     }
     if (region) {
         PartInfo part;
-        part.render = renderFingerprint(packed, settings.aov, scene.encoding);
+        part.render = renderFingerprint(packed, settings.aov, scene.encoding,
+                                        shaderVariant(options.backend, options.gpu));
         part.width = packed.width();
         part.height = packed.height();
         part.region = pixels;

@@ -1,6 +1,7 @@
 #include "regions/assemble.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -20,9 +21,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr ReadLimit kPartFileLimit{std::uintmax_t{4} << 30,
-                                   "larger than 4 GiB, more than any part umbra writes"};
-
 struct Part {
     fs::path file;
     PartInfo info;
@@ -33,37 +31,42 @@ std::string sizeText(int width, int height) {
     return std::to_string(width) + "x" + std::to_string(height);
 }
 
-// A header's fields as writeImage writes them: magic, width, height and a third number,
-// each followed by one whitespace byte; `offset` ends after the header.
+// A PPM or PFM header as writeImage writes it: four fields (magic, width, height, and the
+// maximum value or the scale), each ended by one whitespace byte; `offset` is where the
+// pixels start.
 struct Header {
     std::string magic;
     long long width = 0;
     long long height = 0;
-    std::string third;
+    std::string last;
     std::size_t offset = 0;
 };
 
 Header readHeader(const Part& part) {
-    Header header;
-    std::string* fields[] = {&header.magic, nullptr, nullptr, &header.third};
-    std::string numbers[2];
-    fields[1] = &numbers[0];
-    fields[2] = &numbers[1];
+    const std::string& bytes = part.bytes;
     std::size_t at = 0;
-    for (std::string* field : fields) {
-        while (at < part.bytes.size() && part.bytes[at] != ' ' && part.bytes[at] != '\n' &&
-               field->size() < 32)
-            *field += part.bytes[at++];
-        if (at >= part.bytes.size() || field->empty())
+    auto field = [&] {
+        std::string text;
+        while (at < bytes.size() && bytes[at] != ' ' && bytes[at] != '\n' && text.size() < 32)
+            text += bytes[at++];
+        if (at >= bytes.size() || text.empty())
             failInput(part.file.string(), "not an image umbra wrote (its header is cut short)");
         ++at;  // the whitespace byte
-    }
-    try {
-        header.width = std::stoll(numbers[0]);
-        header.height = std::stoll(numbers[1]);
-    } catch (const std::exception&) {
-        failInput(part.file.string(), "not an image umbra wrote (no size in its header)");
-    }
+        return text;
+    };
+    auto number = [&] {
+        const std::string text = field();
+        long long value = 0;
+        const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+        if (error != std::errc() || end != text.data() + text.size())
+            failInput(part.file.string(), "not an image umbra wrote (no size in its header)");
+        return value;
+    };
+    Header header;
+    header.magic = field();
+    header.width = number();
+    header.height = number();
+    header.last = field();
     header.offset = at;
     return header;
 }
@@ -73,15 +76,15 @@ void checkSize(const Part& part, long long width, long long height) {
     const Region& r = part.info.region;
     if (width != r.width || height != r.height) {
         failInput(part.file.string(), "the image is " + std::to_string(width) + "x" +
-                                          std::to_string(height) + ", its region " +
-                                          regionText(r) + " is " + sizeText(r.width, r.height));
+                                          std::to_string(height) + ", its region " + regionText(r) +
+                                          " is " + sizeText(r.width, r.height));
     }
 }
 
 // A PFM that writeImage wrote: little-endian (scale -1), rows from the bottom up.
 void copyPfm(const Part& part, Image& full) {
     const Header header = readHeader(part);
-    if (header.magic != "PF" || header.third != "-1.0")
+    if (header.magic != "PF" || header.last != "-1.0")
         failInput(part.file.string(), "not a PFM that umbra wrote");
     checkSize(part, header.width, header.height);
     const Region& r = part.info.region;
@@ -109,13 +112,14 @@ std::vector<std::uint8_t> eightBitPixels(const Part& part) {
     std::vector<std::uint8_t> rgb;
     if (lowercaseExtension(part.file) == ".ppm") {
         const Header header = readHeader(part);
-        if (header.magic != "P6" || header.third != "255")
+        if (header.magic != "P6" || header.last != "255")
             failInput(part.file.string(), "not a PPM that umbra wrote");
         checkSize(part, header.width, header.height);
         const std::size_t size = static_cast<std::size_t>(r.width) * r.height * 3;
         if (part.bytes.size() - header.offset != size)
             failInput(part.file.string(), "the PPM's pixels are cut short");
-        rgb.assign(part.bytes.begin() + static_cast<std::ptrdiff_t>(header.offset), part.bytes.end());
+        rgb.assign(part.bytes.begin() + static_cast<std::ptrdiff_t>(header.offset),
+                   part.bytes.end());
         return rgb;
     }
     const TextureImage png = decodeImage(part.bytes, part.file.string());
@@ -195,7 +199,8 @@ Assembly assembleParts(const std::vector<fs::path>& files, const fs::path& outpu
     std::vector<fs::path> seen;
     for (const fs::path& file : files) {
         std::error_code error;
-        const fs::path canonical = fs::weakly_canonical(file, error);
+        fs::path canonical = fs::weakly_canonical(file, error);
+        if (error) canonical = fs::absolute(file, error).lexically_normal();
         if (std::find(seen.begin(), seen.end(), canonical) != seen.end())
             throw InputError(file.string() + ": given twice");
         seen.push_back(canonical);
@@ -228,7 +233,8 @@ Assembly assembleParts(const std::vector<fs::path>& files, const fs::path& outpu
         return assembly;
     }
     if (!isEightBitExtension(output)) {
-        throw InputError(output.string() + ": 8-bit parts make a .png or .ppm, not a PFM "
+        throw InputError(output.string() +
+                         ": 8-bit parts make a .png or .ppm, not a PFM "
                          "(render the parts as .pfm for a PFM)");
     }
     const std::size_t rowBytes = static_cast<std::size_t>(info.width) * 3;

@@ -1,17 +1,15 @@
 #include "regions/part.h"
 
-#include <cstring>
-#include <map>
 #include <span>
 #include <string_view>
 #include <system_error>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "base/errors.h"
 #include "cache/disk_cache.h"
 #include "image/write.h"
-#include "scene/scene_files.h"
 
 namespace umbra {
 
@@ -24,23 +22,47 @@ namespace {
 constexpr const char* kSidecarKind = "region";
 constexpr int kSidecarVersion = 1;
 
-// A part's image: its largest PFM, a 16384 x 16384 region, is 3 GiB.
-constexpr ReadLimit kPartFileLimit{std::uintmax_t{4} << 30,
-                                   "larger than 4 GiB, more than any part umbra writes"};
 constexpr ReadLimit kSidecarLimit{std::uintmax_t{1} << 20, "larger than 1 MiB, not a sidecar"};
 
-const std::map<Aov, std::string> kOutputNames = {
-    {Aov::None, "color"},   {Aov::Depth, "depth"},   {Aov::Normal, "normal"},
-    {Aov::Primitive, "primitive"}, {Aov::Shadow, "shadow"},
-};
-
+// The bytes of an array, after its count: no two different lists of arrays hash the same.
 template <typename T>
-void addBytes(std::string& bytes, std::span<const T> items) {
-    // The count first, so that no two different lists of arrays hash the same.
-    const std::uint64_t count = items.size();
-    bytes.append(reinterpret_cast<const char*>(&count), sizeof count);
-    bytes.append(reinterpret_cast<const char*>(items.data()), items.size_bytes());
+void addArray(std::vector<std::string_view>& pieces, std::vector<std::uint64_t>& counts,
+              std::span<const T> items) {
+    pieces.emplace_back(reinterpret_cast<const char*>(&counts.emplace_back(items.size())),
+                        sizeof(std::uint64_t));
+    pieces.emplace_back(reinterpret_cast<const char*>(items.data()), items.size_bytes());
 }
+
+// The sidecar's fields, each checked for its type: a wrong one is the sidecar's fault (exit 2).
+class SidecarReader {
+public:
+    SidecarReader(const nlohmann::json& json, const std::string& name) : json_(json), name_(name) {}
+
+    const nlohmann::json& field(const char* key) const {
+        if (!json_.contains(key)) failInput(name_, std::string("no \"") + key + "\"");
+        return json_.at(key);
+    }
+    std::string text(const char* key) const {
+        const nlohmann::json& value = field(key);
+        if (!value.is_string()) failInput(name_, std::string("\"") + key + "\" is not a string");
+        return value.get<std::string>();
+    }
+    std::string optionalText(const char* key) const {
+        return json_.contains(key) && json_.at(key).is_string() ? json_.at(key).get<std::string>()
+                                                                : "";
+    }
+    long long integer(const nlohmann::json& value, const std::string& what) const {
+        if (!value.is_number_integer()) failInput(name_, what + " is not an integer");
+        return value.get<long long>();
+    }
+    long long integer(const char* key) const {
+        return integer(field(key), std::string("\"") + key + "\"");
+    }
+
+private:
+    const nlohmann::json& json_;
+    const std::string& name_;
+};
 
 }  // namespace
 
@@ -48,49 +70,57 @@ fs::path sidecarPath(const fs::path& image) {
     return fs::path(image.string() + ".json");
 }
 
-std::string renderFingerprint(const PackedScene& scene, Aov aov, Encoding encoding) {
-    std::string bytes;
+std::string renderFingerprint(const PackedScene& scene, Aov aov, Encoding encoding,
+                              const std::string& variant) {
+    std::vector<std::string_view> pieces;
+    std::vector<std::uint64_t> counts;
+    counts.reserve(16);  // addArray points into it: no reallocation
     gpu::SceneUniforms uniforms = scene.uniforms;
     uniforms.options = {};  // the backend's to fill (pack.h)
-    addBytes(bytes, std::span<const gpu::SceneUniforms>(&uniforms, 1));
-    addBytes(bytes, std::span(scene.spheres));
-    addBytes(bytes, std::span(scene.planes));
-    addBytes(bytes, std::span(scene.triangles));
-    addBytes(bytes, std::span(scene.triangleAttributes));
-    addBytes(bytes, std::span(scene.triangleTangents));
-    addBytes(bytes, std::span(scene.materials));
-    addBytes(bytes, std::span(scene.textures));
-    addBytes(bytes, std::span(scene.texels));
-    addBytes(bytes, std::span(scene.lights));
-    bytes += kOutputNames.at(aov);
-    bytes += encoding == Encoding::Srgb ? " srgb" : " linear";
-    return hashHex(bytes);
+    addArray(pieces, counts, std::span<const gpu::SceneUniforms>(&uniforms, 1));
+    addArray(pieces, counts, std::span(scene.spheres));
+    addArray(pieces, counts, std::span(scene.planes));
+    addArray(pieces, counts, std::span(scene.triangles));
+    addArray(pieces, counts, std::span(scene.triangleAttributes));
+    addArray(pieces, counts, std::span(scene.triangleTangents));
+    addArray(pieces, counts, std::span(scene.materials));
+    addArray(pieces, counts, std::span(scene.textures));
+    addArray(pieces, counts, std::span(scene.texels));
+    addArray(pieces, counts, std::span(scene.lights));
+    const std::string settings =
+        outputName(aov) + (encoding == Encoding::Srgb ? " srgb " : " linear ") + variant;
+    pieces.emplace_back(settings);
+    return hashHex(std::span<const std::string_view>(pieces));
 }
 
 void writePart(const Image& image, const fs::path& file, PartInfo info) {
+    const fs::path sidecar = sidecarPath(file);
+    std::error_code ignored;
+    fs::remove(sidecar, ignored);
     writeImage(image, file, info.encoding);
-    info.imageHash = hashHex(readFileBounded(file, file.string(), kPartFileLimit));
-    const nlohmann::ordered_json sidecar = {
-        {"umbra", kSidecarKind},
-        {"version", kSidecarVersion},
-        {"render", info.render},
-        {"width", info.width},
-        {"height", info.height},
-        {"region", {info.region.x, info.region.y, info.region.width, info.region.height}},
-        {"output", kOutputNames.at(info.aov)},
-        {"encoding", info.encoding == Encoding::Srgb ? "srgb" : "linear"},
-        {"image", file.filename().string()},
-        {"imageHash", info.imageHash},
-        {"scene", info.scene},
-        {"backend", info.backend},
-        {"device", info.device},
-        {"umbraVersion", info.umbraVersion},
-    };
     try {
-        writeTextFile(sidecar.dump(2) + "\n", sidecarPath(file));
+        info.imageHash = hashHex(readFileBounded(file, file.string(), kPartFileLimit));
+        const nlohmann::ordered_json json = {
+            {"umbra", kSidecarKind},
+            {"version", kSidecarVersion},
+            {"render", info.render},
+            {"width", info.width},
+            {"height", info.height},
+            {"region", {info.region.x, info.region.y, info.region.width, info.region.height}},
+            {"output", outputName(info.aov)},
+            {"encoding", info.encoding == Encoding::Srgb ? "srgb" : "linear"},
+            {"imageHash", info.imageHash},
+            {"image", file.filename().string()},
+            {"scene", info.scene},
+            {"backend", info.backend},
+            {"device", info.device},
+            {"umbraVersion", info.umbraVersion},
+        };
+        // A file name need not be UTF-8; JSON text must be.
+        writeTextFile(json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n",
+                      sidecar);
     } catch (...) {
         // A part without its sidecar cannot be assembled; leave neither.
-        std::error_code ignored;
         fs::remove(file, ignored);
         throw;
     }
@@ -104,51 +134,58 @@ PartInfo readPartInfo(const fs::path& image) {
         throw InputError(image.string() + ": no region sidecar " + name +
                          " beside it (render parts with --region)");
     }
-    const std::string text = readFileBounded(file, name, kSidecarLimit);
-    const nlohmann::json json = nlohmann::json::parse(text, nullptr, false);
-    if (json.is_discarded() || !json.is_object()) failInput(name, "not a region sidecar (not a JSON object)");
-    if (json.value("umbra", "") != kSidecarKind) failInput(name, "not a region sidecar (no \"umbra\": \"region\")");
-    if (json.value("version", 0) != kSidecarVersion) {
-        failInput(name, "region sidecar version " + json.value("version", nlohmann::json()).dump() +
+    const nlohmann::json json =
+        nlohmann::json::parse(readFileBounded(file, name, kSidecarLimit), nullptr, false);
+    if (json.is_discarded() || !json.is_object())
+        failInput(name, "not a region sidecar (not a JSON object)");
+    if (!json.contains("umbra") || json["umbra"] != kSidecarKind)
+        failInput(name, "not a region sidecar (no \"umbra\": \"region\")");
+    const SidecarReader read(json, name);
+    if (read.integer("version") != kSidecarVersion) {
+        failInput(name, "region sidecar version " + std::to_string(read.integer("version")) +
                             ", this umbra reads version " + std::to_string(kSidecarVersion));
     }
+
     PartInfo info;
-    try {
-        info.render = json.at("render").get<std::string>();
-        info.width = json.at("width").get<int>();
-        info.height = json.at("height").get<int>();
-        const std::vector<int> region = json.at("region").get<std::vector<int>>();
-        if (region.size() != 4) failInput(name, "\"region\" is not [x, y, width, height]");
-        info.region = {region[0], region[1], region[2], region[3]};
-        const std::string output = json.at("output").get<std::string>();
-        bool known = false;
-        for (const auto& [aov, outputName] : kOutputNames) {
-            if (outputName == output) {
-                info.aov = aov;
-                known = true;
-            }
-        }
-        if (!known) failInput(name, "unknown \"output\" " + quotedText(output));
-        const std::string encoding = json.at("encoding").get<std::string>();
-        if (encoding != "srgb" && encoding != "linear")
-            failInput(name, "unknown \"encoding\" " + quotedText(encoding));
-        info.encoding = encoding == "srgb" ? Encoding::Srgb : Encoding::Linear;
-        info.imageHash = json.at("imageHash").get<std::string>();
-        info.scene = json.value("scene", "");
-        info.backend = json.value("backend", "");
-        info.device = json.value("device", "");
-        info.umbraVersion = json.value("umbraVersion", "");
-    } catch (const nlohmann::json::exception& e) {
-        failInput(name, std::string("not a region sidecar: ") + e.what());
+    info.render = read.text("render");
+    const long long width = read.integer("width");
+    const long long height = read.integer("height");
+    if (width < 1 || width > kMaxImageSize || height < 1 || height > kMaxImageSize) {
+        failInput(name, "the image size " + std::to_string(width) + "x" + std::to_string(height) +
+                            " is not in 1..16384 each");
     }
-    const Region& r = info.region;
-    if (info.width <= 0 || info.height <= 0 || r.x < 0 || r.y < 0 || r.width <= 0 ||
-        r.height <= 0 || r.x >= info.width || r.y >= info.height || r.width > info.width - r.x ||
-        r.height > info.height - r.y) {
-        failInput(name, "region " + regionText(r) + " is not inside its " +
+    info.width = static_cast<int>(width);
+    info.height = static_cast<int>(height);
+    const nlohmann::json& region = read.field("region");
+    if (!region.is_array() || region.size() != 4)
+        failInput(name, "\"region\" is not [x, y, width, height]");
+    long long r[4];
+    for (std::size_t i = 0; i < 4; ++i) {
+        r[i] = read.integer(region[i], "\"region\"[" + std::to_string(i) + "]");
+        if (r[i] < 0 || r[i] > kMaxImageSize) failInput(name, "\"region\" is outside the image");
+    }
+    info.region = {static_cast<int>(r[0]), static_cast<int>(r[1]), static_cast<int>(r[2]),
+                   static_cast<int>(r[3])};
+    const Region& at = info.region;
+    if (at.width < 1 || at.height < 1 || at.x + at.width > info.width ||
+        at.y + at.height > info.height) {
+        failInput(name, "region " + regionText(at) + " is not inside its " +
                             std::to_string(info.width) + "x" + std::to_string(info.height) +
                             " image");
     }
+    const std::string output = read.text("output");
+    const std::optional<Aov> aov = aovNamed(output);
+    if (!aov) failInput(name, "unknown \"output\" " + quotedText(output));
+    info.aov = *aov;
+    const std::string encoding = read.text("encoding");
+    if (encoding != "srgb" && encoding != "linear")
+        failInput(name, "unknown \"encoding\" " + quotedText(encoding));
+    info.encoding = encoding == "srgb" ? Encoding::Srgb : Encoding::Linear;
+    info.imageHash = read.text("imageHash");
+    info.scene = read.optionalText("scene");
+    info.backend = read.optionalText("backend");
+    info.device = read.optionalText("device");
+    info.umbraVersion = read.optionalText("umbraVersion");
     return info;
 }
 

@@ -17,7 +17,8 @@ namespace {
 class CostIntegral {
 public:
     explicit CostIntegral(const CostMap& costs)
-        : columns_(costs.columns), rows_(costs.rows),
+        : columns_(costs.columns),
+          rows_(costs.rows),
           sums_(static_cast<std::size_t>(columns_ + 1) * (rows_ + 1), 0.0) {
         for (int j = 0; j < rows_; ++j) {
             for (int i = 0; i < columns_; ++i) {

@@ -459,6 +459,7 @@ Banding VulkanRenderer::Impl::bandingFor(int width, int height) const {
     banding.rowBytes = static_cast<vk::DeviceSize>(width) * sizeof(glm::vec4);
     banding.rows = static_cast<int>(
         std::min<vk::DeviceSize>(height, limits.maxStorageBufferRange / banding.rowBytes));
+    if (options.maxBandRows > 0) banding.rows = std::min(banding.rows, options.maxBandRows);
     return banding;
 }
 
@@ -759,8 +760,8 @@ Image VulkanRenderer::Impl::render(const PackedScene& scene, const RenderSetting
             const int bandEnd = std::min(rowEnd, bandStart + banding.rows);
             for (int y = bandStart; y < bandEnd; y += tiling.height) {
                 for (int x = region.x; x < columnEnd; x += tiling.width) {
-                    const gpu::TileConstants tile{glm::ivec4(x, y, 0, 0),
-                                                  glm::ivec4(region.x, bandStart, columnEnd, bandEnd)};
+                    const gpu::TileConstants tile{
+                        glm::ivec4(x, y, 0, 0), glm::ivec4(region.x, bandStart, columnEnd, bandEnd)};
                     accumulate(stats.shader,
                                dispatchTile(pipeline, descriptors, tile,
                                             std::min(tiling.width, columnEnd - x),

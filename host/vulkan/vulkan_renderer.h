@@ -23,6 +23,9 @@ struct GpuOptions {
     // The SPIR-V and pipeline caches in cacheFolderFromEnvironment() (README "Start-up
     // cache"); false (--no-cache): neither read nor written.
     bool cache = true;
+    // The most rows of the image one band holds; 0: as many as maxStorageBufferRange allows.
+    // Tests set it to render across bands without a huge image.
+    int maxBandRows = 0;
 };
 
 // UMBRA_VALIDATION=1 in the environment (cli.md "Environment").

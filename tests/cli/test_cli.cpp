@@ -74,8 +74,8 @@ TEST_F(Cli, NoCommandIsBadUsageListingTheCommands) {
     const Result result = run({});
     expectOneLineError(result, 2, "no command given");
     EXPECT_EQ(result.err,
-              "umbra: no command given; commands: render, compare, bench, devices, plan, assemble (umbra --help "
-              "for more)\n");
+              "umbra: no command given; commands: render, compare, bench, devices, plan, "
+              "assemble (umbra --help for more)\n");
 }
 
 TEST_F(Cli, UnknownCommandIsBadUsage) { expectOneLineError(run({"paint"}), 2, "paint"); }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <sstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -134,7 +135,8 @@ TEST_F(RegionCommands, PfmPartsOfEveryOutputAssembleIntoAnyFormat) {
     const std::string scene = scenePath("whitted.json");
     for (const std::string aov : {"depth", "normal", "primitive", "shadow"}) {
         SCOPED_TRACE(aov);
-        const std::vector<std::string> flags = {"--width", "31", "--height", "17", "--samples", "4"};
+        const std::vector<std::string> flags = {"--width", "31",        "--height",
+                                                "17",      "--samples", "4"};
         const std::vector<std::string> parts =
             renderParts(scene, 3, flags, ".pfm", {"--backend", "cpu", "--aov", aov});
         ASSERT_EQ(assemble("whole.png", parts).status, 0);
@@ -152,7 +154,8 @@ TEST_F(RegionCommands, PfmPartsOfEveryOutputAssembleIntoAnyFormat) {
 TEST_F(RegionCommands, GpuPartsAgreeWithTheFullRender) {
     const std::vector<std::string> flags = {"--width", "45", "--height", "29", "--samples", "4"};
     const std::string scene = scenePath("whitted.json");
-    const std::vector<std::string> parts = renderParts(scene, 4, flags, ".pfm", {"--backend", "gpu"});
+    const std::vector<std::string> parts =
+        renderParts(scene, 4, flags, ".pfm", {"--backend", "gpu"});
     const Result assembled = assemble("whole.ppm", parts);
     ASSERT_EQ(assembled.status, 0) << assembled.err;
     for (const std::string backend : {"gpu", "cpu"}) {
@@ -165,8 +168,8 @@ TEST_F(RegionCommands, GpuPartsAgreeWithTheFullRender) {
 }
 
 TEST_F(RegionCommands, PlanLinesTileTheImageAndRepeat) {
-    const std::vector<std::string> args = {"plan", scenePath("whitted.json"), "--tasks", "7",
-                                           "--width", "64", "--height", "48"};
+    const std::vector<std::string> args = {
+        "plan", scenePath("whitted.json"), "--tasks", "7", "--width", "64", "--height", "48"};
     const Result first = run(args);
     ASSERT_EQ(first.status, 0) << first.err;
     EXPECT_EQ(run(args).out, first.out);
@@ -185,14 +188,13 @@ TEST_F(RegionCommands, PlanLinesTileTheImageAndRepeat) {
 
     const Result verbose = run({"plan", scenePath("whitted.json"), "--tasks", "2", "-v"});
     EXPECT_NE(verbose.err.find("of the expected cost"), std::string::npos) << verbose.err;
-    expectOneLineError(run({"plan", scenePath("whitted.json"), "--tasks", "7", "--width", "2",
-                            "--height", "3"}),
-                       2, "more tasks than the 2x3 image has pixels");
+    expectOneLineError(
+        run({"plan", scenePath("whitted.json"), "--tasks", "7", "--width", "2", "--height", "3"}),
+        2, "more tasks than the 2x3 image has pixels");
 }
 
 TEST_F(RegionCommands, PlanOfAnAnimationGivesOneTimePerFrame) {
-    const std::string truck =
-        scenePath("models/gltf/CesiumMilkTruck/glTF/CesiumMilkTruck.gltf");
+    const std::string truck = scenePath("models/gltf/CesiumMilkTruck/glTF/CesiumMilkTruck.gltf");
     const Result frames = run({"plan", truck, "--frames", "3", "--fps", "2"});
     ASSERT_EQ(frames.status, 0) << frames.err;
     EXPECT_EQ(frames.out, "--time 0\n--time 0.5\n--time 1\n");
@@ -205,6 +207,14 @@ TEST_F(RegionCommands, PlanOfAnAnimationGivesOneTimePerFrame) {
     EXPECT_EQ(planned[3].rfind("--time 1.0416666666666667 --region ", 0), 0u) << planned[3];
     expectOneLineError(run({"plan", scenePath("whitted.json"), "--frames", "2"}), 2,
                        "need a .gltf or .glb");
+    // --animation picks the animation of the frames, without a --time.
+    const std::string fox = scenePath("models/gltf/Fox/glTF/Fox.gltf");
+    const Result running = run({"plan", fox, "--frames", "2", "--animation", "2"});
+    ASSERT_EQ(running.status, 0) << running.err;
+    EXPECT_EQ(running.out, "--time 0\n--time 0.041666666666666664\n");
+    expectOneLineError(run({"plan", fox, "--frames", "2", "--animation", "3"}), 2, "animation");
+    expectOneLineError(run({"plan", fox, "--animation", "2"}), 2,
+                       "--animation needs --time or --frames");
 }
 
 // Each refusal is one line and exit 2, and writes nothing.
@@ -226,7 +236,8 @@ TEST_F(RegionCommands, AssemblyRefusesPartsThatDoNotTileOneRender) {
     render({"--width", "16", "--height", "8"}, "whole.png");
     const std::vector<std::string> before = files();
 
-    expectOneLineError(assemble("out.png", {parts[0], parts[1]}), 2, "uncovered (a part is missing)");
+    expectOneLineError(assemble("out.png", {parts[0], parts[1]}), 2,
+                       "uncovered (a part is missing)");
     expectOneLineError(assemble("out.png", {parts[0], parts[1], parts[2], "overlap.png"}), 2,
                        "overlaps");
     expectOneLineError(assemble("out.png", {parts[0], "taller.png"}), 2, "of a 16x9 image");
@@ -238,6 +249,24 @@ TEST_F(RegionCommands, AssemblyRefusesPartsThatDoNotTileOneRender) {
                        "given twice");
     expectOneLineError(assemble("out.pfm", parts), 2, "8-bit parts make a .png or .ppm");
     expectOneLineError(assemble("out.gif", parts), 2, "unknown image format");
+    // Sidecars with fields of the wrong type or sizes beyond the image format's.
+    const std::string good = file(parts[0] + ".json");
+    for (const auto& [from, to, fragment] :
+         {std::tuple<std::string, std::string, std::string>{"\"umbra\": \"region\"", "\"umbra\": 1",
+                                                            "not a region sidecar"},
+          {"\"version\": 1", "\"version\": \"1\"", "\"version\" is not an integer"},
+          {"\"width\": 16", "\"width\": 1000000", "not in 1..16384"},
+          {"\"width\": 16", "\"width\": 4294967312", "not in 1..16384"},
+          {"\"width\": 16", "\"width\": 1e300", "\"width\" is not an integer"},
+          {"\"output\": \"color\"", "\"output\": \"colour\"", "unknown \"output\""}}) {
+        SCOPED_TRACE(to);
+        std::string bad = good;
+        ASSERT_NE(bad.find(from), std::string::npos);
+        bad.replace(bad.find(from), from.size(), to);
+        write(parts[0] + ".json", bad);
+        expectOneLineError(assemble("out.png", parts), 2, fragment);
+    }
+    write(parts[0] + ".json", good);
     // An image replaced after its sidecar was written.
     fs::copy_file(folder_ / parts[1], folder_ / parts[0], fs::copy_options::overwrite_existing);
     expectOneLineError(assemble("out.png", parts), 2, "not the image its sidecar");
@@ -262,6 +291,9 @@ TEST_F(RegionCommands, RenderRefusesABadRegion) {
     refused({"--region", "1,2,3,4,5"}, "expected X,Y,W,H");
     refused({"--region", "a,b,c,d"}, "expected X,Y,W,H");
     refused({"--region", "0,0,4,4", "--aov", "depth"}, "needs a .pfm output");
+    expectOneLineError(run({"render", scene, "-o", "big.png", "--width", "16384", "--height",
+                            "8192", "--region", "0,0,16384,4097"}),
+                       2, "a PNG part holds at most 2^26 pixels");
 }
 
 }  // namespace

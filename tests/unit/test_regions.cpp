@@ -41,8 +41,7 @@ Image renderRegion(const PackedScene& scene, Aov aov, BackendKind kind,
 Image crop(const Image& full, const Region& region) {
     Image image(region.width, region.height, full.kind);
     for (int y = 0; y < region.height; ++y)
-        for (int x = 0; x < region.width; ++x)
-            image.at(x, y) = full.at(region.x + x, region.y + y);
+        for (int x = 0; x < region.width; ++x) image.at(x, y) = full.at(region.x + x, region.y + y);
     return image;
 }
 
@@ -53,8 +52,8 @@ class Regions : public ::testing::TestWithParam<BackendKind> {};
 // device and build it gives the same floats too, but the contract is §6).
 TEST_P(Regions, ARegionHoldsTheFullRendersPixelsForEveryOutput) {
     const PackedScene scene = whitted();
-    const Region regions[] = {{0, 0, 37, 23}, {5, 3, 11, 7}, {36, 22, 1, 1}, {0, 22, 37, 1},
-                              {17, 0, 1, 23}};
+    const Region regions[] = {
+        {0, 0, 37, 23}, {5, 3, 11, 7}, {36, 22, 1, 1}, {0, 22, 37, 1}, {17, 0, 1, 23}};
     for (Aov aov : {Aov::None, Aov::Depth, Aov::Normal, Aov::Primitive, Aov::Shadow}) {
         const Image full = renderRegion(scene, aov, GetParam(), std::nullopt);
         for (const Region& region : regions) {
@@ -78,9 +77,9 @@ TEST_P(Regions, ARegionHoldsTheFullRendersPixelsForEveryOutput) {
 
 TEST_P(Regions, ARegionOutsideTheImageIsRefused) {
     const PackedScene scene = whitted(8, 6, 1);
-    for (const Region& region : {Region{0, 0, 9, 6}, Region{-1, 0, 2, 2}, Region{7, 5, 2, 1},
-                                 Region{0, 0, 0, 1}, Region{8, 0, 1, 1},
-                                 Region{1, 1, 2147483647, 1}}) {
+    for (const Region& region :
+         {Region{0, 0, 9, 6}, Region{-1, 0, 2, 2}, Region{7, 5, 2, 1}, Region{0, 0, 0, 1},
+          Region{8, 0, 1, 1}, Region{1, 1, 2147483647, 1}}) {
         SCOPED_TRACE(regionText(region));
         try {
             renderRegion(scene, Aov::None, GetParam(), region);
@@ -95,6 +94,28 @@ TEST_P(Regions, ARegionOutsideTheImageIsRefused) {
 
 UMBRA_ON_BOTH_BACKENDS(Regions);
 
+// A region taller than a band: the GPU renders and reads it back band by band (here 3 rows
+// each, so a band starts inside a tile and the last band is short).
+TEST(RegionBands, ARegionAcrossBandsIsTheFullRendersPixels) {
+    GpuOptions options;
+    options.validation = true;
+    options.maxBandRows = 3;
+    VulkanRenderer banded(options);
+    const PackedScene scene = whitted();
+    RenderSettings settings;
+    const Image full = test::sharedRenderer().render(scene, settings);
+    for (const Region& region :
+         {Region{3, 2, 11, 13}, Region{0, 0, 37, 23}, Region{36, 1, 1, 22}}) {
+        SCOPED_TRACE(regionText(region));
+        settings.region = region;
+        const Image part = banded.render(scene, settings);
+        EXPECT_TRUE(compareImages(part, crop(full, region)).agree);
+        // Each band's pixels in their place: the region's rows against the unbanded render's.
+        const Image unbanded = test::sharedRenderer().render(scene, settings);
+        EXPECT_EQ(part.pixels, unbanded.pixels);
+    }
+}
+
 // How many regions cover each pixel.
 std::vector<int> coverage(const std::vector<Region>& regions, int width, int height) {
     std::vector<int> count(static_cast<std::size_t>(width) * height, 0);
@@ -102,7 +123,8 @@ std::vector<int> coverage(const std::vector<Region>& regions, int width, int hei
         EXPECT_GE(r.width, 1);
         EXPECT_GE(r.height, 1);
         for (int y = r.y; y < r.y + r.height; ++y)
-            for (int x = r.x; x < r.x + r.width; ++x) ++count.at(static_cast<std::size_t>(y) * width + x);
+            for (int x = r.x; x < r.x + r.width; ++x)
+                ++count.at(static_cast<std::size_t>(y) * width + x);
     }
     return count;
 }
@@ -115,9 +137,9 @@ TEST(Plan, RegionsTileTheImageExactlyForAnyTaskCount) {
     struct Case {
         int width, height, tasks;
     };
-    for (const Case& c : {Case{1, 1, 1}, Case{97, 61, 1}, Case{97, 61, 2}, Case{97, 61, 7},
-                          Case{3, 3, 9}, Case{5, 1, 5}, Case{1, 7, 4}, Case{640, 480, 64},
-                          Case{4, 3, 11}}) {
+    for (const Case& c :
+         {Case{1, 1, 1}, Case{97, 61, 1}, Case{97, 61, 2}, Case{97, 61, 7}, Case{3, 3, 9},
+          Case{5, 1, 5}, Case{1, 7, 4}, Case{640, 480, 64}, Case{4, 3, 11}}) {
         SCOPED_TRACE(std::to_string(c.width) + "x" + std::to_string(c.height) + " " +
                      std::to_string(c.tasks));
         const CostMap costs = uniformCosts(std::min(c.width, 16), std::min(c.height, 16));
@@ -126,9 +148,9 @@ TEST(Plan, RegionsTileTheImageExactlyForAnyTaskCount) {
         const std::vector<int> count = coverage(regions, c.width, c.height);
         EXPECT_TRUE(std::all_of(count.begin(), count.end(), [](int n) { return n == 1; }));
         // Row-major order of the first pixels.
-        EXPECT_TRUE(std::is_sorted(regions.begin(), regions.end(), [](const Region& a, const Region& b) {
-            return a.y != b.y ? a.y < b.y : a.x < b.x;
-        }));
+        EXPECT_TRUE(std::is_sorted(
+            regions.begin(), regions.end(),
+            [](const Region& a, const Region& b) { return a.y != b.y ? a.y < b.y : a.x < b.x; }));
     }
     EXPECT_THROW(planRegions(uniformCosts(2, 2), 2, 2, 5), std::invalid_argument);
     EXPECT_THROW(planRegions(uniformCosts(2, 2), 2, 2, 0), std::invalid_argument);
@@ -170,8 +192,8 @@ TEST(Plan, TheCostIsTheRaysOfEachCellsCentreSample) {
     const CostMap costs = estimateCost(packed, 8);
     ASSERT_EQ(costs.columns, 8);
     ASSERT_EQ(costs.rows, 8);
-    EXPECT_EQ(costs.cost.front(), 1.0);              // a corner: sky
-    EXPECT_EQ(costs.cost[3 * 8 + 3], 3.0);           // the centre: the sphere, two lights
+    EXPECT_EQ(costs.cost.front(), 1.0);     // a corner: sky
+    EXPECT_EQ(costs.cost[3 * 8 + 3], 3.0);  // the centre: the sphere, two lights
     EXPECT_EQ(estimateCost(packed, 8).cost, costs.cost);
     EXPECT_EQ(estimateCost(packed, 64).columns, 40);  // never more cells than pixels
 }
@@ -197,8 +219,8 @@ TEST(Part, TheFingerprintIsTheRendersInputs) {
 }
 
 TEST(Part, TheSidecarReadsBackWhatWasWritten) {
-    const auto folder = std::filesystem::temp_directory_path() /
-                        ("umbra-part-" + std::to_string(::getpid()));
+    const auto folder =
+        std::filesystem::temp_directory_path() / ("umbra-part-" + std::to_string(::getpid()));
     std::filesystem::create_directories(folder);
     Image image(3, 2);
     image.at(2, 1) = vec3(0.25f, 0.5f, 1.0f);

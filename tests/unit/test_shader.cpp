@@ -239,6 +239,7 @@ TEST(Layout, ShaderAndHostAgreeOnEveryOffsetAndSize) {
     UMBRA_EXPECT_MEMBER("scene", SceneUniforms, bvh);
     expect("scene.srgbToLinear", offsetof(gpu::SceneUniforms, srgbToLinear), sizeof(glm::vec4));
     UMBRA_EXPECT_MEMBER("tile", TileConstants, origin);
+    UMBRA_EXPECT_MEMBER("tile", TileConstants, band);
     UMBRA_EXPECT_MEMBER("counter", RayCounter, rays);
 #undef UMBRA_EXPECT_MEMBER
     expect("pixels", 0, sizeof(glm::vec4));

@@ -32,8 +32,9 @@ case $backend in
   cpu) resources=(--cpus-per-task="${UMBRA_CPUS:-1}") ;;
   *) die "UMBRA_BACKEND must be gpu or cpu, not '$backend'" ;;
 esac
-# The first frame's time is always given: plan's --animation K needs a --time beside it.
-plan_args=(--time "${UMBRA_START:-0}")
+# plan's frames start at --time (0 without it).
+plan_args=()
+[ -z "${UMBRA_START:-}" ] || plan_args+=(--time "$UMBRA_START")
 [ -z "${UMBRA_FPS:-}" ] || plan_args+=(--fps "$UMBRA_FPS")
 
 absolute() { case $1 in /*) echo "$1" ;; *) echo "$PWD/$1" ;; esac }
@@ -42,7 +43,7 @@ case $umbra in */*) umbra=$(absolute "$umbra") ;; esac
 
 mkdir -p "$frames/logs"
 plan=$frames/plan.txt
-"$umbra" plan "$scene" --frames "$count" "${plan_args[@]}" "$@" >"$plan.tmp" || die "umbra plan failed"
+"$umbra" plan "$scene" --frames "$count" ${plan_args[@]+"${plan_args[@]}"} "$@" >"$plan.tmp" || die "umbra plan failed"
 mv "$plan.tmp" "$plan"
 lines=$(grep -c . "$plan") || true
 [ "$lines" -eq "$count" ] || die "umbra plan printed $lines lines for $count frames"
