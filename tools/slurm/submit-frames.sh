@@ -22,24 +22,17 @@ shift 3
 [ -e "$scene" ] || die "no scene $scene"
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-umbra=${UMBRA:-umbra}
-backend=${UMBRA_BACKEND:-gpu}
-command -v "$umbra" >/dev/null || die "no umbra binary '$umbra' (set UMBRA)"
-command -v sbatch >/dev/null || die "no sbatch on PATH"
+# shellcheck source-path=SCRIPTDIR
+source "$here/submit-common.sh"
+find_tools
 
-case $backend in
-  gpu) resources=(--gres=gpu:1) ;;
-  cpu) resources=(--cpus-per-task="${UMBRA_CPUS:-1}") ;;
-  *) die "UMBRA_BACKEND must be gpu or cpu, not '$backend'" ;;
-esac
+backend_resources
 # plan's frames start at --time (0 without it).
 plan_args=()
 [ -z "${UMBRA_START:-}" ] || plan_args+=(--time "$UMBRA_START")
 [ -z "${UMBRA_FPS:-}" ] || plan_args+=(--fps "$UMBRA_FPS")
 
-absolute() { case $1 in /*) echo "$1" ;; *) echo "$PWD/$1" ;; esac }
 scene=$(absolute "$scene") frames=$(absolute "$frames")
-case $umbra in */*) umbra=$(absolute "$umbra") ;; esac
 
 mkdir -p "$frames/logs"
 plan=$frames/plan.txt

@@ -23,14 +23,12 @@ shift 3
 [ -d "$scene_dir" ] || die "no folder $scene_dir"
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-umbra=${UMBRA:-umbra}
+# shellcheck source-path=SCRIPTDIR
+source "$here/submit-common.sh"
+find_tools
 gres=${UMBRA_GRES-gpu:1}
-command -v "$umbra" >/dev/null || die "no umbra binary '$umbra' (set UMBRA)"
-command -v sbatch >/dev/null || die "no sbatch on PATH"
 
-absolute() { case $1 in /*) echo "$1" ;; *) echo "$PWD/$1" ;; esac }
 scene_dir=$(absolute "$scene_dir") out=$(absolute "$out")
-case $umbra in */*) umbra=$(absolute "$umbra") ;; esac
 
 mkdir -p "$out/results" "$out/logs"
 rm -f "$out/results"/scene_* "$out/summary.json"

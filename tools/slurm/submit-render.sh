@@ -28,27 +28,20 @@ shift 3
 [ -e "$scene" ] || die "no scene $scene"
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-umbra=${UMBRA:-umbra}
-backend=${UMBRA_BACKEND:-gpu}
+# shellcheck source-path=SCRIPTDIR
+source "$here/submit-common.sh"
+find_tools
 format=${UMBRA_PART_FORMAT:-pfm}
 work=${UMBRA_WORK_DIR:-$out.slurm}
-command -v "$umbra" >/dev/null || die "no umbra binary '$umbra' (set UMBRA)"
-command -v sbatch >/dev/null || die "no sbatch on PATH"
 
-case $backend in
-  gpu) resources=(--gres=gpu:1) ;;
-  cpu) resources=(--cpus-per-task="${UMBRA_CPUS:-1}") ;;
-  *) die "UMBRA_BACKEND must be gpu or cpu, not '$backend'" ;;
-esac
+backend_resources
 case $format in
   pfm | png | ppm) ;;
   *) die "UMBRA_PART_FORMAT must be pfm, png or ppm, not '$format'" ;;
 esac
 
 # The jobs run in other directories and on other hosts: give them absolute paths.
-absolute() { case $1 in /*) echo "$1" ;; *) echo "$PWD/$1" ;; esac }
 scene=$(absolute "$scene") out=$(absolute "$out") work=$(absolute "$work")
-case $umbra in */*) umbra=$(absolute "$umbra") ;; esac
 
 mkdir -p "$work/parts" "$work/logs"
 rm -f "$work/parts"/part_*
