@@ -5,7 +5,7 @@
 #include "layout.h"
 #include "intersect.glsl"  // Ray (host/reference/glsl.h in the C++)
 
-// Reads the uniform block `scene` that raytrace.comp declares.
+// Reads the block `scene` that raytrace.comp declares.
 
 // shading.md §1: sx = (i + 0.5) / n, sy = (j + 0.5) / n.
 precise vec2 samplePosition(int i, int j, int samplesPerAxis) {

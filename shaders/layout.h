@@ -28,7 +28,10 @@ using uvec4 = glm::uvec4;
 // buffers of 32-bit words: an array of structs in RGBA32UI, one texel per vec4 slot (each
 // struct below is k...Words slots), an array of 32-bit values in R32UI. raytrace.comp
 // reads them back into the structs, floats by uintBitsToFloat, so every bit is kept.
-UMBRA_CONST int kBindingScene = 0;  // uniform buffer: SceneUniforms
+// SceneUniforms is a read-only storage buffer, not a uniform buffer: lavapipe (Mesa 22.3)
+// inlines a uniform buffer's branch-deciding values into the shader and compiles it again
+// at every dispatch (README "The GPU backend").
+UMBRA_CONST int kBindingScene = 0;
 UMBRA_CONST int kBindingSpheres = 1;
 UMBRA_CONST int kBindingPlanes = 2;
 UMBRA_CONST int kBindingTriangles = 3;

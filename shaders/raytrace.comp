@@ -20,7 +20,7 @@ bool sceneHas(int feature) { return (sceneFeatures & feature) != 0; }
 
 // The buffers, before the includes that read them (camera, intersect, bvh, shade). The
 // scene's arrays are texel buffers of words (layout.h), read back into their structs here.
-layout(std140, set = 0, binding = kBindingScene) uniform SceneBlock { SceneUniforms scene; };
+layout(std430, set = 0, binding = kBindingScene) readonly buffer SceneBlock { SceneUniforms scene; };
 layout(set = 0, binding = kBindingSpheres) uniform usamplerBuffer sphereWords;
 layout(set = 0, binding = kBindingPlanes) uniform usamplerBuffer planeWords;
 layout(set = 0, binding = kBindingTriangles) uniform usamplerBuffer triangleWords;

@@ -33,11 +33,11 @@ constexpr std::uint64_t kInjectedFenceTimeoutNs = 1ull * 1000 * 1000 * 1000;
 // Pixels per tile side at one sample, rounded to whole workgroups: small enough that no
 // submission runs long (kFenceTimeoutNs, and a GPU's watchdog). With n x n samples the side
 // is divided by n, and by the square root of a sample's largest likely ray tree (tilingFor),
-// so every tile casts about as many rays. A CPU device (lavapipe) has no watchdog and pays
-// a fixed cost for every dispatch: at each bind of the pipeline Mesa 22.3 inlines the
-// uniform buffer's branch-deciding values into a copy of the shader and optimizes it again
-// (measured on an 8x8 image: 9 ms for scenes/bench/spheres.json, 45-95 ms for toycar.json),
-// so its tiles are 16 times larger: one or two per frame at 1280x720.
+// so every tile casts about as many rays. A CPU device (lavapipe) has no watchdog, and its
+// tiles are 16 times larger: one or two per frame at 1280x720. They were made so when every
+// dispatch cost lavapipe a new compile of the shader with the uniform buffer's values inlined
+// (9 ms for scenes/bench/spheres.json, 45-95 ms for toycar.json); the scene's uniforms are
+// now in a storage buffer, which it does not inline, and large tiles still cost nothing.
 constexpr int kTileSize = 256;
 constexpr int kCpuDeviceTileSize = 1024;
 constexpr std::uint32_t kTimestampQueries = 2;
@@ -140,7 +140,7 @@ struct Binding {
     vk::DescriptorType type() const {
         switch (contents) {
             case Contents::Uniforms:
-                return vk::DescriptorType::eUniformBuffer;
+                return vk::DescriptorType::eStorageBuffer;
             case Contents::SceneArray:
                 return vk::DescriptorType::eUniformTexelBuffer;
             case Contents::ImageBand:
@@ -515,7 +515,7 @@ RenderBuffers VulkanRenderer::Impl::createBuffers(std::span<const SceneArray> ar
         switch (binding.contents) {
             case Contents::Uniforms:
                 buffers.bound.push_back(createBuffer(context, sizeof(gpu::SceneUniforms),
-                                                     Usage::eUniformBuffer | Usage::eTransferDst,
+                                                     Usage::eStorageBuffer | Usage::eTransferDst,
                                                      false, binding.name));
                 break;
             case Contents::SceneArray:
