@@ -196,7 +196,8 @@ region_args=("${size[@]}" --samples 4)
 read -r png_array png_assembly < <(UMBRA_BACKEND=cpu UMBRA_CPUS=1 UMBRA_PART_FORMAT=pfm \
   "$tools/submit-render.sh" "$region_scene" 3 "$work/cpu/image.png" "${region_args[@]}")
 read -r ppm_array ppm_assembly < <(UMBRA_BACKEND=cpu UMBRA_CPUS=1 UMBRA_PART_FORMAT=ppm \
-  "$tools/submit-render.sh" "$region_scene" 2 "$work/cpu/image.ppm" "${region_args[@]}")
+  "$tools/submit-render.sh" "$region_scene" 2 "$work/cpu/image.ppm" "${region_args[@]}" \
+  -- --encoding linear)
 read -r gpu_array gpu_assembly < <(UMBRA_BACKEND=gpu \
   "$tools/submit-render.sh" scenes/whitted.json 2 "$work/gpu/image.png" "${size[@]}" --samples 1)
 
@@ -268,8 +269,12 @@ expect_state "$frames_array" COMPLETED "animation frames"
 # --- the results against one machine ------------------------------------------------------
 reference=$tmp/reference
 mkdir -p "$reference"
+# The PPM's tasks were given a flag after `--` that only render takes (plan refuses it).
 for format in png ppm; do
-  "$umbra" render "$region_scene" "${region_args[@]}" --backend cpu --threads 1 -q -o "$reference/image.$format"
+  encoding=()
+  [ "$format" = png ] || encoding=(--encoding linear)
+  "$umbra" render "$region_scene" "${region_args[@]}" "${encoding[@]}" --backend cpu --threads 1 \
+    -q -o "$reference/image.$format"
   cmp "$work/cpu/image.$format" "$reference/image.$format" ||
     fail "the assembled $format differs from a single render"
 done

@@ -15,6 +15,16 @@ find_tools() {
   case $umbra in */*) umbra=$(absolute "$umbra") ;; esac
 }
 
+# The wrappers' arguments after SCENE, TASKS and OUT: the flags that choose the image
+# (--width, --samples, --camera, ...), which `umbra plan` and every task take, then after a
+# `--` those that only the tasks' `umbra render` takes (--aov, --encoding, --device, ...).
+split_render_args() {
+  image_args=() render_args=()
+  while [ $# -gt 0 ] && [ "$1" != "--" ]; do image_args+=("$1"); shift; done
+  [ $# -eq 0 ] || shift
+  render_args=("$@")
+}
+
 # What each render task asks Slurm for, by UMBRA_BACKEND: a GPU as a generic resource, or
 # UMBRA_CPUS cores (default 1) that the task renders with.
 backend_resources() {

@@ -4,10 +4,11 @@
 # --fps and --time arithmetic), not re-derived in shell.
 # FRAMES_DIR must be on a file system every node sees.
 #
-#   tools/slurm/submit-frames.sh SCENE FRAMES FRAMES_DIR [RENDER_ARGS...]
+#   tools/slurm/submit-frames.sh SCENE FRAMES FRAMES_DIR [IMAGE_ARGS...] [-- RENDER_ARGS...]
 #
-# RENDER_ARGS (--width, --height, --samples, --animation K, ...) go to `umbra plan` and to every
-# frame (not --time: the plan gives each frame its own). Prints the array's job id on stdout.
+# IMAGE_ARGS (--width, --height, --samples, --animation K, ...) go to `umbra plan` and to every
+# frame (not --time: the plan gives each frame its own); RENDER_ARGS after `--` (--aov,
+# --encoding, --device, ...) to the frames only. Prints the array's job id on stdout.
 # Environment: UMBRA, UMBRA_BACKEND, UMBRA_CPUS as for submit-render.sh; UMBRA_START (the first
 # frame's time, plan's --time, default 0) and UMBRA_FPS (plan's --fps, default 24);
 # UMBRA_FRAME_FORMAT=png|ppm|pfm.
@@ -15,7 +16,7 @@ set -euo pipefail
 
 die() { echo "submit-frames: $*" >&2; exit 2; }
 
-[ $# -ge 3 ] || die "usage: submit-frames.sh SCENE FRAMES FRAMES_DIR [RENDER_ARGS...]"
+[ $# -ge 3 ] || die "usage: submit-frames.sh SCENE FRAMES FRAMES_DIR [IMAGE_ARGS...] [-- RENDER_ARGS...]"
 scene=$1 count=$2 frames=$3
 shift 3
 [[ $count =~ ^[1-9][0-9]*$ ]] || die "FRAMES must be a positive integer, not '$count'"
@@ -25,6 +26,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 # shellcheck source-path=SCRIPTDIR
 source "$here/submit-common.sh"
 find_tools
+split_render_args "$@"
 
 backend_resources
 # plan's frames start at --time (0 without it).
@@ -36,7 +38,7 @@ scene=$(absolute "$scene") frames=$(absolute "$frames")
 
 mkdir -p "$frames/logs"
 plan=$frames/plan.txt
-"$umbra" plan "$scene" --frames "$count" ${plan_args[@]+"${plan_args[@]}"} "$@" >"$plan.tmp" || die "umbra plan failed"
+"$umbra" plan "$scene" --frames "$count" ${plan_args[@]+"${plan_args[@]}"} ${image_args[@]+"${image_args[@]}"} >"$plan.tmp" || die "umbra plan failed"
 mv "$plan.tmp" "$plan"
 lines=$(grep -c . "$plan") || true
 [ "$lines" -eq "$count" ] || die "umbra plan printed $lines lines for $count frames"
@@ -44,7 +46,7 @@ lines=$(grep -c . "$plan") || true
 export UMBRA=$umbra UMBRA_BACKEND=$backend
 array=$(sbatch --parsable --array="0-$((count - 1))" "${resources[@]}" \
   --output="$frames/logs/frame_%A_%a.log" \
-  "$here/render-frames.sbatch" "$scene" "$plan" "$frames" "$@") || die "sbatch of the frame array failed"
+  "$here/render-frames.sbatch" "$scene" "$plan" "$frames" ${image_args[@]+"${image_args[@]}"} ${render_args[@]+"${render_args[@]}"}) || die "sbatch of the frame array failed"
 array=${array%%;*}
 
 echo "submit-frames: $count frames in job $array -> $frames" >&2
