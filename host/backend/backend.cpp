@@ -83,10 +83,7 @@ Region regionOf(const PackedScene& scene, const RenderSettings& settings) {
     const Region whole{0, 0, scene.width(), scene.height()};
     if (!settings.region) return whole;
     const Region& region = *settings.region;
-    // Compared without adding, so that no sum can overflow.
-    if (region.x < 0 || region.y < 0 || region.width <= 0 || region.height <= 0 ||
-        region.x >= whole.width || region.y >= whole.height ||
-        region.width > whole.width - region.x || region.height > whole.height - region.y) {
+    if (!regionInside(region, whole.width, whole.height)) {
         throw InputError("--region " + regionText(region) + ": not a rectangle inside the " +
                          std::to_string(whole.width) + "x" + std::to_string(whole.height) +
                          " image");

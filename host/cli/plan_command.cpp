@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <numeric>
 #include <optional>
 #include <string>
 #include <vector>
@@ -66,13 +67,13 @@ int runPlan(const PlanOptions& options) {
         const CostMap costs = estimateCost(packed);
         const std::vector<Region> planned =
             planRegions(costs, packed.width(), packed.height(), options.tasks);
-        const double total = regionCost(costs, packed.width(), packed.height(),
-                                        {0, 0, packed.width(), packed.height()});
+        const std::vector<double> expected =
+            regionCosts(costs, packed.width(), packed.height(), planned);
+        const double total = std::accumulate(expected.begin(), expected.end(), 0.0);
         for (std::size_t i = 0; i < planned.size(); ++i) {
             regions.push_back("--region " + regionText(planned[i]));
             if (options.verbose && !options.quiet) {
-                const double share =
-                    regionCost(costs, packed.width(), packed.height(), planned[i]) / total;
+                const double share = expected[i] / total;
                 std::cerr << "umbra: task " << i << ": region " << regionText(planned[i]) << ", "
                           << numberText(std::round(share * 10000.0) / 100.0)
                           << "% of the expected cost\n";

@@ -12,6 +12,12 @@ Image::Image(int width, int height, ImageKind kind) : width(width), height(heigh
                   glm::vec3(0.0f));
 }
 
+bool regionInside(const Region& region, int width, int height) {
+    return region.x >= 0 && region.y >= 0 && region.width > 0 && region.height > 0 &&
+           region.x < width && region.y < height && region.width <= width - region.x &&
+           region.height <= height - region.y;
+}
+
 float encodeSrgb(float c) {
     // shading.md §5, in float as written there.
     return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;

@@ -27,6 +27,10 @@ struct Region {
     bool operator==(const Region&) const = default;
 };
 
+// Whether `region` has pixels and all of them lie in a width x height image. Compared without
+// adding, so that no sum can overflow.
+bool regionInside(const Region& region, int width, int height);
+
 struct Image {
     int width = 0;
     int height = 0;

@@ -166,10 +166,8 @@ PartInfo readPartInfo(const fs::path& image) {
     }
     info.region = {static_cast<int>(r[0]), static_cast<int>(r[1]), static_cast<int>(r[2]),
                    static_cast<int>(r[3])};
-    const Region& at = info.region;
-    if (at.width < 1 || at.height < 1 || at.x + at.width > info.width ||
-        at.y + at.height > info.height) {
-        failInput(name, "region " + regionText(at) + " is not inside its " +
+    if (!regionInside(info.region, info.width, info.height)) {
+        failInput(name, "region " + regionText(info.region) + " is not inside its " +
                             std::to_string(info.width) + "x" + std::to_string(info.height) +
                             " image");
     }

@@ -133,9 +133,16 @@ CostMap estimateCost(const PackedScene& scene, int cells) {
     return costs;
 }
 
-double regionCost(const CostMap& costs, int width, int height, const Region& region) {
+std::vector<double> regionCosts(const CostMap& costs, int width, int height,
+                                const std::vector<Region>& regions) {
     const Planner planner{costs, width, height, CostIntegral(costs), {}};
-    return planner.cost(region);
+    std::vector<double> result;
+    for (const Region& region : regions) result.push_back(planner.cost(region));
+    return result;
+}
+
+double regionCost(const CostMap& costs, int width, int height, const Region& region) {
+    return regionCosts(costs, width, height, {region}).front();
 }
 
 std::vector<Region> planRegions(const CostMap& costs, int width, int height, int tasks) {

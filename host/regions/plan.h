@@ -28,7 +28,12 @@ CostMap estimateCost(const PackedScene& scene, int cells = 128);
 // row-major order of their first pixel.
 std::vector<Region> planRegions(const CostMap& costs, int width, int height, int tasks);
 
-// What `costs` expects of `region` (the cells' costs, each cell spread evenly over its pixels).
+// What `costs` expects of each of `regions` (the cells' costs, each cell spread evenly over
+// its pixels), from one summed-area table.
+std::vector<double> regionCosts(const CostMap& costs, int width, int height,
+                                const std::vector<Region>& regions);
+
+// The same for one region.
 double regionCost(const CostMap& costs, int width, int height, const Region& region);
 
 }  // namespace umbra
