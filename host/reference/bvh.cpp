@@ -144,7 +144,10 @@ bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) 
             // Popped last in, first out: the farthest pushed first, so the nearest child is
             // visited next; a nearest leaf at once. Every child is written to the top and kept
             // only if the ray enters it: no branch for lavapipe to predicate, and each write
-            // lands where a kept child could (BvhStats::stackNeed).
+            // lands where a kept child could (BvhStats::stackNeed). Unrolled here (the shader's
+            // compiler unrolls it anyway), so that GCC keeps the entries in registers rather
+            // than indexing them through memory: 1.06-1.08x on the CPU.
+#pragma GCC unroll 4
             for (int c = gpu::kBvhWidth - 1; c > 0; --c) {
                 stack[size] = ivec2(children[c], floatBitsToInt(childEntries[c]));
                 size = size + (childEntries[c] < gpu::kInfinity ? 1 : 0);
@@ -206,7 +209,9 @@ vec3 transmittance(const PackedScene& scene, const Ray& ray, float tMax) {
             const ChildFloats childEntries =
                 boxEntries(node, ray.origin, inverseDirection, 0.0f, tMax);
             // Every surface in range is met, in any order: no ordering of the children; one
-            // leaf entered is tested at once, the rest written to the top and kept.
+            // leaf entered is tested at once, the rest written to the top and kept. Unrolled,
+            // as in closestHit.
+#pragma GCC unroll 4
             for (int c = gpu::kBvhWidth - 1; c >= 0; --c) {
                 const int child = node.children[c];
                 const bool enters = childEntries[c] < gpu::kInfinity;
