@@ -108,7 +108,14 @@ UMBRA_CONST int kSceneTransmissionTextures = 1024;     // Material.dataTextures.
 UMBRA_CONST int kScenePositionalLights = 2048;  // point or spot
 UMBRA_CONST int kSceneSpotLights = 4096;
 UMBRA_CONST int kSceneDirectionalLights = 8192;
-UMBRA_CONST int kSceneFeaturesAll = 16383;
+UMBRA_CONST int kScenePhongMaterials = 16384;  // Material.info.x kModelPhong
+UMBRA_CONST int kSceneBlinnMaterials = 32768;  // Material.info.x kModelBlinn
+// The scene's tone map (SceneUniforms.tracing.x), unless it is kToneMapClamp.
+UMBRA_CONST int kSceneToneMapNone = 65536;
+UMBRA_CONST int kSceneToneMapReinhard = 131072;
+UMBRA_CONST int kSceneToneMapAces = 262144;
+UMBRA_CONST int kSceneToneMapPbrNeutral = 524288;
+UMBRA_CONST int kSceneFeaturesAll = 1048575;
 
 // shading.md §5: SceneUniforms.tracing.x.
 UMBRA_CONST int kToneMapClamp = 0;

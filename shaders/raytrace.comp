@@ -208,12 +208,12 @@ int childRays(TreeRay parent, Surface surface, Material material, float alpha,
 
 // --- shading.md §5: a sample's colour after exposure, by the scene's tone map ---
 precise vec3 toneMap(vec3 c, int mode) {
-    if (mode == kToneMapNone) return c;
-    if (mode == kToneMapReinhard) return c / (1.0 + c);
-    if (mode == kToneMapAces) {
+    if (sceneHas(kSceneToneMapNone) && mode == kToneMapNone) return c;
+    if (sceneHas(kSceneToneMapReinhard) && mode == kToneMapReinhard) return c / (1.0 + c);
+    if (sceneHas(kSceneToneMapAces) && mode == kToneMapAces) {
         return clamp(c * (2.51 * c + 0.03) / (c * (2.43 * c + 0.59) + 0.14), 0.0, 1.0);
     }
-    if (mode == kToneMapPbrNeutral) {
+    if (sceneHas(kSceneToneMapPbrNeutral) && mode == kToneMapPbrNeutral) {
         // Khronos PBR Neutral: 0.0576 = 0.24², 0.52 = 0.76 - 0.24.
         precise float m = min(c.x, min(c.y, c.z));
         precise float offset = m < 0.08 ? m - 6.25 * m * m : 0.04;

@@ -88,7 +88,8 @@ precise vec3 shade(Ray ray, Surface surface, Material material, out float shadow
 
         precise vec3 diff = dStr * (vec3(light.diffuse) * diffuseColor);
         precise float sStr;
-        if (material.info.x == kModelBlinn) {
+        if (sceneHas(kSceneBlinnMaterials) &&
+            (!sceneHas(kScenePhongMaterials) || material.info.x == kModelBlinn)) {
             precise vec3 H = normalize(L + V);
             sStr = dot(N, H);
         } else {

@@ -392,12 +392,19 @@ int featuresOf(const PackedScene& packed) {
         add(material.textures.w != gpu::kNoTexture, gpu::kSceneOcclusionTextures);
         add(material.dataTextures.x != gpu::kNoTexture, gpu::kSceneMetallicRoughnessTextures);
         add(material.dataTextures.y != gpu::kNoTexture, gpu::kSceneTransmissionTextures);
+        add(material.info.x == gpu::kModelPhong, gpu::kScenePhongMaterials);
+        add(material.info.x == gpu::kModelBlinn, gpu::kSceneBlinnMaterials);
     }
     for (const gpu::Light& light : packed.lights) {
         add(light.info.x != gpu::kLightDirectional, gpu::kScenePositionalLights);
         add(light.info.x == gpu::kLightSpot, gpu::kSceneSpotLights);
         add(light.info.x == gpu::kLightDirectional, gpu::kSceneDirectionalLights);
     }
+    const int toneMap = packed.uniforms.tracing.x;
+    add(toneMap == gpu::kToneMapNone, gpu::kSceneToneMapNone);
+    add(toneMap == gpu::kToneMapReinhard, gpu::kSceneToneMapReinhard);
+    add(toneMap == gpu::kToneMapAces, gpu::kSceneToneMapAces);
+    add(toneMap == gpu::kToneMapPbrNeutral, gpu::kSceneToneMapPbrNeutral);
     return features;
 }
 

@@ -221,7 +221,8 @@ TEST(Pack, FeaturesAreWhatTheSceneHolds) {
     scene.materials.push_back(test::material(vec3(1.0f)));
     scene.spheres.push_back({vec3(0.0f), 1.0f, 0});
     scene.lights.push_back(test::directionalLight({0, -1, 0}));
-    EXPECT_EQ(pack(scene).features, gpu::kSceneSpheres | gpu::kSceneDirectionalLights);
+    EXPECT_EQ(pack(scene).features,
+              gpu::kSceneSpheres | gpu::kSceneDirectionalLights | gpu::kScenePhongMaterials);
 
     Material textured = test::material(vec3(1.0f));
     scene.images.push_back(test::fourColours());
@@ -242,7 +243,8 @@ TEST(Pack, FeaturesAreWhatTheSceneHolds) {
                   gpu::kSceneTriangleAttributes | gpu::kSceneMetallicRoughness |
                   gpu::kSceneBaseColorTextures | gpu::kSceneOcclusionTextures |
                   gpu::kScenePositionalLights | gpu::kSceneSpotLights |
-                  gpu::kSceneDirectionalLights);
+                  gpu::kSceneDirectionalLights | gpu::kScenePhongMaterials |
+                  gpu::kSceneBlinnMaterials);
 
     textured.normalTexture.texture = 0;
     textured.emissiveTexture.texture = 0;
@@ -250,8 +252,23 @@ TEST(Pack, FeaturesAreWhatTheSceneHolds) {
     textured.transmissionTexture.texture = 0;
     scene.materials[1] = textured;
     scene.lights = {test::pointLight(vec3(0.0f))};
-    EXPECT_EQ(pack(scene).features,
-              gpu::kSceneFeaturesAll & ~(gpu::kSceneSpotLights | gpu::kSceneDirectionalLights));
+    const int toneMaps = gpu::kSceneToneMapNone | gpu::kSceneToneMapReinhard |
+                         gpu::kSceneToneMapAces | gpu::kSceneToneMapPbrNeutral;
+    EXPECT_EQ(pack(scene).features, gpu::kSceneFeaturesAll & ~(gpu::kSceneSpotLights |
+                                                                gpu::kSceneDirectionalLights |
+                                                                toneMaps));
+
+    // The tone map is one of them, or none for the default clamp.
+    const std::pair<ToneMap, int> toneMapFeatures[] = {
+        {ToneMap::Clamp, 0},
+        {ToneMap::None, gpu::kSceneToneMapNone},
+        {ToneMap::Reinhard, gpu::kSceneToneMapReinhard},
+        {ToneMap::Aces, gpu::kSceneToneMapAces},
+        {ToneMap::PbrNeutral, gpu::kSceneToneMapPbrNeutral}};
+    for (const auto& [toneMap, feature] : toneMapFeatures) {
+        scene.toneMap = toneMap;
+        EXPECT_EQ(pack(scene).features & toneMaps, feature);
+    }
 }
 
 TEST(Pack, VertexAlphaGoesWithTheColour) {
