@@ -23,7 +23,6 @@ if(NOT UMBRA_FUZZ)
   find_package(CLI11 2.1 REQUIRED)
   find_package(glslang REQUIRED CONFIG)
   find_package(VulkanHeaders REQUIRED CONFIG)
-  find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 endif()
@@ -73,8 +72,7 @@ add_library(umbra_image STATIC
   host/image/write.cpp
   host/image/agreement.cpp)
 umbra_expose(umbra_image PUBLIC host/image)
-target_include_directories(umbra_image SYSTEM PRIVATE ${STB_INCLUDE_DIR})
-target_link_libraries(umbra_image PUBLIC umbra_base glm::glm)
+target_link_libraries(umbra_image PUBLIC umbra_base glm::glm PRIVATE PNG::PNG)
 endif()
 
 # host/scene: the scene model and its loaders.

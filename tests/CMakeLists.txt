@@ -63,6 +63,8 @@ add_executable(umbra_unit_tests
   unit/test_cache.cpp
   unit/test_procedural_mesh.cpp
   unit/test_regions.cpp)
+# stb: a second PNG decoder, not umbra's, to read what umbra writes, and test inputs' encoder.
+find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
 target_include_directories(umbra_unit_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(umbra_unit_tests PRIVATE
   umbra_test_support umbra_regions umbra_test_environment Vulkan::Headers ${CMAKE_DL_LIBS})

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <new>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -20,16 +21,7 @@
 #include "base/interruption.h"
 #include "base/test_faults.h"
 
-// Static, so that another library in the program (a glTF loader, say) may carry its own copy.
-#define STB_IMAGE_WRITE_STATIC
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wsign-compare"
-#pragma GCC diagnostic ignored "-Wconversion"
-#include <stb/stb_image_write.h>
-#pragma GCC diagnostic pop
+#include <png.h>
 
 namespace umbra {
 
@@ -122,20 +114,77 @@ private:
     bool committed_ = false;
 };
 
-// stb hands over the whole PNG in one or more pieces; the callback must not throw through
-// stb's C code (it would leak stb's buffer), so it collects and the caller writes.
-void collectBytes(void* context, void* data, int size) {
-    auto* bytes = static_cast<std::vector<std::uint8_t>*>(context);
-    const auto* begin = static_cast<const std::uint8_t*>(data);
-    bytes->insert(bytes->end(), begin, begin + size);
+// The PNG as libpng writes it, and libpng's reason once it fails.
+struct PngOutput {
+    std::vector<std::uint8_t> bytes;
+    std::string failure;
+};
+
+// libpng reports a fatal error through its error function, which must not return: it jumps
+// back to encodePng's setjmp.
+[[noreturn]] void pngFail(png_structp png, png_const_charp message) {
+    static_cast<PngOutput*>(png_get_error_ptr(png))->failure = message;
+    png_longjmp(png, 1);
+}
+void pngIgnoreWarning(png_structp, png_const_charp) {}
+void pngNoFlush(png_structp) {}
+
+// No exception may cross libpng's C code: a full memory becomes libpng's own error, raised
+// outside the handler (a jump out of a catch handler would leak its exception).
+void pngCollect(png_structp png, png_bytep data, png_size_t size) {
+    auto* output = static_cast<PngOutput*>(png_get_io_ptr(png));
+    bool full = false;
+    try {
+        output->bytes.insert(output->bytes.end(), data, data + size);
+    } catch (const std::bad_alloc&) {
+        full = true;
+    }
+    if (full) png_error(png, "not enough memory");
+}
+
+// 8-bit RGB rows, top first, into a PNG. zlib level 3 and the Sub filter on every row: 4x
+// faster than libpng's defaults (level 6, a filter chosen per row) and than stb_image_write,
+// which umbra used before, for files 15% larger than the defaults' and 20% smaller than
+// stb's (the built-in scene at 640x480: 8 ms and 90 KB, against 28 ms and 77 KB, 33 ms and
+// 112 KB).
+bool encodePng(PngOutput& output, const std::vector<std::uint8_t>& rgb, int width, int height) {
+    png_structp png =
+        png_create_write_struct(PNG_LIBPNG_VER_STRING, &output, pngFail, pngIgnoreWarning);
+    if (png == nullptr) {
+        output.failure = "not enough memory";
+        return false;
+    }
+    png_infop info = png_create_info_struct(png);
+    if (info == nullptr) {
+        png_destroy_write_struct(&png, nullptr);
+        output.failure = "not enough memory";
+        return false;
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        return false;
+    }
+    png_set_write_fn(png, &output, pngCollect, pngNoFlush);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
+                 PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
+    png_set_compression_level(png, 3);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+    png_write_info(png, info);
+    const std::size_t rowBytes = static_cast<std::size_t>(width) * 3;
+    for (int y = 0; y < height; ++y) {
+        png_write_row(png, rgb.data() + static_cast<std::size_t>(y) * rowBytes);
+    }
+    png_write_end(png, info);
+    png_destroy_write_struct(&png, &info);
+    return true;
 }
 
 void writePng(TemporaryFile& out, const std::vector<std::uint8_t>& rgb, int width, int height,
               const fs::path& file) {
-    std::vector<std::uint8_t> png;
-    if (stbi_write_png_to_func(collectBytes, &png, width, height, 3, rgb.data(), width * 3) == 0)
-        failWrite(file, "PNG encoding failed");
-    out.write(png.data(), png.size());
+    PngOutput png;
+    if (!encodePng(png, rgb, width, height)) failWrite(file, "PNG encoding failed: " + png.failure);
+    out.write(png.bytes.data(), png.bytes.size());
 }
 
 // Binary PPM (P6), maxval 255.

@@ -382,6 +382,51 @@ TEST_F(WriteImage, PngKeepsRowOrderAndAppliesSrgb) {
     EXPECT_EQ(read, (Bytes{188, 0, 0, 0, 0, 255}));
 }
 
+// Every byte of a larger image, whose rows the encoder filters and compresses, read back by
+// another decoder (stb_image).
+TEST_F(WriteImage, PngOfManyRowsReadsBackExactly) {
+    Image image(257, 61);
+    Bytes expected;
+    std::uint32_t state = 12345u;
+    for (int y = 0; y < image.height; ++y) {
+        for (int x = 0; x < image.width; ++x) {
+            glm::vec3 colour;
+            for (int c = 0; c < 3; ++c) {
+                state = state * 1664525u + 1013904223u;
+                const int byte = static_cast<int>(state >> 24);
+                colour[c] = static_cast<float>(byte) / 255.0f;
+                expected.push_back(static_cast<std::uint8_t>(byte));
+            }
+            image.at(x, y) = colour;
+        }
+    }
+    const fs::path file = folder_ / "many.png";
+    writeImage(image, file, Encoding::Linear);
+
+    int width = 0, height = 0, channels = 0;
+    stbi_uc* pixels = stbi_load(file.c_str(), &width, &height, &channels, 3);
+    ASSERT_NE(pixels, nullptr) << stbi_failure_reason();
+    const Bytes read(pixels, pixels + std::size_t{257} * 61 * 3);
+    stbi_image_free(pixels);
+    EXPECT_EQ(width, 257);
+    EXPECT_EQ(height, 61);
+    EXPECT_EQ(read, expected);
+}
+
+// libpng refuses an image wider than its limit of 10^6 pixels: one line, and no file.
+TEST_F(WriteImage, PngThatTheEncoderRefusesThrowsAndLeavesNothing) {
+    const fs::path file = folder_ / "wide.png";
+    try {
+        writeImage(solid(1000001, 1, glm::vec3(0.5f)), file, Encoding::Linear);
+        FAIL() << "no InputError";
+    } catch (const InputError& error) {
+        EXPECT_TRUE(std::string(error.what())
+                        .starts_with("cannot write " + file.string() + ": PNG encoding failed: "))
+            << error.what();
+    }
+    EXPECT_TRUE(folderContents().empty());
+}
+
 TEST_F(WriteImage, ReplacesAnExistingFile) {
     const fs::path file = folder_ / "out.ppm";
     std::ofstream(file) << "an older, longer file that must go entirely";
