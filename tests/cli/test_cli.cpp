@@ -460,6 +460,9 @@ TEST_F(Cli, VerboseReportsTheBvh) {
     // spot.json: the cow's 5856 triangles, no spheres.
     EXPECT_NE(result.out.find("bvh: 5856 primitives, "), std::string::npos) << result.out;
     EXPECT_NE(result.out.find("SAH cost"), std::string::npos) << result.out;
+    // The build time in milliseconds, to a tenth.
+    EXPECT_TRUE(std::regex_search(result.out, std::regex(", built in [0-9]+\\.[0-9] ms\n")))
+        << result.out;
 }
 
 // An orthographic camera looking at the plane z = 0, which fills the view: every primary
