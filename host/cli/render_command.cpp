@@ -75,11 +75,12 @@ std::filesystem::path outputPath(const RenderOptions& options) {
 int runRender(const CLI::App& command, const RenderOptions& options) {
     const auto start = std::chrono::steady_clock::now();
     const std::filesystem::path output = outputPath(options);
+    // A folder first: its name has no extension, but "unknown image format" would mislead.
+    checkOutputFile(output);
     if (!isImageExtension(output)) {
         throw InputError("-o " + output.string() + ": unknown image format \"" +
                          output.extension().string() + "\" (use .png, .ppm or .pfm)");
     }
-    checkOutputFile(output);
     const std::optional<Region> region =
         options.region ? std::optional(parseRegion(*options.region)) : std::nullopt;
     if (region && options.aov == "depth" && isEightBitExtension(output)) {

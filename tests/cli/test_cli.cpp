@@ -992,17 +992,20 @@ TEST_F(Cli, AnOutputThatCannotBeWrittenIsBadUsageBeforeRendering) {
     write("bad.json", kBadRadiusScene);
     write("file", "not a folder");
     fs::create_directories(folder_ / "folder.png");
+    fs::create_directories(folder_ / "plain");
     const std::pair<std::string, std::string> cases[] = {
         {"missing/out.png", "cannot write missing/out.png: missing: no such folder"},
         {"file/out.png", "cannot write file/out.png: file: not a folder"},
         {"folder.png", "cannot write folder.png: is a folder"},
+        // A folder without an extension is named as a folder, not as an unknown format.
+        {"plain", "cannot write plain: is a folder"},
     };
     for (const auto& [output, message] : cases) {
         const Result result = run({"render", "bad.json", "-o", output});
         expectOneLineError(result, 2, message);
         EXPECT_EQ(result.out, "");
     }
-    EXPECT_EQ(files().size(), 3u);
+    EXPECT_EQ(files().size(), 4u);
 }
 
 // README: --report DIR is made if missing, with its parents; a file there, or above it, is
