@@ -47,11 +47,23 @@ BackendImages renderAll(Backend& backend, const PackedScene& packed) {
     return {with(Aov::None), with(Aov::Primitive), with(Aov::Shadow)};
 }
 
-// The report's files, written; a failure removes those written before it (cli.md: no partial
-// output).
+// The folders above and including `folder` that do not exist yet, deepest first.
+std::vector<std::filesystem::path> missingFolders(const std::filesystem::path& folder) {
+    std::vector<std::filesystem::path> missing;
+    std::error_code error;
+    for (std::filesystem::path path = folder; !path.empty() && !std::filesystem::exists(path, error);
+         path = path.parent_path()) {
+        missing.push_back(path);
+    }
+    return missing;
+}
+
+// The report's files, written; a failure removes those written before it and the folders
+// made for them (cli.md: no partial output).
 std::vector<std::filesystem::path> writeReport(const std::filesystem::path& folder,
                                                const BackendImages& gpu, const BackendImages& cpu,
                                                Encoding encoding) {
+    const std::vector<std::filesystem::path> made = missingFolders(folder);
     std::error_code error;
     std::filesystem::create_directories(folder, error);
     if (error) throw InputError("--report " + folder.string() + ": " + error.message());
@@ -64,6 +76,8 @@ std::vector<std::filesystem::path> writeReport(const std::filesystem::path& fold
             writeImage(images[i], files[i], encodings[i]);
         } catch (...) {  // a file that cannot be written, or an interruption
             for (std::size_t j = 0; j < i; ++j) std::filesystem::remove(files[j], error);
+            // Only while empty: remove() leaves a folder that something else wrote into.
+            for (const std::filesystem::path& path : made) std::filesystem::remove(path, error);
             throw;
         }
     }

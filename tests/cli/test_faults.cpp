@@ -126,6 +126,21 @@ TEST_F(Cli, SignalWhileTheImageIsWrittenLeavesTheOldImage) {
     }
 }
 
+// A compare report stopped half-way leaves neither its images nor the folders it made, and
+// keeps a folder that was there before.
+TEST_F(Cli, SignalWhileTheReportIsWrittenLeavesNoReport) {
+    fs::create_directories(folder_ / "kept");
+    for (const std::string report : {"new/nested/report", "kept"}) {
+        Process umbra(folder_, {"compare", "--width", "16", "--height", "12", "--report", report},
+                      {"UMBRA_TEST_FAULT=signal-while-writing"});
+        const int status = umbra.wait();
+        ASSERT_TRUE(WIFSIGNALED(status)) << report << ": " << readFile(folder_ / "stderr.txt");
+        EXPECT_EQ(WTERMSIG(status), SIGTERM) << report;
+        expectFiles(folder_, {"kept", "stdout.txt", "stderr.txt"});
+        EXPECT_TRUE(fs::is_empty(folder_ / "kept")) << report;
+    }
+}
+
 // --- Two processes at once.
 
 // Both finish, and the file they both name is one of the two complete images: each writes a
