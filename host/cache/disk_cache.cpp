@@ -3,7 +3,9 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
+#include <chrono>
 #include <cerrno>
 #include <cstdint>
 #include <cstdlib>
@@ -136,6 +138,9 @@ std::optional<std::vector<std::byte>> DiskCache::load(const std::string& name,
     if (std::memcmp(storedKey, key.data(), key.size()) != 0) return std::nullopt;
     const std::span<const std::byte> payload(storedKey + keyBytes, payloadBytes);
     if (checksum(payload) != getLittleEndian(header + 24, 8)) return std::nullopt;
+    // Used now, for trim(); a folder where that cannot be written keeps the older time.
+    std::error_code error;
+    fs::last_write_time(folder_ / name, fs::file_time_type::clock::now(), error);
     return std::vector<std::byte>(payload.begin(), payload.end());
 }
 
@@ -169,7 +174,62 @@ bool DiskCache::store(const std::string& name, std::string_view key,
         ::unlink(temporary.c_str());
         return false;
     }
+    trim();
     return true;
+}
+
+namespace {
+
+// Whether the file begins with an entry's magic, or an entry's temporary's (they are written
+// whole from the start, so a temporary that has a byte has the first eight).
+bool beginsAsAnEntry(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::array<char, kMagic.size()> start{};
+    in.read(start.data(), static_cast<std::streamsize>(start.size()));
+    return in && start == kMagic;
+}
+
+bool isTemporaryName(const fs::path& path) {
+    return path.filename().string().find(".tmp-") != std::string::npos;
+}
+
+struct CachedFile {
+    fs::path path;
+    std::uintmax_t bytes;
+    fs::file_time_type used;
+};
+
+}  // namespace
+
+void DiskCache::trim() const {
+    std::error_code error;
+    const auto now = fs::file_time_type::clock::now();
+    std::vector<CachedFile> entries;
+    std::uintmax_t total = 0;
+    for (fs::directory_iterator it(folder_, error), end; !error && it != end; it.increment(error)) {
+        std::error_code fileError;
+        if (!it->is_regular_file(fileError)) continue;
+        const fs::path& path = it->path();
+        const std::uintmax_t bytes = it->file_size(fileError);
+        const fs::file_time_type used = it->last_write_time(fileError);
+        if (fileError || !beginsAsAnEntry(path)) continue;
+        if (isTemporaryName(path)) {
+            // Another process may be writing it now; one that old was left by a crash.
+            if (now - used > std::chrono::hours(1)) fs::remove(path, fileError);
+            continue;
+        }
+        entries.push_back({path, bytes, used});
+        total += bytes;
+    }
+    if (total <= capacity_) return;
+    std::sort(entries.begin(), entries.end(),
+              [](const CachedFile& a, const CachedFile& b) { return a.used < b.used; });
+    const std::uintmax_t target = capacity_ / 4 * 3;
+    for (const CachedFile& entry : entries) {
+        if (total <= target) break;
+        std::error_code fileError;
+        if (fs::remove(entry.path, fileError)) total -= entry.bytes;
+    }
 }
 
 }  // namespace umbra

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -189,6 +190,49 @@ TEST_F(CacheFolder, AFolderThatCannotBeCreatedStoresNothing) {
     const DiskCache cache(root_ / "file" / "cache");
     EXPECT_FALSE(cache.store("e.bin", "key", bytes("x")));
     EXPECT_EQ(cache.load("e.bin", "key"), std::nullopt);
+}
+
+// ---- Trimming ---------------------------------------------------------------------------
+
+// Sets a file's last use `hours` ago.
+void usedHoursAgo(const fs::path& path, int hours) {
+    fs::last_write_time(path, fs::file_time_type::clock::now() - std::chrono::hours(hours));
+}
+
+// A store that takes the entries past the capacity removes those used longest ago, down to
+// three quarters of it; a hit counts as a use.
+TEST_F(CacheFolder, AStoreTrimsTheEntriesUsedLongestAgo) {
+    const std::string payload(1000, 'p');
+    const std::uintmax_t entryBytes = 32 + 1 + payload.size();
+    const DiskCache cache(folder_, 4 * entryBytes);
+    for (const char* name : {"a.bin", "b.bin", "c.bin", "d.bin"}) {
+        ASSERT_TRUE(cache.store(name, "k", bytes(payload)));
+    }
+    EXPECT_EQ(entries(), (std::vector<std::string>{"a.bin", "b.bin", "c.bin", "d.bin"}));
+    usedHoursAgo(folder_ / "a.bin", 4);
+    usedHoursAgo(folder_ / "b.bin", 3);
+    usedHoursAgo(folder_ / "c.bin", 2);
+    usedHoursAgo(folder_ / "d.bin", 1);
+    ASSERT_TRUE(cache.load("a.bin", "k"));  // a is the newest used now
+    ASSERT_TRUE(cache.store("e.bin", "k", bytes(payload)));
+    // Five entries over a capacity of four: down to three (at most 3/4 of four), b and c gone.
+    EXPECT_EQ(entries(), (std::vector<std::string>{"a.bin", "d.bin", "e.bin"}));
+    EXPECT_EQ(cache.load("e.bin", "k"), bytes(payload));
+}
+
+// Files that are not entries are neither counted nor removed (UMBRA_CACHE_DIR may name a
+// folder that holds them); a temporary an hour old is removed, a newer one kept.
+TEST_F(CacheFolder, TrimmingKeepsOtherFilesAndNewTemporaries) {
+    fs::create_directories(folder_);
+    writeFile(folder_ / "notes.txt", std::string(5000, 'n'));
+    usedHoursAgo(folder_ / "notes.txt", 100);
+    const std::string magic = "umbraC$\n";
+    writeFile(folder_ / "x.bin.tmp-OLD123", magic + std::string(100, 't'));
+    usedHoursAgo(folder_ / "x.bin.tmp-OLD123", 2);
+    writeFile(folder_ / "y.bin.tmp-NEW456", magic + std::string(100, 't'));
+    const DiskCache cache(folder_, 2000);
+    ASSERT_TRUE(cache.store("e.bin", "k", bytes(std::string(1000, 'p'))));
+    EXPECT_EQ(entries(), (std::vector<std::string>{"e.bin", "notes.txt", "y.bin.tmp-NEW456"}));
 }
 
 // Eight threads store the same entry at once, each its own payload of its own length:
