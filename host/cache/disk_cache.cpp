@@ -189,8 +189,11 @@ bool beginsAsAnEntry(const fs::path& path) {
     return in && start == kMagic;
 }
 
+// store()'s temporaries: the entry's name, ".tmp-" and mkstemp's six characters.
 bool isTemporaryName(const fs::path& path) {
-    return path.filename().string().find(".tmp-") != std::string::npos;
+    const std::string name = path.filename().string();
+    const std::size_t at = name.rfind(".tmp-");
+    return at != std::string::npos && name.size() == at + 5 + 6;
 }
 
 struct CachedFile {
@@ -212,12 +215,14 @@ void DiskCache::trim() const {
         const fs::path& path = it->path();
         const std::uintmax_t bytes = it->file_size(fileError);
         const fs::file_time_type used = it->last_write_time(fileError);
-        if (fileError || !beginsAsAnEntry(path)) continue;
-        if (isTemporaryName(path)) {
+        if (fileError) continue;
+        // A temporary a process died with before it wrote a byte has no magic yet.
+        if (isTemporaryName(path) && (bytes == 0 || beginsAsAnEntry(path))) {
             // Another process may be writing it now; one that old was left by a crash.
             if (now - used > std::chrono::hours(1)) fs::remove(path, fileError);
             continue;
         }
+        if (isTemporaryName(path) || !beginsAsAnEntry(path)) continue;
         entries.push_back({path, bytes, used});
         total += bytes;
     }
@@ -227,8 +232,10 @@ void DiskCache::trim() const {
     const std::uintmax_t target = capacity_ / 4 * 3;
     for (const CachedFile& entry : entries) {
         if (total <= target) break;
+        // Gone either way when there is no error: another process trimming at once took it.
         std::error_code fileError;
-        if (fs::remove(entry.path, fileError)) total -= entry.bytes;
+        fs::remove(entry.path, fileError);
+        if (!fileError) total -= entry.bytes;
     }
 }
 

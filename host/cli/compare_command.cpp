@@ -47,15 +47,26 @@ BackendImages renderAll(Backend& backend, const PackedScene& packed) {
     return {with(Aov::None), with(Aov::Primitive), with(Aov::Shadow)};
 }
 
-// The folders above and including `folder` that do not exist yet, deepest first.
-std::vector<std::filesystem::path> missingFolders(const std::filesystem::path& folder) {
-    std::vector<std::filesystem::path> missing;
+// Makes `folder` and the folders above it that are missing, one level at a time, and returns
+// those that this process made, deepest first: only they may be removed again (another
+// process may make, and write into, the same parent at the same time).
+std::vector<std::filesystem::path> makeFolders(const std::filesystem::path& folder) {
+    std::vector<std::filesystem::path> missing;  // folder, its parent, ..., deepest first
     std::error_code error;
     for (std::filesystem::path path = folder; !path.empty() && !std::filesystem::exists(path, error);
          path = path.parent_path()) {
         missing.push_back(path);
     }
-    return missing;
+    std::vector<std::filesystem::path> made;
+    for (auto path = missing.rbegin(); path != missing.rend(); ++path) {
+        if (std::filesystem::create_directory(*path, error)) {
+            made.insert(made.begin(), *path);
+        } else if (error) {
+            for (const std::filesystem::path& level : made) std::filesystem::remove(level, error);
+            throw InputError("--report " + folder.string() + ": " + error.message());
+        }
+    }
+    return made;
 }
 
 // The report's files, written; a failure removes those written before it and the folders
@@ -63,18 +74,16 @@ std::vector<std::filesystem::path> missingFolders(const std::filesystem::path& f
 std::vector<std::filesystem::path> writeReport(const std::filesystem::path& folder,
                                                const BackendImages& gpu, const BackendImages& cpu,
                                                Encoding encoding) {
-    const std::vector<std::filesystem::path> made = missingFolders(folder);
-    std::error_code error;
-    std::filesystem::create_directories(folder, error);
-    if (error) throw InputError("--report " + folder.string() + ": " + error.message());
-    const std::vector<std::filesystem::path> files = {folder / "gpu.png", folder / "cpu.png",
-                                                      folder / "diff.png"};
     const Image images[] = {gpu.colour, cpu.colour, differenceHeatMap(gpu.colour, cpu.colour)};
     const Encoding encodings[] = {encoding, encoding, Encoding::Linear};
+    const std::vector<std::filesystem::path> files = {folder / "gpu.png", folder / "cpu.png",
+                                                      folder / "diff.png"};
+    const std::vector<std::filesystem::path> made = makeFolders(folder);
     for (std::size_t i = 0; i < files.size(); ++i) {
         try {
             writeImage(images[i], files[i], encodings[i]);
         } catch (...) {  // a file that cannot be written, or an interruption
+            std::error_code error;
             for (std::size_t j = 0; j < i; ++j) std::filesystem::remove(files[j], error);
             // Only while empty: remove() leaves a folder that something else wrote into.
             for (const std::filesystem::path& path : made) std::filesystem::remove(path, error);

@@ -24,6 +24,12 @@ std::string secondsText(double seconds) {
     return text;
 }
 
+std::string millisecondsText(double seconds) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f ms", seconds * 1000.0);
+    return text;
+}
+
 ProgressLine::ProgressLine(std::string label, bool quiet)
     : label_(std::move(label)),
       enabled_(!quiet && ::isatty(STDERR_FILENO) == 1),

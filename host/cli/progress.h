@@ -22,6 +22,8 @@ std::optional<double> secondsLeft(ProgressPoint first, ProgressPoint now);
 // A duration for people: at most three significant figures, whole seconds from 100 s ("0.0123 s",
 // "0.843 s", "1.23 s", "123 s").
 std::string secondsText(double seconds);
+// A short duration in milliseconds to a tenth ("85.2 ms"), as umbra bench prints them.
+std::string millisecondsText(double seconds);
 
 class ProgressLine {
 public:

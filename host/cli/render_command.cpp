@@ -2,7 +2,6 @@
 #include <charconv>
 #include <chrono>
 #include <filesystem>
-#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -107,8 +106,8 @@ int runRender(const CLI::App& command, const RenderOptions& options) {
         std::cout << "bvh: " << scene.spheres.size() + scene.triangles.size() << " primitives, "
                   << bvh.nodes << " nodes (" << bvh.leaves << " leaves, largest " << bvh.largestLeaf
                   << "), depth " << bvh.depth << ", stack need " << bvh.stackNeed << ", SAH cost "
-                  << bvh.sahCost << ", built in " << std::fixed << std::setprecision(1)
-                  << bvh.buildSeconds * 1000.0 << " ms" << std::defaultfloat << std::endl;
+                  << bvh.sahCost << ", built in " << millisecondsText(bvh.buildSeconds)
+                  << std::endl;
     }
 
     RenderSettings settings;

@@ -117,13 +117,15 @@ private:
 // The PNG as libpng writes it, and libpng's reason once it fails.
 struct PngOutput {
     std::vector<std::uint8_t> bytes;
-    std::string failure;
+    char failure[128] = "";
 };
 
 // libpng reports a fatal error through its error function, which must not return: it jumps
-// back to encodePng's setjmp.
+// back to encodePng's setjmp. The reason is copied without allocating: nothing may throw
+// through libpng's C code.
 [[noreturn]] void pngFail(png_structp png, png_const_charp message) {
-    static_cast<PngOutput*>(png_get_error_ptr(png))->failure = message;
+    auto* output = static_cast<PngOutput*>(png_get_error_ptr(png));
+    std::snprintf(output->failure, sizeof output->failure, "%s", message);
     png_longjmp(png, 1);
 }
 void pngIgnoreWarning(png_structp, png_const_charp) {}
@@ -151,13 +153,13 @@ bool encodePng(PngOutput& output, const std::vector<std::uint8_t>& rgb, int widt
     png_structp png =
         png_create_write_struct(PNG_LIBPNG_VER_STRING, &output, pngFail, pngIgnoreWarning);
     if (png == nullptr) {
-        output.failure = "not enough memory";
+        std::snprintf(output.failure, sizeof output.failure, "not enough memory");
         return false;
     }
     png_infop info = png_create_info_struct(png);
     if (info == nullptr) {
         png_destroy_write_struct(&png, nullptr);
-        output.failure = "not enough memory";
+        std::snprintf(output.failure, sizeof output.failure, "not enough memory");
         return false;
     }
     if (setjmp(png_jmpbuf(png))) {
@@ -183,7 +185,9 @@ bool encodePng(PngOutput& output, const std::vector<std::uint8_t>& rgb, int widt
 void writePng(TemporaryFile& out, const std::vector<std::uint8_t>& rgb, int width, int height,
               const fs::path& file) {
     PngOutput png;
-    if (!encodePng(png, rgb, width, height)) failWrite(file, "PNG encoding failed: " + png.failure);
+    if (!encodePng(png, rgb, width, height)) {
+        failWrite(file, std::string("PNG encoding failed: ") + png.failure);
+    }
     out.write(png.bytes.data(), png.bytes.size());
 }
 

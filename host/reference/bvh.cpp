@@ -146,7 +146,7 @@ bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) 
             // only if the ray enters it: no branch for lavapipe to predicate, and each write
             // lands where a kept child could (BvhStats::stackNeed). Unrolled here (the shader's
             // compiler unrolls it anyway), so that GCC keeps the entries in registers rather
-            // than indexing them through memory: 1.06-1.08x on the CPU.
+            // than indexing them through memory: 1.03-1.07x on the CPU.
 #pragma GCC unroll 4
             for (int c = gpu::kBvhWidth - 1; c > 0; --c) {
                 stack[size] = ivec2(children[c], floatBitsToInt(childEntries[c]));

@@ -100,6 +100,20 @@ std::vector<Feature> features() {
              return anyMaterial(s,
                                 [](const Material& m) { return m.model == ShadingModel::Blinn; });
          }},
+        // The shader is specialized on the models present (kScenePhongMaterials,
+        // kSceneBlinnMaterials): scenes with one of them alone compile the other out.
+        {"Blinn materials only (glTF ones shade as Blinn)",
+         [](const Scene& s) {
+             return !anyMaterial(s, [](const Material& m) {
+                 return m.model != ShadingModel::Blinn && !m.metallicRoughness;
+             });
+         }},
+        {"Phong materials only",
+         [](const Scene& s) {
+             return !anyMaterial(s, [](const Material& m) {
+                 return m.model == ShadingModel::Blinn || m.metallicRoughness;
+             });
+         }},
         {"a light with a range",
          [](const Scene& s) {
              for (const Light& light : s.lights)

@@ -230,9 +230,14 @@ TEST_F(CacheFolder, TrimmingKeepsOtherFilesAndNewTemporaries) {
     writeFile(folder_ / "x.bin.tmp-OLD123", magic + std::string(100, 't'));
     usedHoursAgo(folder_ / "x.bin.tmp-OLD123", 2);
     writeFile(folder_ / "y.bin.tmp-NEW456", magic + std::string(100, 't'));
+    writeFile(folder_ / "z.bin.tmp-EMPTY1", "");  // its process died before writing a byte
+    usedHoursAgo(folder_ / "z.bin.tmp-EMPTY1", 2);
+    writeFile(folder_ / "draft.tmp-abcdef", "the user's");  // named like one, not one
+    usedHoursAgo(folder_ / "draft.tmp-abcdef", 2);
     const DiskCache cache(folder_, 2000);
     ASSERT_TRUE(cache.store("e.bin", "k", bytes(std::string(1000, 'p'))));
-    EXPECT_EQ(entries(), (std::vector<std::string>{"e.bin", "notes.txt", "y.bin.tmp-NEW456"}));
+    EXPECT_EQ(entries(), (std::vector<std::string>{"draft.tmp-abcdef", "e.bin", "notes.txt",
+                                                   "y.bin.tmp-NEW456"}));
 }
 
 // Eight threads store the same entry at once, each its own payload of its own length:
