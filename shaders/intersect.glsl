@@ -315,7 +315,7 @@ precise vec3 mappedNormal(Triangle triangle, vec2 barycentrics, vec3 N, vec4 tex
     precise vec3 tangent = normalize(projected);
     precise vec3 bitangent = w * cross(N, tangent);
     precise float scale = material.ambient.w;
-    precise vec3 t = vec3(sampleTexture(normalTexture, texcoords));
+    precise vec3 t = vec3(sampleTexture(normalTexture, texcoords, kTexelsLinear));
     precise vec3 n = (2.0 * t - 1.0) * vec3(scale, scale, 1.0);
     return normalize(n.x * tangent + n.y * bitangent + n.z * N);
 }

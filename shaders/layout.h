@@ -115,7 +115,9 @@ UMBRA_CONST int kSceneToneMapNone = 65536;
 UMBRA_CONST int kSceneToneMapReinhard = 131072;
 UMBRA_CONST int kSceneToneMapAces = 262144;
 UMBRA_CONST int kSceneToneMapPbrNeutral = 524288;
-UMBRA_CONST int kSceneFeaturesAll = 1048575;
+UMBRA_CONST int kSceneBilinearFiltering = 1048576;  // Texture.sampling.z kFilterLinear
+UMBRA_CONST int kSceneNearestFiltering = 2097152;   // Texture.sampling.z kFilterNearest
+UMBRA_CONST int kSceneFeaturesAll = 4194303;
 
 // shading.md §5: SceneUniforms.tracing.x.
 UMBRA_CONST int kToneMapClamp = 0;
@@ -371,6 +373,7 @@ struct Texture {
                        // w = the texture coordinate set it reads (0 or 1)
     ivec4 sampling;    // x = wrap along u (kWrapRepeat, kWrapClamp, kWrapMirror), y = along v,
                        // z = kFilterLinear or kFilterNearest, w = kTexelsSrgb or kTexelsLinear
+                       // (which the call site that samples its slot also names)
     vec4 transformU;   // xy = (cos(r) sx, sin(r) sy), z = offset x
     vec4 transformV;   // xy = (-sin(r) sx, cos(r) sy), z = offset y
 };

@@ -12,7 +12,7 @@
 precise vec4 baseColor(Material material, vec4 texcoords, vec4 color) {
     precise vec4 base = material.diffuse * color;
     if (hasTexture(material.textures.x, kSceneBaseColorTextures)) {
-        base = base * sampleTexture(material.textures.x, texcoords);
+        base = base * sampleTexture(material.textures.x, texcoords, kTexelsSrgb);
     }
     return base;
 }
@@ -28,12 +28,13 @@ bool isMetallicRoughness(Material material) {
 precise vec3 metallicRoughnessAt(Material material, vec4 texcoords) {
     precise vec3 factors = vec3(material.metallicRoughness);
     if (hasTexture(material.dataTextures.x, kSceneMetallicRoughnessTextures)) {
-        precise vec4 texel = sampleTexture(material.dataTextures.x, texcoords);
+        precise vec4 texel = sampleTexture(material.dataTextures.x, texcoords, kTexelsLinear);
         factors.x = factors.x * texel.z;
         factors.y = factors.y * texel.y;
     }
     if (hasTexture(material.dataTextures.y, kSceneTransmissionTextures)) {
-        factors.z = factors.z * sampleTexture(material.dataTextures.y, texcoords).x;
+        factors.z =
+            factors.z * sampleTexture(material.dataTextures.y, texcoords, kTexelsLinear).x;
     }
     return factors;
 }
@@ -49,7 +50,7 @@ precise vec3 transmittedColor(vec3 base, vec3 metallicRoughness) {
 Material materialAtSurface(Material material, vec4 texcoords, vec4 color) {
     precise vec4 texel = vec4(1.0);
     if (hasTexture(material.textures.x, kSceneBaseColorTextures)) {
-        texel = sampleTexture(material.textures.x, texcoords);
+        texel = sampleTexture(material.textures.x, texcoords, kTexelsSrgb);
     }
     precise Material terms = material;
     terms.diffuse = material.diffuse * color * texel;
@@ -72,13 +73,14 @@ Material materialAtSurface(Material material, vec4 texcoords, vec4 color) {
         terms.transmissive.xyz = transmittedColor(base, factors);
     }
     if (hasTexture(material.textures.w, kSceneOcclusionTextures)) {
-        precise float occlusion = sampleTexture(material.textures.w, texcoords).x;
+        precise float occlusion =
+            sampleTexture(material.textures.w, texcoords, kTexelsLinear).x;
         terms.ambient.xyz =
             vec3(terms.ambient) * (1.0 + material.metallicRoughness.w * (occlusion - 1.0));
     }
     if (hasTexture(material.textures.y, kSceneEmissiveTextures)) {
-        terms.emissive.xyz =
-            vec3(material.emissive) * vec3(sampleTexture(material.textures.y, texcoords));
+        precise vec4 emissive = sampleTexture(material.textures.y, texcoords, kTexelsSrgb);
+        terms.emissive.xyz = vec3(material.emissive) * vec3(emissive);
     }
     return terms;
 }

@@ -34,14 +34,17 @@ int wrapIndex(int i, int size, int mode) {
     return i;
 }
 
-// --- shading.md §3a: one texel, decoded to linear: a colour texture's RGB from 8-bit sRGB by
-// the shared table, everything else as c / 255 ---
+// --- shading.md §3a: one texel, decoded to linear: a colour texture's RGB (`texels`
+// kTexelsSrgb) from 8-bit sRGB by the shared table, everything else as c / 255. `texels` is
+// the constant of the call site that samples (the use's own Texture.sampling.w), so that a
+// data texture's sampling leaves the table out: on lavapipe each lookup is a loop over the
+// lanes, and every path of an `if` runs ---
 float decodeSrgb(uint code) { return scene.srgbToLinear[code >> 2u][code & 3u]; }
 
-vec4 fetchTexel(Texture map, int i, int j) {
+vec4 fetchTexel(Texture map, int i, int j, int texels) {
     uint texel = texelAt(map.image.z + j * map.image.x + i);
     uvec4 codes = uvec4(texel & 0xffu, (texel >> 8u) & 0xffu, (texel >> 16u) & 0xffu, texel >> 24u);
-    if (map.sampling.w == kTexelsLinear) return vec4(codes) / 255.0;
+    if (texels == kTexelsLinear) return vec4(codes) / 255.0;
     return vec4(decodeSrgb(codes.x), decodeSrgb(codes.y), decodeSrgb(codes.z),
                 float(codes.w) / 255.0);
 }
@@ -57,17 +60,18 @@ precise vec2 transformTexcoords(Texture map, vec4 texcoords) {
 }
 
 // --- shading.md §3a: texture `index` at a surface, filtered bilinearly (texel centres at
-// (i + 0.5) / w) or nearest, no mipmaps ---
-precise vec4 sampleTexture(int index, vec4 texcoords) {
+// (i + 0.5) / w) or nearest, no mipmaps; `texels` is how its slot decodes (fetchTexel) ---
+precise vec4 sampleTexture(int index, vec4 texcoords, int texels) {
     Texture map = textureAt(index);
     int width = map.image.x;
     int height = map.image.y;
     precise vec2 uv = transformTexcoords(map, texcoords);
     precise float u = wrapCoordinate(uv.x, map.sampling.x) * float(width);
     precise float v = wrapCoordinate(uv.y, map.sampling.y) * float(height);
-    if (map.sampling.z == kFilterNearest) {
+    if (sceneHas(kSceneNearestFiltering) &&
+        (!sceneHas(kSceneBilinearFiltering) || map.sampling.z == kFilterNearest)) {
         return fetchTexel(map, wrapIndex(int(floor(u)), width, map.sampling.x),
-                          wrapIndex(int(floor(v)), height, map.sampling.y));
+                          wrapIndex(int(floor(v)), height, map.sampling.y), texels);
     }
     precise float x = u - 0.5;
     precise float y = v - 0.5;
@@ -79,8 +83,10 @@ precise vec4 sampleTexture(int index, vec4 texcoords) {
     int i1 = wrapIndex(int(x0) + 1, width, map.sampling.x);
     int j0 = wrapIndex(int(y0), height, map.sampling.y);
     int j1 = wrapIndex(int(y0) + 1, height, map.sampling.y);
-    precise vec4 top = fetchTexel(map, i0, j0) * (1.0 - fx) + fetchTexel(map, i1, j0) * fx;
-    precise vec4 bottom = fetchTexel(map, i0, j1) * (1.0 - fx) + fetchTexel(map, i1, j1) * fx;
+    precise vec4 top =
+        fetchTexel(map, i0, j0, texels) * (1.0 - fx) + fetchTexel(map, i1, j0, texels) * fx;
+    precise vec4 bottom =
+        fetchTexel(map, i0, j1, texels) * (1.0 - fx) + fetchTexel(map, i1, j1, texels) * fx;
     return top * (1.0 - fy) + bottom * fy;
 }
 

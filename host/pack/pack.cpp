@@ -395,6 +395,10 @@ int featuresOf(const PackedScene& packed) {
         add(material.info.x == gpu::kModelPhong, gpu::kScenePhongMaterials);
         add(material.info.x == gpu::kModelBlinn, gpu::kSceneBlinnMaterials);
     }
+    for (const gpu::Texture& texture : packed.textures) {
+        add(texture.sampling.z == gpu::kFilterLinear, gpu::kSceneBilinearFiltering);
+        add(texture.sampling.z == gpu::kFilterNearest, gpu::kSceneNearestFiltering);
+    }
     for (const gpu::Light& light : packed.lights) {
         add(light.info.x != gpu::kLightDirectional, gpu::kScenePositionalLights);
         add(light.info.x == gpu::kLightSpot, gpu::kSceneSpotLights);

@@ -304,7 +304,8 @@ vec3 mappedNormal(const PackedScene& scene, const Triangle& triangle, vec2 baryc
     const vec3 tangent = normalize(projected);
     const vec3 bitangent = w * cross(N, tangent);
     const float scale = material.ambient.w;
-    const vec3 t = vec3(sampleTexture(scene, normalTexture, texcoords));
+    const vec3 t =
+        vec3(sampleTexture(scene, normalTexture, texcoords, gpu::kTexelsLinear));
     const vec3 n = (2.0f * t - 1.0f) * vec3(scale, scale, 1.0f);
     return normalize(n.x * tangent + n.y * bitangent + n.z * N);
 }

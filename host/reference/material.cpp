@@ -13,7 +13,7 @@ namespace umbra::reference {
 vec4 baseColor(const PackedScene& scene, const Material& material, vec4 texcoords, vec4 color) {
     vec4 base = material.diffuse * color;
     if (hasTexture(material.textures.x, gpu::kSceneBaseColorTextures)) {
-        base = base * sampleTexture(scene, material.textures.x, texcoords);
+        base = base * sampleTexture(scene, material.textures.x, texcoords, gpu::kTexelsSrgb);
     }
     return base;
 }
@@ -29,12 +29,14 @@ bool isMetallicRoughness(const Material& material) {
 vec3 metallicRoughnessAt(const PackedScene& scene, const Material& material, vec4 texcoords) {
     vec3 factors = vec3(material.metallicRoughness);
     if (hasTexture(material.dataTextures.x, gpu::kSceneMetallicRoughnessTextures)) {
-        const vec4 texel = sampleTexture(scene, material.dataTextures.x, texcoords);
+        const vec4 texel =
+            sampleTexture(scene, material.dataTextures.x, texcoords, gpu::kTexelsLinear);
         factors.x = factors.x * texel.z;
         factors.y = factors.y * texel.y;
     }
     if (hasTexture(material.dataTextures.y, gpu::kSceneTransmissionTextures)) {
-        factors.z = factors.z * sampleTexture(scene, material.dataTextures.y, texcoords).x;
+        factors.z = factors.z *
+                    sampleTexture(scene, material.dataTextures.y, texcoords, gpu::kTexelsLinear).x;
     }
     return factors;
 }
@@ -51,7 +53,7 @@ Material materialAtSurface(const PackedScene& scene, const Material& material, v
                            vec4 color) {
     vec4 texel = vec4(1.0f);
     if (hasTexture(material.textures.x, gpu::kSceneBaseColorTextures)) {
-        texel = sampleTexture(scene, material.textures.x, texcoords);
+        texel = sampleTexture(scene, material.textures.x, texcoords, gpu::kTexelsSrgb);
     }
     Material terms = material;
     terms.diffuse = material.diffuse * color * texel;
@@ -74,15 +76,16 @@ Material materialAtSurface(const PackedScene& scene, const Material& material, v
         terms.transmissive = vec4(transmittedColor(base, factors), material.transmissive.w);
     }
     if (hasTexture(material.textures.w, gpu::kSceneOcclusionTextures)) {
-        const float occlusion = sampleTexture(scene, material.textures.w, texcoords).x;
+        const float occlusion =
+            sampleTexture(scene, material.textures.w, texcoords, gpu::kTexelsLinear).x;
         terms.ambient = vec4(vec3(terms.ambient) *
                                  (1.0f + material.metallicRoughness.w * (occlusion - 1.0f)),
                              terms.ambient.w);
     }
     if (hasTexture(material.textures.y, gpu::kSceneEmissiveTextures)) {
-        terms.emissive =
-            vec4(vec3(material.emissive) * vec3(sampleTexture(scene, material.textures.y, texcoords)),
-                 material.emissive.w);
+        const vec4 emissive =
+            sampleTexture(scene, material.textures.y, texcoords, gpu::kTexelsSrgb);
+        terms.emissive = vec4(vec3(material.emissive) * vec3(emissive), material.emissive.w);
     }
     return terms;
 }

@@ -33,17 +33,18 @@ int wrapIndex(int i, int size, int mode) {
 }
 
 // --- shading.md §3a: one texel, decoded to linear: a colour texture's RGB from 8-bit sRGB by
-// the shared table, everything else as c / 255 ---
+// the shared table, everything else as c / 255; `texels` is the sampling call site's
+// constant (the shader's compiler then leaves the table out of a data texture's) ---
 float decodeSrgb(const PackedScene& scene, std::uint32_t code) {
     return scene.uniforms.srgbToLinear[code >> 2u][static_cast<int>(code & 3u)];
 }
 
-vec4 fetchTexel(const PackedScene& scene, const Texture& map, int i, int j) {
+vec4 fetchTexel(const PackedScene& scene, const Texture& map, int i, int j, int texels) {
     const std::uint32_t texel =
         scene.texels[static_cast<std::size_t>(map.image.z + j * map.image.x + i)];
     const uvec4 codes(texel & 0xffu, (texel >> 8u) & 0xffu, (texel >> 16u) & 0xffu,
                            texel >> 24u);
-    if (map.sampling.w == gpu::kTexelsLinear) return vec4(codes) / 255.0f;
+    if (texels == gpu::kTexelsLinear) return vec4(codes) / 255.0f;
     return vec4(decodeSrgb(scene, codes.x), decodeSrgb(scene, codes.y),
                 decodeSrgb(scene, codes.z), float(codes.w) / 255.0f);
 }
@@ -59,8 +60,8 @@ vec2 transformTexcoords(const Texture& map, vec4 texcoords) {
 }
 
 // --- shading.md §3a: texture `index` at a surface, filtered bilinearly (texel centres at
-// (i + 0.5) / w) or nearest, no mipmaps ---
-vec4 sampleTexture(const PackedScene& scene, int index, vec4 texcoords) {
+// (i + 0.5) / w) or nearest, no mipmaps; `texels` is how its slot decodes (fetchTexel) ---
+vec4 sampleTexture(const PackedScene& scene, int index, vec4 texcoords, int texels) {
     const Texture map = scene.textures[static_cast<std::size_t>(index)];
     const int width = map.image.x;
     const int height = map.image.y;
@@ -69,7 +70,7 @@ vec4 sampleTexture(const PackedScene& scene, int index, vec4 texcoords) {
     const float v = wrapCoordinate(uv.y, map.sampling.y) * float(height);
     if (map.sampling.z == gpu::kFilterNearest) {
         return fetchTexel(scene, map, wrapIndex(int(floor(u)), width, map.sampling.x),
-                          wrapIndex(int(floor(v)), height, map.sampling.y));
+                          wrapIndex(int(floor(v)), height, map.sampling.y), texels);
     }
     const float x = u - 0.5f;
     const float y = v - 0.5f;
@@ -81,10 +82,10 @@ vec4 sampleTexture(const PackedScene& scene, int index, vec4 texcoords) {
     const int i1 = wrapIndex(int(x0) + 1, width, map.sampling.x);
     const int j0 = wrapIndex(int(y0), height, map.sampling.y);
     const int j1 = wrapIndex(int(y0) + 1, height, map.sampling.y);
-    const vec4 top =
-        fetchTexel(scene, map, i0, j0) * (1.0f - fx) + fetchTexel(scene, map, i1, j0) * fx;
-    const vec4 bottom =
-        fetchTexel(scene, map, i0, j1) * (1.0f - fx) + fetchTexel(scene, map, i1, j1) * fx;
+    const vec4 top = fetchTexel(scene, map, i0, j0, texels) * (1.0f - fx) +
+                     fetchTexel(scene, map, i1, j0, texels) * fx;
+    const vec4 bottom = fetchTexel(scene, map, i0, j1, texels) * (1.0f - fx) +
+                        fetchTexel(scene, map, i1, j1, texels) * fx;
     return top * (1.0f - fy) + bottom * fy;
 }
 

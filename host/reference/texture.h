@@ -22,14 +22,16 @@ int wrapIndex(int i, int size, int mode);
 // The linear value of an 8-bit sRGB code, from the scene's table.
 float decodeSrgb(const PackedScene& scene, std::uint32_t code);
 
-// Texel (i, j) of a texture, decoded to linear RGB and alpha.
-vec4 fetchTexel(const PackedScene& scene, const Texture& map, int i, int j);
+// Texel (i, j) of a texture, decoded to linear RGB and alpha as `texels` says (kTexelsSrgb for
+// colour textures, kTexelsLinear for data).
+vec4 fetchTexel(const PackedScene& scene, const Texture& map, int i, int j, int texels);
 
 // The uv that a texture reads from a surface's texture coordinates (xy = set 0, zw = set 1).
 vec2 transformTexcoords(const Texture& map, vec4 texcoords);
 
-// The filtered linear colour and alpha of texture `index` at a surface's texture coordinates.
-vec4 sampleTexture(const PackedScene& scene, int index, vec4 texcoords);
+// The filtered linear colour and alpha of texture `index` at a surface's texture coordinates;
+// `texels` is how the slot that samples it decodes (kTexelsSrgb or kTexelsLinear).
+vec4 sampleTexture(const PackedScene& scene, int index, vec4 texcoords, int texels);
 
 // The texture coordinates of set 0 or 1 (Surface::texcoords).
 vec2 texcoordSet(vec4 texcoords, int set);

@@ -244,7 +244,7 @@ TEST(Pack, FeaturesAreWhatTheSceneHolds) {
                   gpu::kSceneBaseColorTextures | gpu::kSceneOcclusionTextures |
                   gpu::kScenePositionalLights | gpu::kSceneSpotLights |
                   gpu::kSceneDirectionalLights | gpu::kScenePhongMaterials |
-                  gpu::kSceneBlinnMaterials);
+                  gpu::kSceneBlinnMaterials | gpu::kSceneBilinearFiltering);
 
     textured.normalTexture.texture = 0;
     textured.emissiveTexture.texture = 0;
@@ -254,9 +254,21 @@ TEST(Pack, FeaturesAreWhatTheSceneHolds) {
     scene.lights = {test::pointLight(vec3(0.0f))};
     const int toneMaps = gpu::kSceneToneMapNone | gpu::kSceneToneMapReinhard |
                          gpu::kSceneToneMapAces | gpu::kSceneToneMapPbrNeutral;
-    EXPECT_EQ(pack(scene).features, gpu::kSceneFeaturesAll & ~(gpu::kSceneSpotLights |
-                                                                gpu::kSceneDirectionalLights |
-                                                                toneMaps));
+    EXPECT_EQ(pack(scene).features,
+              gpu::kSceneFeaturesAll & ~(gpu::kSceneSpotLights | gpu::kSceneDirectionalLights |
+                                         gpu::kSceneNearestFiltering | toneMaps));
+
+    // Both textures are filtered bilinearly; a nearest one adds its bit.
+    EXPECT_EQ(pack(scene).features & (gpu::kSceneBilinearFiltering | gpu::kSceneNearestFiltering),
+              gpu::kSceneBilinearFiltering);
+    scene.textures.push_back(Texture{0, Wrap::Clamp, Wrap::Clamp, Filter::Nearest});
+    scene.materials[1].emissiveTexture.texture = 1;
+    EXPECT_EQ(pack(scene).features & (gpu::kSceneBilinearFiltering | gpu::kSceneNearestFiltering),
+              gpu::kSceneBilinearFiltering | gpu::kSceneNearestFiltering);
+    scene.materials[1] = test::material(vec3(1.0f));
+    scene.materials[1].diffuseTexture.texture = 1;
+    EXPECT_EQ(pack(scene).features & (gpu::kSceneBilinearFiltering | gpu::kSceneNearestFiltering),
+              gpu::kSceneNearestFiltering);
 
     // The tone map is one of them, or none for the default clamp.
     const std::pair<ToneMap, int> toneMapFeatures[] = {
