@@ -42,7 +42,8 @@ UMBRA_CONST int kBindingBvhNodes = 7;
 UMBRA_CONST int kBindingBvhPrimitives = 8;
 UMBRA_CONST int kBindingTriangleAttributes = 9;
 UMBRA_CONST int kBindingTextures = 10;
-UMBRA_CONST int kBindingTexels = 11;  // uint per texel: RGBA8, red in the lowest byte
+UMBRA_CONST int kBindingTexels = 11;  // uint per texel: RGBA8, red in the lowest byte; first
+                                      // the sRGB table (kSrgbTableTexels)
 UMBRA_CONST int kBindingRayCounter = 12;  // storage buffer: RayCounter
 UMBRA_CONST int kBindingTriangleTangents = 13;
 
@@ -145,6 +146,11 @@ UMBRA_CONST int kFilterLinear = 0;
 UMBRA_CONST int kFilterNearest = 1;
 UMBRA_CONST int kTexelsSrgb = 0;    // colour textures: RGB sRGB-encoded, alpha linear
 UMBRA_CONST int kTexelsLinear = 1;  // data textures (§3b): every channel linear
+// shading.md §3a: the texel buffer's first words are the linear value of each 8-bit sRGB code
+// c, the float's bits at [c]; the images' texels follow. One table that both backends read,
+// so that their texels decode identically; a texel fetch, where lavapipe loads from a
+// storage buffer at a lane's own index in a loop over the lanes.
+UMBRA_CONST int kSrgbTableTexels = 256;
 
 UMBRA_CONST int kNoTexture = -1;     // Material.textures, .dataTextures
 UMBRA_CONST int kNoAttributes = -1;  // Triangle.info.z
@@ -210,12 +216,9 @@ struct SceneUniforms {
     ivec4 tracing;        // x = tone map (kToneMap*), y = maxDepth, z = the kSurface* bits
                           // of any primitive, w = 1 if some hit may have children (§7: a
                           // material reflects or transmits and maxDepth > 0, or blends)
-    // shading.md §3a: the linear value of each 8-bit sRGB code c, at [c / 4][c % 4]. One
-    // table that both backends read, so their texels decode identically.
-    vec4 srgbToLinear[64];
 };
 #ifdef __cplusplus
-static_assert(sizeof(SceneUniforms) == 192 + 64 * 16);
+static_assert(sizeof(SceneUniforms) == 192);
 static_assert(offsetof(SceneUniforms, cameraPosition) == 0);
 static_assert(offsetof(SceneUniforms, cameraRight) == 16);
 static_assert(offsetof(SceneUniforms, cameraUp) == 32);
@@ -228,7 +231,6 @@ static_assert(offsetof(SceneUniforms, options) == 128);
 static_assert(offsetof(SceneUniforms, bvh) == 144);
 static_assert(offsetof(SceneUniforms, exposure) == 160);
 static_assert(offsetof(SceneUniforms, tracing) == 176);
-static_assert(offsetof(SceneUniforms, srgbToLinear) == 192);
 #endif
 
 // Push constants of one dispatch. The image is rendered in tiles (DESIGN.md "Vulkan"), into

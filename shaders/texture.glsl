@@ -39,7 +39,7 @@ int wrapIndex(int i, int size, int mode) {
 // the constant of the call site that samples (the use's own Texture.sampling.w), so that a
 // data texture's sampling leaves the table out: on lavapipe each lookup is a loop over the
 // lanes, and every path of an `if` runs ---
-float decodeSrgb(uint code) { return scene.srgbToLinear[code >> 2u][code & 3u]; }
+float decodeSrgb(uint code) { return uintBitsToFloat(texelAt(int(code))); }
 
 vec4 fetchTexel(Texture map, int i, int j, int texels) {
     uint texel = texelAt(map.image.z + j * map.image.x + i);

@@ -92,12 +92,6 @@ gpu::SceneUniforms packUniforms(const Scene& scene) {
     uniforms.exposure = vec4(std::exp2(scene.exposure), 0.0f, 0.0f, 0.0f);
     uniforms.tracing = ivec4(packToneMap(scene.toneMap), scene.maxDepth, 0, spawnsRays(scene));
     // tracing.z: pack(), primitive by primitive
-    for (int code = 0; code < 256; ++code) {
-        // The sRGB transfer function (IEC 61966-2-1), in double, rounded once to float.
-        const double c = code / 255.0;
-        const double linear = c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-        uniforms.srgbToLinear[code / 4][code % 4] = static_cast<float>(linear);
-    }
     return uniforms;
 }
 
@@ -186,7 +180,13 @@ std::vector<int> packTexels(const Scene& scene, PackedScene& packed) {
                          " texels; umbra packs at most 2^30");
     }
     std::vector<int> firstTexel;
-    packed.texels.reserve(total);
+    packed.texels.reserve(gpu::kSrgbTableTexels + total);
+    for (int code = 0; code < gpu::kSrgbTableTexels; ++code) {
+        // The sRGB transfer function (IEC 61966-2-1), in double, rounded once to float.
+        const double c = code / 255.0;
+        const double linear = c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+        packed.texels.push_back(glm::floatBitsToUint(static_cast<float>(linear)));
+    }
     for (const TextureImage& image : scene.images) {
         firstTexel.push_back(static_cast<int>(packed.texels.size()));
         for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {

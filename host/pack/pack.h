@@ -20,7 +20,8 @@ struct PackedScene {
     std::vector<gpu::TriangleTangents> triangleTangents;
     std::vector<gpu::Material> materials;
     std::vector<gpu::Texture> textures;
-    std::vector<std::uint32_t> texels;  // every image, RGBA8 with red in the lowest byte
+    std::vector<std::uint32_t> texels;  // the sRGB table, then every image, RGBA8 with red in
+                                        // the lowest byte (layout.h kSrgbTableTexels)
     std::vector<gpu::Light> lights;
     std::vector<gpu::BvhNode> bvhNodes;     // over the spheres and triangles
     std::vector<std::int32_t> bvhPrimitives;  // primitive ids in leaf order

@@ -36,7 +36,7 @@ int wrapIndex(int i, int size, int mode) {
 // the shared table, everything else as c / 255; `texels` is the sampling call site's
 // constant (the shader's compiler then leaves the table out of a data texture's) ---
 float decodeSrgb(const PackedScene& scene, std::uint32_t code) {
-    return scene.uniforms.srgbToLinear[code >> 2u][static_cast<int>(code & 3u)];
+    return glm::uintBitsToFloat(scene.texels[code]);
 }
 
 vec4 fetchTexel(const PackedScene& scene, const Texture& map, int i, int j, int texels) {

@@ -237,7 +237,6 @@ TEST(Layout, ShaderAndHostAgreeOnEveryOffsetAndSize) {
     UMBRA_EXPECT_MEMBER("scene", SceneUniforms, counts);
     UMBRA_EXPECT_MEMBER("scene", SceneUniforms, options);
     UMBRA_EXPECT_MEMBER("scene", SceneUniforms, bvh);
-    expect("scene.srgbToLinear", offsetof(gpu::SceneUniforms, srgbToLinear), sizeof(glm::vec4));
     UMBRA_EXPECT_MEMBER("tile", TileConstants, origin);
     UMBRA_EXPECT_MEMBER("tile", TileConstants, band);
     UMBRA_EXPECT_MEMBER("counter", RayCounter, rays);

@@ -243,7 +243,8 @@ TEST_P(Sampling, MidRangeCodesAreDecodedFromSrgb) {
 // The table both backends decode with: the sRGB transfer function at each 8-bit code.
 TEST(SrgbTable, IsTheTransferFunction) {
     const PackedScene packed = pack(test::onePixelScene());
-    const auto at = [&](int code) { return packed.uniforms.srgbToLinear[code / 4][code % 4]; };
+    ASSERT_EQ(packed.texels.size(), std::size_t{gpu::kSrgbTableTexels});  // no images
+    const auto at = [&](int code) { return glm::uintBitsToFloat(packed.texels[code]); };
     EXPECT_EQ(at(0), 0.0f);
     EXPECT_EQ(at(255), 1.0f);
     EXPECT_NEAR(at(10), 10.0f / 255.0f / 12.92f, 1e-7f);  // the linear toe
@@ -323,13 +324,14 @@ TEST(PackTextures, ImagesAreStoredOnceAndTrianglesWithoutAttributesCarryNone) {
     scene.textures.push_back(Texture{0, Wrap::Mirror, Wrap::Repeat});  // the same image
     scene.triangles.push_back({{vec3(5, 0, 0), vec3(6, 0, 0), vec3(5, 1, 0)}, std::nullopt, 0});
     const PackedScene packed = pack(scene);
-    ASSERT_EQ(packed.texels.size(), 4u);
-    EXPECT_EQ(packed.texels[0], 0xff0000ffu);  // red: R in the lowest byte
-    EXPECT_EQ(packed.texels[3], 0xffffffffu);
+    const int first = gpu::kSrgbTableTexels;  // the images after the sRGB table
+    ASSERT_EQ(packed.texels.size(), first + 4u);
+    EXPECT_EQ(packed.texels[first], 0xff0000ffu);  // red: R in the lowest byte
+    EXPECT_EQ(packed.texels[first + 3], 0xffffffffu);
     // One GPU texture per use, in the order the material meets them: diffuse, emissive,
-    // normal, occlusion; both images start at texel 0.
+    // normal, occlusion; both images start at the first texel after the table.
     ASSERT_EQ(packed.textures.size(), 3u);
-    EXPECT_EQ(packed.textures[0].image, glm::ivec4(2, 2, 0, 0));
+    EXPECT_EQ(packed.textures[0].image, glm::ivec4(2, 2, first, 0));
     EXPECT_EQ(packed.textures[0].sampling,
               glm::ivec4(gpu::kWrapMirror, gpu::kWrapRepeat, gpu::kFilterLinear, gpu::kTexelsSrgb));
     EXPECT_EQ(packed.textures[0].transformU, glm::vec4(1, 0, 0, 0));
