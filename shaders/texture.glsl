@@ -4,8 +4,7 @@
 
 #include "layout.h"
 
-// Reads the scene through what raytrace.comp declares: `scene`, sceneHas, textureAt and
-// texelAt.
+// Reads the scene through what raytrace.comp declares: sceneHas, textureAt and texelAt.
 
 // Whether a material's texture slot (`index`) holds a texture; `feature` is the slot's
 // kScene*Textures bit, so a scene without such textures leaves out their sampling.
@@ -35,10 +34,10 @@ int wrapIndex(int i, int size, int mode) {
 }
 
 // --- shading.md §3a: one texel, decoded to linear: a colour texture's RGB (`texels`
-// kTexelsSrgb) from 8-bit sRGB by the shared table, everything else as c / 255. `texels` is
-// the constant of the call site that samples (the use's own Texture.sampling.w), so that a
-// data texture's sampling leaves the table out: on lavapipe each lookup is a loop over the
-// lanes, and every path of an `if` runs ---
+// kTexelsSrgb) from 8-bit sRGB by the shared table (layout.h kSrgbTableTexels), everything
+// else as c / 255. `texels` is the constant of the call site that samples (its use's
+// Texture.sampling.w), so that the shader's compiler leaves the table out of a data
+// texture's sampling: lavapipe runs every path of an `if` ---
 float decodeSrgb(uint code) { return uintBitsToFloat(texelAt(int(code))); }
 
 vec4 fetchTexel(Texture map, int i, int j, int texels) {

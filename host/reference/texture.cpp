@@ -1,6 +1,8 @@
 // Mirrors shaders/texture.glsl
 #include "reference/texture.h"
 
+#include <cassert>
+
 #include "pack/pack.h"
 
 namespace umbra::reference {
@@ -32,9 +34,11 @@ int wrapIndex(int i, int size, int mode) {
     return i;
 }
 
-// --- shading.md §3a: one texel, decoded to linear: a colour texture's RGB from 8-bit sRGB by
-// the shared table, everything else as c / 255; `texels` is the sampling call site's
-// constant (the shader's compiler then leaves the table out of a data texture's) ---
+// --- shading.md §3a: one texel, decoded to linear: a colour texture's RGB (`texels`
+// kTexelsSrgb) from 8-bit sRGB by the shared table (layout.h kSrgbTableTexels), everything
+// else as c / 255. `texels` is the constant of the call site that samples (its use's
+// Texture.sampling.w), so that the shader's compiler leaves the table out of a data
+// texture's sampling: lavapipe runs every path of an `if` ---
 float decodeSrgb(const PackedScene& scene, std::uint32_t code) {
     return glm::uintBitsToFloat(scene.texels[code]);
 }
@@ -63,6 +67,9 @@ vec2 transformTexcoords(const Texture& map, vec4 texcoords) {
 // (i + 0.5) / w) or nearest, no mipmaps; `texels` is how its slot decodes (fetchTexel) ---
 vec4 sampleTexture(const PackedScene& scene, int index, vec4 texcoords, int texels) {
     const Texture map = scene.textures[static_cast<std::size_t>(index)];
+    // The call site's decoding is its slot's, as pack() recorded it (checked in debug builds:
+    // the asan preset's tests).
+    assert(texels == map.sampling.w);
     const int width = map.image.x;
     const int height = map.image.y;
     const vec2 uv = transformTexcoords(map, texcoords);

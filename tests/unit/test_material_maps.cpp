@@ -264,6 +264,25 @@ TEST_P(TextureTransforms, NearestTakesTheTexelAroundTheCoordinateLinearBlends) {
     expectVec(sample({1.9f, -0.1f}, {}, Filter::Nearest), kWhite, kEps);
 }
 
+// One scene with a nearest and a bilinear texture: the shader keeps both filters and picks
+// each texture's at run time. A half-strength ambient reads the nearest texture (red at
+// u = 0.49), a half-strength emissive the bilinear one (0.52 red, 0.48 green).
+TEST_P(TextureTransforms, NearestAndBilinearTexturesInOneScene) {
+    Scene scene = test::onePixelScene();
+    scene.ambient = vec3(1.0f);
+    Material m = test::material(vec3(0.0f));
+    m.ambient = vec3(0.5f);
+    m.diffuseTexture = addTexture(scene, fourColours(), Filter::Nearest);
+    m.emissive = vec3(0.5f);
+    m.emissiveTexture = addTexture(scene, fourColours(), Filter::Linear);
+    scene.materials.push_back(m);
+    const vec2 uv(0.49f, 0.25f);
+    Triangle t{{vec3(-1, -1, 0), vec3(1, -1, 0), vec3(0, 1, 0)}, std::nullopt, 0};
+    t.texcoords[0] = std::array{uv, uv, uv};
+    scene.triangles.push_back(t);
+    expectVec(renderOnePixel(scene), {0.5f + 0.26f, 0.24f, 0.0f}, kEps);
+}
+
 // ---- §8 through the glTF loader -----------------------------------------------------------
 
 // A glTF file of one triangle in z = 0 facing +z around the origin, without a material (so

@@ -258,7 +258,7 @@ TEST(Pack, FeaturesAreWhatTheSceneHolds) {
               gpu::kSceneFeaturesAll & ~(gpu::kSceneSpotLights | gpu::kSceneDirectionalLights |
                                          gpu::kSceneNearestFiltering | toneMaps));
 
-    // Both textures are filtered bilinearly; a nearest one adds its bit.
+    // Its one texture is filtered bilinearly; a nearest one adds its bit.
     EXPECT_EQ(pack(scene).features & (gpu::kSceneBilinearFiltering | gpu::kSceneNearestFiltering),
               gpu::kSceneBilinearFiltering);
     scene.textures.push_back(Texture{0, Wrap::Clamp, Wrap::Clamp, Filter::Nearest});

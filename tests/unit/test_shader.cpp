@@ -237,6 +237,8 @@ TEST(Layout, ShaderAndHostAgreeOnEveryOffsetAndSize) {
     UMBRA_EXPECT_MEMBER("scene", SceneUniforms, counts);
     UMBRA_EXPECT_MEMBER("scene", SceneUniforms, options);
     UMBRA_EXPECT_MEMBER("scene", SceneUniforms, bvh);
+    UMBRA_EXPECT_MEMBER("scene", SceneUniforms, exposure);
+    UMBRA_EXPECT_MEMBER("scene", SceneUniforms, tracing);
     UMBRA_EXPECT_MEMBER("tile", TileConstants, origin);
     UMBRA_EXPECT_MEMBER("tile", TileConstants, band);
     UMBRA_EXPECT_MEMBER("counter", RayCounter, rays);

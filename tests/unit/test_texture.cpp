@@ -329,7 +329,7 @@ TEST(PackTextures, ImagesAreStoredOnceAndTrianglesWithoutAttributesCarryNone) {
     EXPECT_EQ(packed.texels[first], 0xff0000ffu);  // red: R in the lowest byte
     EXPECT_EQ(packed.texels[first + 3], 0xffffffffu);
     // One GPU texture per use, in the order the material meets them: diffuse, emissive,
-    // normal, occlusion; both images start at the first texel after the table.
+    // normal, occlusion; their image starts at the first texel after the table.
     ASSERT_EQ(packed.textures.size(), 3u);
     EXPECT_EQ(packed.textures[0].image, glm::ivec4(2, 2, first, 0));
     EXPECT_EQ(packed.textures[0].sampling,
