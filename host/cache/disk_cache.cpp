@@ -216,13 +216,14 @@ void DiskCache::trim() const {
         const std::uintmax_t bytes = it->file_size(fileError);
         const fs::file_time_type used = it->last_write_time(fileError);
         if (fileError) continue;
-        // A temporary a process died with before it wrote a byte has no magic yet.
-        if (isTemporaryName(path) && (bytes == 0 || beginsAsAnEntry(path))) {
-            // Another process may be writing it now; one that old was left by a crash.
-            if (now - used > std::chrono::hours(1)) fs::remove(path, fileError);
+        if (isTemporaryName(path)) {
+            // Another process may be writing it now; one that old was left by a crash (empty
+            // if the process died before it wrote a byte). Never counted as an entry.
+            const bool stale = now - used > std::chrono::hours(1);
+            if (stale && (bytes == 0 || beginsAsAnEntry(path))) fs::remove(path, fileError);
             continue;
         }
-        if (isTemporaryName(path) || !beginsAsAnEntry(path)) continue;
+        if (!beginsAsAnEntry(path)) continue;
         entries.push_back({path, bytes, used});
         total += bytes;
     }
