@@ -96,10 +96,10 @@ bool closestHit(Ray ray, float tMin, out Hit hit) {
     precise float t = 0.0;
     precise vec2 barycentrics = vec2(0.0);
     int tests = 0;
-    for (int i = 0; i < counts.y; ++i) {
+    for (int i = 0; sceneHas(kScenePlanes) && i < counts.y; ++i) {
         Plane plane = planeAt(i);
         if (intersectPlane(plane, ray, tMin, t) && t < hit.t &&
-            surfaceCounts(counts.x + i, plane.info.y, ray, barycentrics)) {
+            surfaceCounts(counts.x + i, planeTests(plane.info.y), ray, barycentrics)) {
             hit.t = t;
             hit.primitive = counts.x + i;
         }
@@ -173,10 +173,10 @@ precise vec3 transmittance(Ray ray, float tMax) {
     precise float t = 0.0;
     precise vec2 barycentrics = vec2(0.0);
     int tests = 0;
-    for (int i = 0; i < counts.y; ++i) {
+    for (int i = 0; sceneHas(kScenePlanes) && i < counts.y; ++i) {
         Plane plane = planeAt(i);
         if (intersectPlane(plane, ray, 0.0, t) && t < tMax &&
-            !shadowPasses(through, counts.x + i, plane.info.y, ray, barycentrics)) {
+            !shadowPasses(through, counts.x + i, planeTests(plane.info.y), ray, barycentrics)) {
             return vec3(0.0);
         }
     }

@@ -139,6 +139,15 @@ int materialOf(int primitive, out int attributes) {
 // sceneSurfaceTests is a specialization constant, so the others compile to nothing.
 int surfaceTestsNeeded(int tests) { return tests & sceneSurfaceTests; }
 
+// A plane's kSurface* bits less those that no plane has (kSceneMaskedPlanes,
+// kSceneTranslucentPlanes): a floor that is opaque then costs no test where the BVH's
+// primitives need theirs.
+int planeTests(int tests) {
+    int planesHave = (sceneHas(kSceneMaskedPlanes) ? kSurfaceMasked : 0) |
+                     (sceneHas(kSceneTranslucentPlanes) ? kSurfaceTranslucent : 0);
+    return tests & planesHave;
+}
+
 // --- shading.md §3a, §2a: the base colour at a point of a primitive's surface (w: the coverage
 // α before its alphaMode), from its attributes ---
 precise vec4 baseColorOf(Material material, int attributes, vec2 barycentrics) {

@@ -118,7 +118,11 @@ UMBRA_CONST int kSceneToneMapAces = 262144;
 UMBRA_CONST int kSceneToneMapPbrNeutral = 524288;
 UMBRA_CONST int kSceneBilinearFiltering = 1048576;  // Texture.sampling.z kFilterLinear
 UMBRA_CONST int kSceneNearestFiltering = 2097152;   // Texture.sampling.z kFilterNearest
-UMBRA_CONST int kSceneFeaturesAll = 4194303;
+// Some plane's Plane.info.y has kSurfaceMasked, kSurfaceTranslucent (a plane is never
+// single-sided): without, a plane's candidate costs no test, however the BVH's need theirs.
+UMBRA_CONST int kSceneMaskedPlanes = 4194304;
+UMBRA_CONST int kSceneTranslucentPlanes = 8388608;
+UMBRA_CONST int kSceneFeaturesAll = 16777215;
 
 // shading.md §5: SceneUniforms.tracing.x.
 UMBRA_CONST int kToneMapClamp = 0;

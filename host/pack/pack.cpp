@@ -381,6 +381,10 @@ int featuresOf(const PackedScene& packed) {
     add(!packed.planes.empty(), gpu::kScenePlanes);
     add(!packed.triangles.empty(), gpu::kSceneTriangles);
     add(!packed.triangleAttributes.empty(), gpu::kSceneTriangleAttributes);
+    for (const gpu::Plane& plane : packed.planes) {
+        add((plane.info.y & gpu::kSurfaceMasked) != 0, gpu::kSceneMaskedPlanes);
+        add((plane.info.y & gpu::kSurfaceTranslucent) != 0, gpu::kSceneTranslucentPlanes);
+    }
     for (const gpu::Triangle& triangle : packed.triangles) {
         add((triangle.info.y & gpu::kTriangleNormalMapped) != 0, gpu::kSceneNormalMaps);
     }

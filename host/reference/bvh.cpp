@@ -110,7 +110,7 @@ bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) 
     for (int i = 0; i < counts.y; ++i) {
         const Plane& plane = scene.planes[i];
         if (intersectPlane(plane, ray, tMin, t) && t < hit.t &&
-            surfaceCounts(scene, counts.x + i, plane.info.y, ray, barycentrics)) {
+            surfaceCounts(scene, counts.x + i, planeTests(plane.info.y), ray, barycentrics)) {
             hit.t = t;
             hit.primitive = counts.x + i;
         }
@@ -185,7 +185,8 @@ vec3 transmittance(const PackedScene& scene, const Ray& ray, float tMax) {
     for (int i = 0; i < counts.y; ++i) {
         const Plane& plane = scene.planes[i];
         if (intersectPlane(plane, ray, 0.0f, t) && t < tMax &&
-            !shadowPasses(scene, through, counts.x + i, plane.info.y, ray, barycentrics)) {
+            !shadowPasses(scene, through, counts.x + i, planeTests(plane.info.y), ray,
+                          barycentrics)) {
             return vec3(0.0f);
         }
     }

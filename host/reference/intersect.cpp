@@ -114,6 +114,10 @@ int surfaceTestsNeeded(const PackedScene& scene, int tests) {
     return tests & scene.uniforms.tracing.z;
 }
 
+// A plane's kSurface* bits: the shader leaves out those that no plane has (its features); the
+// reference has no features, so its planes' bits are all there is.
+int planeTests(int tests) { return tests; }
+
 // --- shading.md §3a, §2a: the base colour at a point of a primitive's surface (w: the coverage
 // α before its alphaMode), from its attributes ---
 vec4 baseColorOf(const PackedScene& scene, const Material& material, int attributes,

@@ -51,6 +51,9 @@ int materialOf(const PackedScene& scene, int primitive, int& attributes);
 // The kSurface* bits of `tests` that some primitive of the scene has.
 int surfaceTestsNeeded(const PackedScene& scene, int tests);
 
+// A plane's kSurface* bits, as the shader's features leave them (intersect.glsl planeTests).
+int planeTests(int tests);
+
 // The base colour at a point of a primitive with that material and attributes; w is the
 // coverage α of shading.md §2a before the alphaMode.
 vec4 baseColorOf(const PackedScene& scene, const Material& material, int attributes,

@@ -43,6 +43,18 @@ bool transmits(const Material& m) {
     return m.transmissive != vec3(0.0f);
 }
 
+// What lets a shadow ray's light through (shading.md §4, pack.cpp's kSurfaceTranslucent).
+bool translucent(const Material& m) {
+    return m.alphaMode == AlphaMode::Blend || transmits(m);
+}
+
+// Whether some plane's material is `that`.
+bool anyPlane(const Scene& scene, const std::function<bool(const Material&)>& that) {
+    for (const Plane& plane : scene.planes)
+        if (that(scene.materials[plane.material])) return true;
+    return false;
+}
+
 // Whether some single-sided triangle turns its front (or its back) to the camera.
 bool singleSidedFacing(const Scene& scene, bool front) {
     const Camera& camera = scene.camera;
@@ -176,6 +188,26 @@ std::vector<Feature> features() {
                  const auto [low, high] = std::minmax_element(t.alphas->begin(), t.alphas->end());
                  if (m.alpha * *low < m.alphaCutoff && m.alpha * *high > m.alphaCutoff) return true;
              }
+             return false;
+         }},
+        // The shader leaves out the tests that no plane needs (kSceneMaskedPlanes,
+        // kSceneTranslucentPlanes), however the BVH's primitives need theirs.
+        {"a masked plane",
+         [](const Scene& s) {
+             return anyPlane(s, [](const Material& m) { return m.alphaMode == AlphaMode::Mask; });
+         }},
+        {"a translucent plane",
+         [](const Scene& s) { return anyPlane(s, translucent); }},
+        {"opaque planes beside a masked or translucent sphere or triangle",
+         [](const Scene& s) {
+             const auto tested = [](const Material& m) {
+                 return m.alphaMode == AlphaMode::Mask || translucent(m);
+             };
+             if (s.planes.empty() || anyPlane(s, tested)) return false;
+             for (const Sphere& sphere : s.spheres)
+                 if (tested(s.materials[sphere.material])) return true;
+             for (const Triangle& t : s.triangles)
+                 if (tested(s.materials[t.material])) return true;
              return false;
          }},
         {"vertex alphas on a blended triangle",

@@ -256,7 +256,9 @@ TEST(Pack, FeaturesAreWhatTheSceneHolds) {
                          gpu::kSceneToneMapAces | gpu::kSceneToneMapPbrNeutral;
     EXPECT_EQ(pack(scene).features,
               gpu::kSceneFeaturesAll & ~(gpu::kSceneSpotLights | gpu::kSceneDirectionalLights |
-                                         gpu::kSceneNearestFiltering | toneMaps));
+                                         gpu::kSceneNearestFiltering | toneMaps |
+                                         gpu::kSceneMaskedPlanes |
+                                         gpu::kSceneTranslucentPlanes));
 
     // Its one texture is filtered bilinearly; a nearest one adds its bit.
     EXPECT_EQ(pack(scene).features & (gpu::kSceneBilinearFiltering | gpu::kSceneNearestFiltering),
@@ -281,6 +283,21 @@ TEST(Pack, FeaturesAreWhatTheSceneHolds) {
         scene.toneMap = toneMap;
         EXPECT_EQ(pack(scene).features & toneMaps, feature);
     }
+
+    // A plane's tests are features of their own, whatever the other primitives need.
+    const int planeTests = gpu::kSceneMaskedPlanes | gpu::kSceneTranslucentPlanes;
+    Material floor = test::material(vec3(1.0f));
+    scene.materials[1].alphaMode = AlphaMode::Blend;
+    scene.materials.push_back(floor);
+    scene.planes[0].material = 2;
+    EXPECT_EQ(pack(scene).features & planeTests, 0);
+    scene.materials[2].alphaMode = AlphaMode::Mask;
+    EXPECT_EQ(pack(scene).features & planeTests, gpu::kSceneMaskedPlanes);
+    scene.materials[2].alphaMode = AlphaMode::Blend;
+    EXPECT_EQ(pack(scene).features & planeTests, gpu::kSceneTranslucentPlanes);
+    scene.materials[2].alphaMode = AlphaMode::Opaque;
+    scene.materials[2].transmissive = vec3(0.5f);
+    EXPECT_EQ(pack(scene).features & planeTests, gpu::kSceneTranslucentPlanes);
 }
 
 TEST(Pack, VertexAlphaGoesWithTheColour) {
