@@ -176,12 +176,23 @@ bool surfaceCounts(int primitive, int tests, Ray ray, vec2 barycentrics) {
     return true;
 }
 
+// A translucent surface's material as its τ reads it: without textures where no translucent
+// material has one (kSceneTranslucentTextures), so that the shadow rays' primitive tests carry
+// no texture sampling for an untextured glass (lavapipe runs it at every test, taken or not).
+Material translucentMaterial(Material material) {
+    if (!sceneHas(kSceneTranslucentTextures)) {
+        material.textures = ivec4(kNoTexture);
+        material.dataTextures = ivec4(kNoTexture);
+    }
+    return material;
+}
+
 // --- shading.md §4: the light a surface met by a shadow ray lets through,
 // τ = (1 - α) + α k_t: nothing unless it is translucent; a glTF material's k_t varies ---
 precise vec3 lightThrough(int primitive, int tests, vec2 barycentrics) {
     if ((surfaceTestsNeeded(tests) & kSurfaceTranslucent) == 0) return vec3(0.0);
     int attributes;
-    Material material = materialAt(materialOf(primitive, attributes));
+    Material material = translucentMaterial(materialAt(materialOf(primitive, attributes)));
     bool metallicRoughness = isMetallicRoughness(material);
     precise float alpha = 1.0;
     precise vec3 transmissive = vec3(material.transmissive);

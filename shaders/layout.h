@@ -122,7 +122,10 @@ UMBRA_CONST int kSceneNearestFiltering = 2097152;   // Texture.sampling.z kFilte
 // single-sided): without, a plane's candidate costs no test, however the BVH's need theirs.
 UMBRA_CONST int kSceneMaskedPlanes = 4194304;
 UMBRA_CONST int kSceneTranslucentPlanes = 8388608;
-UMBRA_CONST int kSceneFeaturesAll = 16777215;
+// Some translucent material (blend, or transmissive) samples a texture for the τ of §4: its
+// base colour's, or a glTF one's metallic-roughness or transmission texture.
+UMBRA_CONST int kSceneTranslucentTextures = 16777216;
+UMBRA_CONST int kSceneFeaturesAll = 33554431;
 
 // shading.md §5: SceneUniforms.tracing.x.
 UMBRA_CONST int kToneMapClamp = 0;

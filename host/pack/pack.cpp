@@ -372,6 +372,25 @@ void packBvh(const Scene& scene, PackedScene& packed) {
 
 // The kScene* bits of what the packed scene holds (layout.h), read from the arrays the
 // shader reads.
+// Whether a packed material lets light through (shading.md §4), as surfaceTests() decides
+// for the scene's.
+bool translucent(const gpu::Material& material) {
+    if (material.info.y == gpu::kAlphaBlend) return true;
+    if ((material.info.z & gpu::kMaterialMetallicRoughness) != 0) {
+        return material.metallicRoughness.z > 0.0f;
+    }
+    return vec3(material.transmissive) != vec3(0.0f);
+}
+
+// Whether the τ of a translucent surface of this material reads a texture (intersect.glsl
+// lightThrough): its base colour's, and a glTF material's metallic-roughness and transmission.
+bool samplesForLightThrough(const gpu::Material& material) {
+    if (material.textures.x != gpu::kNoTexture) return true;
+    return (material.info.z & gpu::kMaterialMetallicRoughness) != 0 &&
+           (material.dataTextures.x != gpu::kNoTexture ||
+            material.dataTextures.y != gpu::kNoTexture);
+}
+
 int featuresOf(const PackedScene& packed) {
     int features = 0;
     auto add = [&](bool present, int feature) {
@@ -398,6 +417,8 @@ int featuresOf(const PackedScene& packed) {
         add(material.dataTextures.y != gpu::kNoTexture, gpu::kSceneTransmissionTextures);
         add(material.info.x == gpu::kModelPhong, gpu::kScenePhongMaterials);
         add(material.info.x == gpu::kModelBlinn, gpu::kSceneBlinnMaterials);
+        add(translucent(material) && samplesForLightThrough(material),
+            gpu::kSceneTranslucentTextures);
     }
     for (const gpu::Texture& texture : packed.textures) {
         add(texture.sampling.z == gpu::kFilterLinear, gpu::kSceneBilinearFiltering);

@@ -153,12 +153,18 @@ bool surfaceCounts(const PackedScene& scene, int primitive, int tests, const Ray
     return true;
 }
 
+// A translucent surface's material as its τ reads it. The shader leaves its textures out where
+// no translucent material has one (its features); the reference has no features, and samples
+// where the material's indices say.
+Material translucentMaterial(const Material& material) { return material; }
+
 // --- shading.md §4: the light a surface met by a shadow ray lets through,
 // τ = (1 - α) + α k_t: nothing unless it is translucent; a glTF material's k_t varies ---
 vec3 lightThrough(const PackedScene& scene, int primitive, int tests, vec2 barycentrics) {
     if ((surfaceTestsNeeded(scene, tests) & gpu::kSurfaceTranslucent) == 0) return vec3(0.0f);
     int attributes;
-    const Material& material = scene.materials[materialOf(scene, primitive, attributes)];
+    const Material material =
+        translucentMaterial(scene.materials[materialOf(scene, primitive, attributes)]);
     const bool metallicRoughness = isMetallicRoughness(material);
     float alpha = 1.0f;
     vec3 transmissive = vec3(material.transmissive);

@@ -63,6 +63,10 @@ vec4 baseColorOf(const PackedScene& scene, const Material& material, int attribu
 bool surfaceCounts(const PackedScene& scene, int primitive, int tests, const Ray& ray,
                    vec2 barycentrics);
 
+// A translucent surface's material as its τ reads it (intersect.glsl leaves out its textures
+// where no translucent material has one).
+Material translucentMaterial(const Material& material);
+
 // τ of shading.md §4 for a surface that a shadow ray meets.
 vec3 lightThrough(const PackedScene& scene, int primitive, int tests, vec2 barycentrics);
 

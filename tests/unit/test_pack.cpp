@@ -258,7 +258,8 @@ TEST(Pack, FeaturesAreWhatTheSceneHolds) {
               gpu::kSceneFeaturesAll & ~(gpu::kSceneSpotLights | gpu::kSceneDirectionalLights |
                                          gpu::kSceneNearestFiltering | toneMaps |
                                          gpu::kSceneMaskedPlanes |
-                                         gpu::kSceneTranslucentPlanes));
+                                         gpu::kSceneTranslucentPlanes |
+                                         gpu::kSceneTranslucentTextures));
 
     // Its one texture is filtered bilinearly; a nearest one adds its bit.
     EXPECT_EQ(pack(scene).features & (gpu::kSceneBilinearFiltering | gpu::kSceneNearestFiltering),
@@ -298,6 +299,29 @@ TEST(Pack, FeaturesAreWhatTheSceneHolds) {
     scene.materials[2].alphaMode = AlphaMode::Opaque;
     scene.materials[2].transmissive = vec3(0.5f);
     EXPECT_EQ(pack(scene).features & planeTests, gpu::kSceneTranslucentPlanes);
+
+    // So are the textures that a shadow ray samples at a translucent surface (lightThrough):
+    // the blended material 1's base colour, not an opaque one's, nor those a glass lacks.
+    const auto translucentTextures = [&] {
+        return pack(scene).features & gpu::kSceneTranslucentTextures;
+    };
+    EXPECT_EQ(translucentTextures(), gpu::kSceneTranslucentTextures);
+    scene.materials[1].alphaMode = AlphaMode::Opaque;
+    EXPECT_EQ(translucentTextures(), 0);  // the plane's material 2 transmits, untextured
+    scene.materials[2].diffuseTexture.texture = 0;
+    EXPECT_EQ(translucentTextures(), gpu::kSceneTranslucentTextures);
+    // A glTF glass: its metallic-roughness or transmission texture alone.
+    Material glass = test::material(vec3(1.0f));
+    glass.metallicRoughness = MetallicRoughness{0.0f, 0.0f, 1.0f};
+    glass.metallicRoughnessTexture.texture = 0;
+    scene.materials[2] = glass;
+    EXPECT_EQ(translucentTextures(), gpu::kSceneTranslucentTextures);
+    scene.materials[2].metallicRoughnessTexture.texture = -1;
+    EXPECT_EQ(translucentTextures(), 0);
+    scene.materials[2].transmissionTexture.texture = 0;
+    EXPECT_EQ(translucentTextures(), gpu::kSceneTranslucentTextures);
+    scene.materials[2].metallicRoughness->transmission = 0.0f;  // opaque now
+    EXPECT_EQ(translucentTextures(), 0);
 }
 
 TEST(Pack, VertexAlphaGoesWithTheColour) {
