@@ -1,6 +1,10 @@
 // Mirrors host/reference/raytrace.cpp
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#ifndef UMBRA_NO_SUBGROUP_ARITHMETIC
+#extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
+#endif
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;  // workgroup size: specialization constants 0 and 1
 
@@ -296,10 +300,6 @@ precise vec3 renderPixel(int x, int y, int aov) {
     return sum / float(taken * taken);
 }
 
-// The workgroup's rays (bvh.glsl raysCast), summed in shared memory so that the counter in
-// device memory takes one atomic per workgroup rather than one per pixel.
-shared uint workgroupRays;
-
 // Adds n to the 64-bit count in two words: one add of n < 2^32 carries at most once.
 void countRays(uint n) {
     uint before = atomicAdd(counter.rays.x, n);
@@ -307,17 +307,25 @@ void countRays(uint n) {
 }
 
 // One invocation per pixel of the tile; the image buffer holds the band of pixels
-// tile.band (layout.h TileConstants). No early return: every invocation must reach both
-// barriers.
+// tile.band (layout.h TileConstants). Its rays (bvh.glsl raysCast) are summed over the
+// subgroup, so that the counter in device memory takes one atomic per subgroup, without a
+// barrier: lavapipe runs a shader with barriers as coroutines, 1.04-1.07x slower on toycar
+// and whitted when the sum was a workgroup's in shared memory. A device without subgroup
+// arithmetic (Vulkan 1.1 leaves it optional; the backend then defines
+// UMBRA_NO_SUBGROUP_ARITHMETIC) counts invocation by invocation. No early return: every
+// invocation takes part in the subgroup's sum.
 void main() {
-    if (gl_LocalInvocationIndex == 0u) workgroupRays = 0u;
-    barrier();
     ivec2 pixel = tile.origin.xy + ivec2(gl_GlobalInvocationID.xy);
+    uint rays = 0u;
     if (pixel.x < tile.band.z && pixel.y < tile.band.w) {
         int index = (pixel.y - tile.band.y) * (tile.band.z - tile.band.x) + pixel.x - tile.band.x;
         pixels[index] = vec4(renderPixel(pixel.x, pixel.y, scene.options.x), 1.0);
-        atomicAdd(workgroupRays, raysCast);
+        rays = raysCast;
     }
-    barrier();
-    if (gl_LocalInvocationIndex == 0u) countRays(workgroupRays);
+#ifdef UMBRA_NO_SUBGROUP_ARITHMETIC
+    if (rays > 0u) countRays(rays);
+#else
+    uint subgroupRays = subgroupAdd(rays);
+    if (subgroupElect()) countRays(subgroupRays);
+#endif
 }

@@ -216,7 +216,7 @@ Image ReferenceRenderer::renderImage(const PackedScene& scene, const RenderSetti
     std::atomic<int> nextRow{0};
     std::atomic<std::uint64_t> rays{0};
     auto work = [&](bool reportProgress) {
-        std::uint64_t threadRays = 0;  // summed once per thread, as the shader per workgroup
+        std::uint64_t threadRays = 0;  // summed once per thread, as the shader per subgroup
         for (int y = nextRow++; y < image.height && !interruptRequested(); y = nextRow++) {
             for (int x = 0; x < image.width; ++x) {
                 // raytrace.comp main(): raysCast starts at 0 in every invocation.

@@ -240,6 +240,23 @@ void accumulate(Timing& sum, const Timing& part) {
     sum.clock = part.clock;
 }
 
+// The user's defines, and UMBRA_NO_SUBGROUP_ARITHMETIC on a device whose compute shaders lack
+// the subgroupAdd and subgroupElect that raytrace.comp counts rays with (optional in 1.1).
+std::vector<ShaderDefine> shaderDefines(const GpuOptions& options,
+                                        const vk::raii::PhysicalDevice& device) {
+    std::vector<ShaderDefine> defines = options.defines;
+    const auto properties = device.getProperties2<vk::PhysicalDeviceProperties2,
+                                                  vk::PhysicalDeviceSubgroupProperties>();
+    const auto& subgroup = properties.get<vk::PhysicalDeviceSubgroupProperties>();
+    const vk::SubgroupFeatureFlags needed =
+        vk::SubgroupFeatureFlagBits::eBasic | vk::SubgroupFeatureFlagBits::eArithmetic;
+    if (!(subgroup.supportedStages & vk::ShaderStageFlagBits::eCompute) ||
+        (subgroup.supportedOperations & needed) != needed) {
+        defines.push_back(ShaderDefine::parse("UMBRA_NO_SUBGROUP_ARITHMETIC"));
+    }
+    return defines;
+}
+
 double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -309,7 +326,8 @@ VulkanRenderer::Impl::Impl(const GpuOptions& chosen)
     if (options.cache) {
         if (auto folder = cacheFolderFromEnvironment()) cache.emplace(std::move(*folder));
     }
-    spirv = compileComputeShaderCached(sources, "raytrace.comp", options.defines,
+    spirv = compileComputeShaderCached(sources, "raytrace.comp",
+                                       shaderDefines(options, context.physicalDevice),
                                        cache ? &*cache : nullptr)
                 .spirv;
     try {

@@ -85,21 +85,28 @@ TEST_P(RayCount, DebugOutputsTraceTheFirstSampleOnly) {
 UMBRA_ON_BOTH_BACKENDS(RayCount);
 
 // Workgroups that overhang the image (37 = 5 * 7 + 2, 23 = 7 * 3 + 2) count only the
-// invocations inside it: every one reaches the workgroup's sum, none is counted twice.
+// invocations inside it: every one reaches its subgroup's sum, none is counted twice. The
+// same with the count of a device without subgroup arithmetic, invocation by invocation.
 TEST(RayCountWorkgroups, OverhangingWorkgroupsCountThePixelsInside) {
     Scene scene = planeFillingTheView();
     scene.camera.width = 37;
     scene.camera.height = 23;
     scene.lights.push_back(test::pointLight({0, 0, 3}));
     const PackedScene packed = pack(scene);
-    for (const auto& [width, height] : {std::pair{7, 3}, {16, 16}, {1, 1}}) {
-        GpuOptions options;
-        options.validation = true;
-        options.workgroupWidth = width;
-        options.workgroupHeight = height;
-        RenderStats stats;
-        VulkanRenderer(options).render(packed, {}, &stats);
-        EXPECT_EQ(stats.rays, 37u * 23u * 2u) << width << "x" << height;
+    for (const bool subgroups : {true, false}) {
+        for (const auto& [width, height] : {std::pair{7, 3}, {16, 16}, {1, 1}}) {
+            GpuOptions options;
+            options.validation = true;
+            options.workgroupWidth = width;
+            options.workgroupHeight = height;
+            if (!subgroups) {
+                options.defines = {ShaderDefine::parse("UMBRA_NO_SUBGROUP_ARITHMETIC")};
+            }
+            RenderStats stats;
+            VulkanRenderer(options).render(packed, {}, &stats);
+            EXPECT_EQ(stats.rays, 37u * 23u * 2u)
+                << width << "x" << height << (subgroups ? "" : ", no subgroup arithmetic");
+        }
     }
 }
 
