@@ -238,7 +238,7 @@ bool closestHitBruteForce(Ray ray, float tMin, out Hit hit) {
     for (int i = 0; i < counts.y; ++i) {
         Plane plane = planeAt(i);
         if (intersectPlane(plane, ray, tMin, t) && (hit.primitive == kNoPrimitive || t < hit.t) &&
-            surfaceCounts(counts.x + i, plane.info.y, ray, none)) {
+            surfaceCounts(counts.x + i, planeTests(plane.info.y), ray, none)) {
             hit.t = t;
             hit.primitive = counts.x + i;
         }
@@ -277,7 +277,7 @@ precise vec3 transmittanceBruteForce(Ray ray, float tMax) {
     for (int i = 0; i < counts.y; ++i) {
         Plane plane = planeAt(i);
         if (intersectPlane(plane, ray, 0.0, t) && t < tMax &&
-            !shadowPasses(through, counts.x + i, plane.info.y, ray, none)) {
+            !shadowPasses(through, counts.x + i, planeTests(plane.info.y), ray, none)) {
             return vec3(0.0);
         }
     }

@@ -122,8 +122,8 @@ UMBRA_CONST int kSceneNearestFiltering = 2097152;   // Texture.sampling.z kFilte
 // single-sided): without, a plane's candidate costs no test, however the BVH's need theirs.
 UMBRA_CONST int kSceneMaskedPlanes = 4194304;
 UMBRA_CONST int kSceneTranslucentPlanes = 8388608;
-// Some translucent material (blend, or transmissive) samples a texture for the τ of §4: its
-// base colour's, or a glTF one's metallic-roughness or transmission texture.
+// Some translucent primitive's material samples a texture for its τ (§4, lightThrough): a
+// blended material's base colour, a glTF one's base colour, metallic-roughness or transmission.
 UMBRA_CONST int kSceneTranslucentTextures = 16777216;
 UMBRA_CONST int kSceneFeaturesAll = 33554431;
 

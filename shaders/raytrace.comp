@@ -309,11 +309,10 @@ void countRays(uint n) {
 // One invocation per pixel of the tile; the image buffer holds the band of pixels
 // tile.band (layout.h TileConstants). Its rays (bvh.glsl raysCast) are summed over the
 // subgroup, so that the counter in device memory takes one atomic per subgroup, without a
-// barrier: lavapipe runs a shader with barriers as coroutines, 1.04-1.07x slower on toycar
-// and whitted when the sum was a workgroup's in shared memory. A device without subgroup
-// arithmetic (Vulkan 1.1 leaves it optional; the backend then defines
-// UMBRA_NO_SUBGROUP_ARITHMETIC) counts invocation by invocation. No early return: every
-// invocation takes part in the subgroup's sum.
+// barrier: lavapipe runs a shader with barriers as coroutines, and toycar was 1.08x and
+// whitted 1.02-1.06x slower when the sum was a workgroup's in shared memory. A device without
+// subgroup arithmetic (optional in Vulkan 1.1; the backend then defines
+// UMBRA_NO_SUBGROUP_ARITHMETIC) counts invocation by invocation.
 void main() {
     ivec2 pixel = tile.origin.xy + ivec2(gl_GlobalInvocationID.xy);
     uint rays = 0u;

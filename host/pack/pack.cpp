@@ -370,27 +370,21 @@ void packBvh(const Scene& scene, PackedScene& packed) {
     packed.uniforms.bvh = ivec4(static_cast<int>(packed.bvhNodes.size()), 0, 0, 0);
 }
 
+// Whether the τ of a translucent surface of this material reads a texture (intersect.glsl
+// lightThrough): a blended one's base colour, a glTF one's base colour, metallic-roughness
+// and transmission.
+bool samplesForLightThrough(const gpu::Material& material) {
+    const bool metallicRoughness = (material.info.z & gpu::kMaterialMetallicRoughness) != 0;
+    if (material.textures.x != gpu::kNoTexture &&
+        (material.info.y == gpu::kAlphaBlend || metallicRoughness)) {
+        return true;
+    }
+    return metallicRoughness && (material.dataTextures.x != gpu::kNoTexture ||
+                                 material.dataTextures.y != gpu::kNoTexture);
+}
+
 // The kScene* bits of what the packed scene holds (layout.h), read from the arrays the
 // shader reads.
-// Whether a packed material lets light through (shading.md §4), as surfaceTests() decides
-// for the scene's.
-bool translucent(const gpu::Material& material) {
-    if (material.info.y == gpu::kAlphaBlend) return true;
-    if ((material.info.z & gpu::kMaterialMetallicRoughness) != 0) {
-        return material.metallicRoughness.z > 0.0f;
-    }
-    return vec3(material.transmissive) != vec3(0.0f);
-}
-
-// Whether the τ of a translucent surface of this material reads a texture (intersect.glsl
-// lightThrough): its base colour's, and a glTF material's metallic-roughness and transmission.
-bool samplesForLightThrough(const gpu::Material& material) {
-    if (material.textures.x != gpu::kNoTexture) return true;
-    return (material.info.z & gpu::kMaterialMetallicRoughness) != 0 &&
-           (material.dataTextures.x != gpu::kNoTexture ||
-            material.dataTextures.y != gpu::kNoTexture);
-}
-
 int featuresOf(const PackedScene& packed) {
     int features = 0;
     auto add = [&](bool present, int feature) {
@@ -400,12 +394,24 @@ int featuresOf(const PackedScene& packed) {
     add(!packed.planes.empty(), gpu::kScenePlanes);
     add(!packed.triangles.empty(), gpu::kSceneTriangles);
     add(!packed.triangleAttributes.empty(), gpu::kSceneTriangleAttributes);
+    // A primitive's material and its kSurface* bits: a shadow ray that meets it samples the
+    // material's textures only where it is translucent.
+    auto translucentTextures = [&](int material, int tests) {
+        add((tests & gpu::kSurfaceTranslucent) != 0 &&
+                samplesForLightThrough(packed.materials[static_cast<std::size_t>(material)]),
+            gpu::kSceneTranslucentTextures);
+    };
+    for (const gpu::Sphere& sphere : packed.spheres) {
+        translucentTextures(sphere.info.x, sphere.info.y);
+    }
     for (const gpu::Plane& plane : packed.planes) {
         add((plane.info.y & gpu::kSurfaceMasked) != 0, gpu::kSceneMaskedPlanes);
         add((plane.info.y & gpu::kSurfaceTranslucent) != 0, gpu::kSceneTranslucentPlanes);
+        translucentTextures(plane.info.x, plane.info.y);
     }
     for (const gpu::Triangle& triangle : packed.triangles) {
         add((triangle.info.y & gpu::kTriangleNormalMapped) != 0, gpu::kSceneNormalMaps);
+        translucentTextures(triangle.info.x, triangle.info.w);
     }
     for (const gpu::Material& material : packed.materials) {
         add((material.info.z & gpu::kMaterialMetallicRoughness) != 0,
@@ -417,8 +423,6 @@ int featuresOf(const PackedScene& packed) {
         add(material.dataTextures.y != gpu::kNoTexture, gpu::kSceneTransmissionTextures);
         add(material.info.x == gpu::kModelPhong, gpu::kScenePhongMaterials);
         add(material.info.x == gpu::kModelBlinn, gpu::kSceneBlinnMaterials);
-        add(translucent(material) && samplesForLightThrough(material),
-            gpu::kSceneTranslucentTextures);
     }
     for (const gpu::Texture& texture : packed.textures) {
         add(texture.sampling.z == gpu::kFilterLinear, gpu::kSceneBilinearFiltering);

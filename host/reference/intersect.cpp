@@ -214,7 +214,7 @@ bool closestHitBruteForce(const PackedScene& scene, const Ray& ray, float tMin, 
         const Plane& plane = scene.planes[i];
         if (intersectPlane(plane, ray, tMin, t) &&
             (hit.primitive == gpu::kNoPrimitive || t < hit.t) &&
-            surfaceCounts(scene, counts.x + i, plane.info.y, ray, none)) {
+            surfaceCounts(scene, counts.x + i, planeTests(plane.info.y), ray, none)) {
             hit.t = t;
             hit.primitive = counts.x + i;
         }
@@ -253,7 +253,7 @@ vec3 transmittanceBruteForce(const PackedScene& scene, const Ray& ray, float tMa
     for (int i = 0; i < counts.y; ++i) {
         const Plane& plane = scene.planes[i];
         if (intersectPlane(plane, ray, 0.0f, t) && t < tMax &&
-            !shadowPasses(scene, through, counts.x + i, plane.info.y, ray, none)) {
+            !shadowPasses(scene, through, counts.x + i, planeTests(plane.info.y), ray, none)) {
             return vec3(0.0f);
         }
     }

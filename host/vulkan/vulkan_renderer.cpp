@@ -241,10 +241,15 @@ void accumulate(Timing& sum, const Timing& part) {
 }
 
 // The user's defines, and UMBRA_NO_SUBGROUP_ARITHMETIC on a device whose compute shaders lack
-// the subgroupAdd and subgroupElect that raytrace.comp counts rays with (optional in 1.1).
+// the subgroupAdd that raytrace.comp counts rays with (Vulkan 1.1 requires the basic subgroup
+// operations in compute shaders, not the arithmetic ones).
 std::vector<ShaderDefine> shaderDefines(const GpuOptions& options,
                                         const vk::raii::PhysicalDevice& device) {
     std::vector<ShaderDefine> defines = options.defines;
+    const bool given = std::any_of(defines.begin(), defines.end(), [](const ShaderDefine& d) {
+        return d.name == "UMBRA_NO_SUBGROUP_ARITHMETIC";
+    });
+    if (given) return defines;
     const auto properties = device.getProperties2<vk::PhysicalDeviceProperties2,
                                                   vk::PhysicalDeviceSubgroupProperties>();
     const auto& subgroup = properties.get<vk::PhysicalDeviceSubgroupProperties>();

@@ -192,6 +192,7 @@ std::vector<Feature> features() {
          }},
         // The shader leaves out the tests that no plane needs (kSceneMaskedPlanes,
         // kSceneTranslucentPlanes), however the BVH's primitives need theirs.
+        // (A masked plane that its cutoff removes: Coverage.MaskedPlaneInFrontOfAnOpaqueTriangle.)
         {"a masked plane",
          [](const Scene& s) {
              return anyPlane(s, [](const Material& m) { return m.alphaMode == AlphaMode::Mask; });

@@ -61,6 +61,23 @@ TEST_P(Coverage, MaskedTriangleAboveAndBelowTheCutoff) {
     expectVec(renderOnePixel(triangleOverWall(m)), kRed);
 }
 
+// A plane's tests are specialized apart from the other primitives' (kSceneMaskedPlanes): a
+// masked plane in front of an opaque triangle is still tested.
+TEST_P(Coverage, MaskedPlaneInFrontOfAnOpaqueTriangle) {
+    Scene scene = test::onePixelScene();
+    Material masked = glowing(kRed);
+    masked.alphaMode = AlphaMode::Mask;
+    masked.alphaCutoff = 0.5f;
+    masked.alpha = 0.49f;
+    scene.materials.push_back(masked);
+    scene.materials.push_back(glowing(kBlue));
+    scene.planes.push_back(test::facingPlane());
+    scene.triangles.push_back({{vec3(-1, -1, -1), vec3(1, -1, -1), vec3(0, 1, -1)}, {}, 1});
+    expectVec(renderOnePixel(scene), kBlue);  // below its cutoff: not there
+    scene.materials[0].alpha = 0.51f;
+    expectVec(renderOnePixel(scene), kRed);
+}
+
 TEST_P(Coverage, VertexAndTextureAlphaMultiplyTheMaterialAlpha) {
     // α = alpha * Cv.a * texel.a = 0.8 * 0.75 * (128 / 255) = 0.3012 for a 1x1 texture whose
     // alpha is 128. Cutoff 0.3: hit; cutoff 0.31: not.
@@ -131,6 +148,19 @@ TEST_P(ShadowTransmittance, BlendedPaneLetsThroughWhatItDoesNotCover) {
               1e-6f);
     expectVec(renderOnePixel(floorUnderPanes(material(vec3(0.0f)), pane(vec3(1.0f)))),
               vec3(0.0f));
+}
+
+// A plane is met as a pane is, its tests specialized apart from the triangles'
+// (kSceneTranslucentPlanes): the plane x = 1 crosses the shadow ray, not the camera ray.
+TEST_P(ShadowTransmittance, ATranslucentPlaneIsMetAsAPaneIs) {
+    Material half = material(vec3(0.0f));
+    half.alphaMode = AlphaMode::Blend;
+    half.alpha = 0.25f;
+    Scene scene = floorUnderPanes(material(vec3(0.0f)), pane(vec3(1.0f)));
+    scene.triangles.clear();
+    scene.materials[1] = half;
+    scene.planes.push_back({vec3(1, 0, 0), vec3(1, 0, 0), 1});
+    expectVec(renderOnePixel(scene), vec3(kCos45 * 0.75f), 1e-6f);
 }
 
 TEST_P(ShadowTransmittance, MaskedOutAndBackFacingPanesAreNotMet) {

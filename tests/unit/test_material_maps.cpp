@@ -192,6 +192,44 @@ TEST_P(MaterialMaps, TransmissionLetsTheBaseColourThroughToTheShadow) {
     expectVec(renderOnePixel(scene), vec3(0.0f), 0.0f);
 }
 
+// The same pane's textures: what a shadow ray samples at a translucent surface. The shader
+// leaves that sampling out of a scene where no translucent material has a texture
+// (kSceneTranslucentTextures), so these check that a scene with one keeps it.
+TEST_P(MaterialMaps, TexturesOfATransmissivePaneTintItsShadow) {
+    Scene scene = test::onePixelScene();
+    scene.maxDepth = 0;
+    scene.lights.push_back(test::directionalLight({-1, 0, -1}));
+    scene.materials.push_back(test::material(vec3(1.0f)));
+    Material glass = metallicRoughness(vec3(1.0f, 0.5f, 0.25f), 0.0f, 1.0f);
+    glass.metallicRoughness->transmission = 1.0f;
+    glass.diffuseTexture = addTexture(scene, oneTexel(255, 0, 255));  // sRGB: (1, 0, 1)
+    glass.transmissionTexture = addTexture(scene, oneTexel(51, 255, 255));  // red: 0.2
+    scene.materials.push_back(glass);
+    scene.planes.push_back(test::facingPlane());
+    Triangle pane{{vec3(0.5f, -2, -1), vec3(0.5f, 2, -1), vec3(0.5f, 0, 3)}, std::nullopt, 1};
+    scene.triangles.push_back(pane);
+    const float dStr = 1.0f / std::sqrt(2.0f);
+    // T = base * texel * transmission * red * (1 - metallic).
+    expectVec(renderOnePixel(scene), vec3(0.2f, 0.0f, 0.05f) * dStr, 1e-6f);
+}
+
+TEST_P(MaterialMaps, ABlendedPanesTextureAlphaLetsLightThroughToItsShadow) {
+    Scene scene = test::onePixelScene();
+    scene.maxDepth = 0;
+    scene.lights.push_back(test::directionalLight({-1, 0, -1}));
+    scene.materials.push_back(test::material(vec3(1.0f)));
+    Material pane = test::material(vec3(1.0f));
+    pane.alphaMode = AlphaMode::Blend;
+    pane.diffuseTexture = addTexture(scene, oneTexel(255, 255, 255, 51));  // α 0.2
+    scene.materials.push_back(pane);
+    scene.planes.push_back(test::facingPlane());
+    scene.triangles.push_back(
+        {{vec3(0.5f, -2, -1), vec3(0.5f, 2, -1), vec3(0.5f, 0, 3)}, std::nullopt, 1});
+    // τ = (1 - α) + α k_t, with k_t = 0. The floor: ambient 0 here, diffuse 1 · dStr · τ.
+    const float dStr = 1.0f / std::sqrt(2.0f);
+    expectVec(renderOnePixel(scene), vec3(0.8f * dStr), 1e-6f);
+}
+
 // ---- §3a: texture transforms and nearest filtering -----------------------------------------
 
 using test::fourColours;

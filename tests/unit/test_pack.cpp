@@ -301,7 +301,8 @@ TEST(Pack, FeaturesAreWhatTheSceneHolds) {
     EXPECT_EQ(pack(scene).features & planeTests, gpu::kSceneTranslucentPlanes);
 
     // So are the textures that a shadow ray samples at a translucent surface (lightThrough):
-    // the blended material 1's base colour, not an opaque one's, nor those a glass lacks.
+    // the base colour of the triangle's blended material 1, not an opaque one's, nor those a
+    // glass lacks.
     const auto translucentTextures = [&] {
         return pack(scene).features & gpu::kSceneTranslucentTextures;
     };
@@ -309,7 +310,12 @@ TEST(Pack, FeaturesAreWhatTheSceneHolds) {
     scene.materials[1].alphaMode = AlphaMode::Opaque;
     EXPECT_EQ(translucentTextures(), 0);  // the plane's material 2 transmits, untextured
     scene.materials[2].diffuseTexture.texture = 0;
+    EXPECT_EQ(translucentTextures(), 0);  // a Phong k_t is the material's own: no texture read
+    scene.materials[2].alphaMode = AlphaMode::Blend;
     EXPECT_EQ(translucentTextures(), gpu::kSceneTranslucentTextures);
+    scene.planes[0].material = 0;  // a material that no primitive uses counts for nothing
+    EXPECT_EQ(translucentTextures(), 0);
+    scene.planes[0].material = 2;
     // A glTF glass: its metallic-roughness or transmission texture alone.
     Material glass = test::material(vec3(1.0f));
     glass.metallicRoughness = MetallicRoughness{0.0f, 0.0f, 1.0f};
