@@ -172,23 +172,33 @@ TEST_P(MaterialMaps, UnlitGltfMaterialIsItsBaseColour) {
     expectVec(renderOnePixel(scene), {0.2f, 0.4f, 0.6f}, 0.0f);
 }
 
-TEST_P(MaterialMaps, TransmissionLetsTheBaseColourThroughToTheShadow) {
-    // A floor at z = 0 lit from (1, 0, 1); a transmissive pane in x = 0.5 crosses the shadow
-    // ray but not the camera ray. T = k_t = base * transmission * (1 - metallic).
+// A floor at z = 0 lit from (1, 0, 1), and a pane of material 1 in x = 0.5 that crosses the
+// shadow ray but not the camera ray. The floor's colour is diffuse 1 · dStr · T.
+Scene floorAndPane() {
     Scene scene = test::onePixelScene();
     scene.maxDepth = 0;
     scene.lights.push_back(test::directionalLight({-1, 0, -1}));
     scene.materials.push_back(test::material(vec3(1.0f)));
+    scene.planes.push_back(test::facingPlane());
+    scene.triangles.push_back(
+        {{vec3(0.5f, -2, -1), vec3(0.5f, 2, -1), vec3(0.5f, 0, 3)}, std::nullopt, 1});
+    return scene;
+}
+const float kShadowRayDStr = 1.0f / std::sqrt(2.0f);
+
+// A glTF glass of base colour (1, 0.5, 0.25), transmission 1 and metallic 0.
+Material glass() {
     Material glass = metallicRoughness(vec3(1.0f, 0.5f, 0.25f), 0.0f, 1.0f);
     glass.metallicRoughness->transmission = 1.0f;
-    scene.materials.push_back(glass);
-    scene.planes.push_back(test::facingPlane());
-    Triangle pane{{vec3(0.5f, -2, -1), vec3(0.5f, 2, -1), vec3(0.5f, 0, 3)}, std::nullopt, 1};
-    scene.triangles.push_back(pane);
-    const float dStr = 1.0f / std::sqrt(2.0f);
-    expectVec(renderOnePixel(scene), vec3(1.0f, 0.5f, 0.25f) * dStr, 1e-6f);
-    glass.metallicRoughness->transmission = 0.0f;  // opaque: the floor is in shadow
-    scene.materials[1] = glass;
+    return glass;
+}
+
+TEST_P(MaterialMaps, TransmissionLetsTheBaseColourThroughToTheShadow) {
+    // T = k_t = base * transmission * (1 - metallic).
+    Scene scene = floorAndPane();
+    scene.materials.push_back(glass());
+    expectVec(renderOnePixel(scene), vec3(1.0f, 0.5f, 0.25f) * kShadowRayDStr, 1e-6f);
+    scene.materials[1].metallicRoughness->transmission = 0.0f;  // opaque: the floor is in shadow
     expectVec(renderOnePixel(scene), vec3(0.0f), 0.0f);
 }
 
@@ -196,38 +206,23 @@ TEST_P(MaterialMaps, TransmissionLetsTheBaseColourThroughToTheShadow) {
 // leaves that sampling out of a scene where no translucent material has a texture
 // (kSceneTranslucentTextures), so these check that a scene with one keeps it.
 TEST_P(MaterialMaps, TexturesOfATransmissivePaneTintItsShadow) {
-    Scene scene = test::onePixelScene();
-    scene.maxDepth = 0;
-    scene.lights.push_back(test::directionalLight({-1, 0, -1}));
-    scene.materials.push_back(test::material(vec3(1.0f)));
-    Material glass = metallicRoughness(vec3(1.0f, 0.5f, 0.25f), 0.0f, 1.0f);
-    glass.metallicRoughness->transmission = 1.0f;
-    glass.diffuseTexture = addTexture(scene, oneTexel(255, 0, 255));  // sRGB: (1, 0, 1)
-    glass.transmissionTexture = addTexture(scene, oneTexel(51, 255, 255));  // red: 0.2
-    scene.materials.push_back(glass);
-    scene.planes.push_back(test::facingPlane());
-    Triangle pane{{vec3(0.5f, -2, -1), vec3(0.5f, 2, -1), vec3(0.5f, 0, 3)}, std::nullopt, 1};
-    scene.triangles.push_back(pane);
-    const float dStr = 1.0f / std::sqrt(2.0f);
+    Scene scene = floorAndPane();
+    Material textured = glass();
+    textured.diffuseTexture = addTexture(scene, oneTexel(255, 0, 255));  // sRGB: (1, 0, 1)
+    textured.transmissionTexture = addTexture(scene, oneTexel(51, 255, 255));  // red: 0.2
+    scene.materials.push_back(textured);
     // T = base * texel * transmission * red * (1 - metallic).
-    expectVec(renderOnePixel(scene), vec3(0.2f, 0.0f, 0.05f) * dStr, 1e-6f);
+    expectVec(renderOnePixel(scene), vec3(0.2f, 0.0f, 0.05f) * kShadowRayDStr, 1e-6f);
 }
 
 TEST_P(MaterialMaps, ABlendedPanesTextureAlphaLetsLightThroughToItsShadow) {
-    Scene scene = test::onePixelScene();
-    scene.maxDepth = 0;
-    scene.lights.push_back(test::directionalLight({-1, 0, -1}));
-    scene.materials.push_back(test::material(vec3(1.0f)));
+    Scene scene = floorAndPane();
     Material pane = test::material(vec3(1.0f));
     pane.alphaMode = AlphaMode::Blend;
     pane.diffuseTexture = addTexture(scene, oneTexel(255, 255, 255, 51));  // α 0.2
     scene.materials.push_back(pane);
-    scene.planes.push_back(test::facingPlane());
-    scene.triangles.push_back(
-        {{vec3(0.5f, -2, -1), vec3(0.5f, 2, -1), vec3(0.5f, 0, 3)}, std::nullopt, 1});
-    // τ = (1 - α) + α k_t, with k_t = 0. The floor: ambient 0 here, diffuse 1 · dStr · τ.
-    const float dStr = 1.0f / std::sqrt(2.0f);
-    expectVec(renderOnePixel(scene), vec3(0.8f * dStr), 1e-6f);
+    // τ = (1 - α) + α k_t, with k_t = 0.
+    expectVec(renderOnePixel(scene), vec3(0.8f * kShadowRayDStr), 1e-6f);
 }
 
 // ---- §3a: texture transforms and nearest filtering -----------------------------------------
