@@ -108,7 +108,13 @@ void interpolateAttributes(int attributes, vec2 barycentrics, out vec4 texcoords
     precise float b0 = 1.0 - b1 - b2;
     precise vec4 interpolatedTexcoords =
         b0 * corners.texcoords0 + b1 * corners.texcoords1 + b2 * corners.texcoords2;
-    precise vec4 interpolatedColor = b0 * corners.color0 + b1 * corners.color1 + b2 * corners.color2;
+    // The same interpolation, written so that white corners give exactly §3a's default white:
+    // a scene whose colours are all white (kSceneVertexColours) then leaves it out.
+    precise vec4 interpolatedColor = vec4(1.0);
+    if (sceneHas(kSceneVertexColours)) {
+        interpolatedColor = corners.color0 + b1 * (corners.color1 - corners.color0) +
+                            b2 * (corners.color2 - corners.color0);
+    }
     texcoords = interpolatedTexcoords;
     color = interpolatedColor;
 }

@@ -125,7 +125,9 @@ UMBRA_CONST int kSceneTranslucentPlanes = 8388608;
 // Some translucent primitive's material samples a texture for its τ (§4, lightThrough): a
 // blended material's base colour, a glTF one's base colour, metallic-roughness or transmission.
 UMBRA_CONST int kSceneTranslucentTextures = 16777216;
-UMBRA_CONST int kSceneFeaturesAll = 33554431;
+// Some TriangleAttributes' colour is not white: some triangle has vertex colours or alphas.
+UMBRA_CONST int kSceneVertexColours = 33554432;
+UMBRA_CONST int kSceneFeaturesAll = 67108863;
 
 // shading.md §5: SceneUniforms.tracing.x.
 UMBRA_CONST int kToneMapClamp = 0;

@@ -394,6 +394,11 @@ int featuresOf(const PackedScene& packed) {
     add(!packed.planes.empty(), gpu::kScenePlanes);
     add(!packed.triangles.empty(), gpu::kSceneTriangles);
     add(!packed.triangleAttributes.empty(), gpu::kSceneTriangleAttributes);
+    for (const gpu::TriangleAttributes& corners : packed.triangleAttributes) {
+        add(corners.color0 != vec4(1.0f) || corners.color1 != vec4(1.0f) ||
+                corners.color2 != vec4(1.0f),
+            gpu::kSceneVertexColours);
+    }
     // A primitive's material and its kSurface* bits: a shadow ray that meets it samples the
     // material's textures only where it is translucent.
     auto translucentTextures = [&](int material, int tests) {

@@ -83,7 +83,10 @@ void interpolateAttributes(const PackedScene& scene, int attributes, vec2 baryce
     const float b0 = 1.0f - b1 - b2;
     const vec4 interpolatedTexcoords =
         b0 * corners.texcoords0 + b1 * corners.texcoords1 + b2 * corners.texcoords2;
-    const vec4 interpolatedColor = b0 * corners.color0 + b1 * corners.color1 + b2 * corners.color2;
+    // The same interpolation, written so that white corners give exactly §3a's default white
+    // (the shader leaves it out of a scene whose colours are all white).
+    const vec4 interpolatedColor = corners.color0 + b1 * (corners.color1 - corners.color0) +
+                                   b2 * (corners.color2 - corners.color0);
     texcoords = interpolatedTexcoords;
     color = interpolatedColor;
 }

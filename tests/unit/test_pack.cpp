@@ -259,7 +259,8 @@ TEST(Pack, FeaturesAreWhatTheSceneHolds) {
                                          gpu::kSceneNearestFiltering | toneMaps |
                                          gpu::kSceneMaskedPlanes |
                                          gpu::kSceneTranslucentPlanes |
-                                         gpu::kSceneTranslucentTextures));
+                                         gpu::kSceneTranslucentTextures |
+                                         gpu::kSceneVertexColours));
 
     // Its one texture is filtered bilinearly; a nearest one adds its bit.
     EXPECT_EQ(pack(scene).features & (gpu::kSceneBilinearFiltering | gpu::kSceneNearestFiltering),
@@ -328,6 +329,18 @@ TEST(Pack, FeaturesAreWhatTheSceneHolds) {
     EXPECT_EQ(translucentTextures(), gpu::kSceneTranslucentTextures);
     scene.materials[2].metallicRoughness->transmission = 0.0f;  // opaque now
     EXPECT_EQ(translucentTextures(), 0);
+
+    // Vertex colours: the triangle's uvs alone leave every colour white; a colour or an alpha
+    // other than white is the feature.
+    const auto vertexColours = [&] { return pack(scene).features & gpu::kSceneVertexColours; };
+    EXPECT_EQ(vertexColours(), 0);
+    scene.triangles[0].colors = std::array{vec3(1.0f), vec3(1.0f), vec3(1.0f)};
+    EXPECT_EQ(vertexColours(), 0);  // white given is white
+    scene.triangles[0].colors = std::array{vec3(1.0f), vec3(0.5f), vec3(1.0f)};
+    EXPECT_EQ(vertexColours(), gpu::kSceneVertexColours);
+    scene.triangles[0].colors.reset();
+    scene.triangles[0].alphas = std::array{1.0f, 1.0f, 0.5f};
+    EXPECT_EQ(vertexColours(), gpu::kSceneVertexColours);
 }
 
 TEST(Pack, VertexAlphaGoesWithTheColour) {
