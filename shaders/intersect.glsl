@@ -76,21 +76,19 @@ bool intersectTriangle(Triangle triangle, Ray ray, float tMin, out float t,
     precise vec3 edge2 = vec3(triangle.vertex2) - v0;
     precise vec3 p = cross(ray.direction, edge2);
     precise float determinant = dot(edge1, p);
-    if (abs(determinant) < kTriangleParallelLimit) return false;
     precise float inverse = 1.0 / determinant;
     precise vec3 s = ray.origin - v0;
     precise float b1 = dot(s, p) * inverse;
-    if (b1 < 0.0 || b1 > 1.0) return false;
     precise vec3 q = cross(s, edge1);
     precise float b2 = dot(ray.direction, q) * inverse;
-    if (b2 < 0.0 || b1 + b2 > 1.0) return false;
     precise float candidate = dot(edge2, q) * inverse;
-    if (candidate > tMin) {
-        t = candidate;
-        barycentrics = vec2(b1, b2);
-        return true;
-    }
-    return false;
+    // Every condition computed, then combined: lavapipe runs every path anyway, and each
+    // early return was one more mask to keep.
+    bool hit = !(abs(determinant) < kTriangleParallelLimit) && !(b1 < 0.0 || b1 > 1.0) &&
+               !(b2 < 0.0 || b1 + b2 > 1.0) && candidate > tMin;
+    t = candidate;
+    barycentrics = vec2(b1, b2);
+    return hit;
 }
 
 // Whether a triangle has attributes (its info.z): texture coordinates and vertex colours.

@@ -52,21 +52,21 @@ bool intersectTriangle(const Triangle& triangle, const Ray& ray, float tMin, flo
     const vec3 edge2 = vec3(triangle.vertex2) - v0;
     const vec3 p = cross(ray.direction, edge2);
     const float determinant = dot(edge1, p);
-    if (abs(determinant) < gpu::kTriangleParallelLimit) return false;
     const float inverse = 1.0f / determinant;
     const vec3 s = ray.origin - v0;
     const float b1 = dot(s, p) * inverse;
-    if (b1 < 0.0f || b1 > 1.0f) return false;
     const vec3 q = cross(s, edge1);
     const float b2 = dot(ray.direction, q) * inverse;
-    if (b2 < 0.0f || b1 + b2 > 1.0f) return false;
     const float candidate = dot(edge2, q) * inverse;
-    if (candidate > tMin) {
-        t = candidate;
-        barycentrics = vec2(b1, b2);
-        return true;
-    }
-    return false;
+    // Every condition computed, then combined without short-circuit: the early returns were
+    // branches that a leaf's tests mispredicted. t and the barycentrics are written either
+    // way, as the shader's out parameters are; callers read them only at a hit.
+    const bool hit = !(abs(determinant) < gpu::kTriangleParallelLimit) &
+                     !(b1 < 0.0f || b1 > 1.0f) & !(b2 < 0.0f || b1 + b2 > 1.0f) &
+                     (candidate > tMin);
+    t = candidate;
+    barycentrics = vec2(b1, b2);
+    return hit;
 }
 
 // Whether a triangle has attributes (its info.z): texture coordinates and vertex colours.

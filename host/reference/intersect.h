@@ -27,7 +27,8 @@ struct Surface {
     vec4 color{1.0f};      // Cv and its alpha
 };
 
-// Each returns whether the ray hits at some t > tMin, and that t.
+// Each returns whether the ray hits at some t > tMin, and that t (intersectTriangle writes t
+// and the barycentrics either way).
 bool intersectSphere(const Sphere& sphere, const Ray& ray, float tMin, float& t);
 bool intersectPlane(const Plane& plane, const Ray& ray, float tMin, float& t);
 bool intersectTriangle(const Triangle& triangle, const Ray& ray, float tMin, float& t,
