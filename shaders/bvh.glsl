@@ -27,6 +27,14 @@ bool intersectPrimitive(int primitive, Ray ray, float tMin, out float t, out vec
     return intersectTriangle(triangle, ray, tMin, t, barycentrics);
 }
 
+// Entry i of the BVH primitive list. The triangles are stored in leaf order (layout.h), so in
+// a scene without spheres entry i is triangle i and the list need not be read: on lavapipe
+// its fetch is a gather, 4% of bumpy-100k's frame.
+int leafPrimitive(int i) {
+    if (!sceneHas(kSceneSpheres)) return scene.counts.x + scene.counts.y + i;
+    return bvhPrimitiveAt(i);
+}
+
 // --- The slab test of a node's child boxes, with precomputed inverse direction ---
 // Where the ray enters each child's box, if it does within (tMin, tMax); else infinity. All
 // four at once from the node's axis-by-axis bounds (layout.h BvhNode): on lavapipe the
@@ -148,7 +156,7 @@ bool closestHit(Ray ray, float tMin, out Hit hit) {
             }
         }
         for (int i = leafFirst; i < leafFirst + leafCount; ++i) {
-            int primitive = bvhPrimitiveAt(i);
+            int primitive = leafPrimitive(i);
             if (intersectPrimitive(primitive, ray, tMin, t, barycentrics, tests) && t < hit.t &&
                 surfaceCounts(primitive, tests, ray, barycentrics)) {
                 hit.t = t;
@@ -214,7 +222,7 @@ precise vec3 transmittance(Ray ray, float tMax) {
             }
         }
         for (int i = leafFirst; i < leafFirst + leafCount; ++i) {
-            int primitive = bvhPrimitiveAt(i);
+            int primitive = leafPrimitive(i);
             if (intersectPrimitive(primitive, ray, 0.0, t, barycentrics, tests) && t < tMax) {
                 if (!shadowPasses(through, primitive, tests, ray, barycentrics)) return vec3(0.0);
                 // The farther root of a sphere that lets light through (tMin = the nearer).

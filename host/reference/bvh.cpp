@@ -26,6 +26,15 @@ bool intersectPrimitive(const PackedScene& scene, int primitive, const Ray& ray,
     return intersectTriangle(triangle, ray, tMin, t, barycentrics);
 }
 
+// Entry i of the BVH primitive list. The triangles are stored in leaf order (layout.h), so in
+// a scene without spheres entry i is triangle i and the list need not be read (the shader
+// decides it from its feature bits, the reference from the counts).
+int leafPrimitive(const PackedScene& scene, int i) {
+    const ivec4 counts = scene.uniforms.counts;
+    if (counts.x == 0) return counts.x + counts.y + i;
+    return scene.bvhPrimitives[i];
+}
+
 // --- The slab test of a node's child boxes, with precomputed inverse direction ---
 // Where the ray enters each child's box, if it does within (tMin, tMax); else infinity. All
 // four at once from the node's axis-by-axis bounds (shaders/layout.h BvhNode): a loop over
@@ -161,7 +170,7 @@ bool closestHit(const PackedScene& scene, const Ray& ray, float tMin, Hit& hit) 
             }
         }
         for (int i = leafFirst; i < leafFirst + leafCount; ++i) {
-            const int primitive = scene.bvhPrimitives[i];
+            const int primitive = leafPrimitive(scene, i);
             if (intersectPrimitive(scene, primitive, ray, tMin, t, barycentrics, tests) &&
                 t < hit.t && surfaceCounts(scene, primitive, tests, ray, barycentrics)) {
                 hit.t = t;
@@ -226,7 +235,7 @@ vec3 transmittance(const PackedScene& scene, const Ray& ray, float tMax) {
             }
         }
         for (int i = leafFirst; i < leafFirst + leafCount; ++i) {
-            const int primitive = scene.bvhPrimitives[i];
+            const int primitive = leafPrimitive(scene, i);
             if (intersectPrimitive(scene, primitive, ray, 0.0f, t, barycentrics, tests) &&
                 t < tMax) {
                 if (!shadowPasses(scene, through, primitive, tests, ray, barycentrics)) {

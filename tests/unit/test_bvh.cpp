@@ -250,12 +250,21 @@ TEST(BvhBuild, FourWideTreeOfCoincidentAndRandomBoxes) {
     expectWellFormed(boxes);
 }
 
+// Both traversals' leafPrimitive rely on it: without spheres, entry i of the list is the
+// first triangle's id (after the planes) plus i, and neither reads the list.
 TEST(BvhBuild, TrianglesAreStoredInLeafOrder) {
     Scene scene = sceneWithMaterial();
     addBumpySphere(scene, 2000, vec3(0.0f), 1.0f, 0);
     const PackedScene packed = pack(scene);
     for (std::size_t i = 0; i < packed.bvhPrimitives.size(); ++i) {
         EXPECT_EQ(packed.bvhPrimitives[i], static_cast<int>(i));  // no spheres, no planes
+    }
+    scene.planes.push_back({vec3(0, -2, 0), vec3(0, 1, 0), 0});
+    scene.planes.push_back({vec3(0, 2, 0), vec3(0, -1, 0), 0});
+    const PackedScene withPlanes = pack(scene);
+    ASSERT_EQ(withPlanes.bvhPrimitives.size(), scene.triangles.size());
+    for (std::size_t i = 0; i < withPlanes.bvhPrimitives.size(); ++i) {
+        EXPECT_EQ(withPlanes.bvhPrimitives[i], 2 + static_cast<int>(i));
     }
 }
 
