@@ -306,6 +306,20 @@ void countRays(uint n) {
     if (before + n < before) atomicAdd(counter.rays.y, 1u);
 }
 
+// This invocation's pixel in its workgroup. lavapipe runs 8 consecutive invocations as the
+// lanes of one SIMD row, and pays for the longest of their rays: so each 8 cover a 4x2 block
+// rather than a row of 8, whose rays meet more of the same boxes (spheres 1.07-1.16x). A
+// GPU's 32 or 64 lanes cover the same area either way. Rows of 8 where the workgroup cannot
+// be cut into such blocks.
+ivec2 lanePixel() {
+    uvec2 size = gl_WorkGroupSize.xy;
+    if (size.x % 4u != 0u || size.y % 2u != 0u) return ivec2(gl_LocalInvocationID.xy);
+    uint block = gl_LocalInvocationIndex / 8u;
+    uint lane = gl_LocalInvocationIndex % 8u;
+    uint blocksPerRow = size.x / 4u;
+    return ivec2(block % blocksPerRow * 4u + lane % 4u, block / blocksPerRow * 2u + lane / 4u);
+}
+
 // One invocation per pixel of the tile; the image buffer holds the band of pixels
 // tile.band (layout.h TileConstants). Its rays (bvh.glsl raysCast) are summed over the
 // subgroup, so that the counter in device memory takes one atomic per subgroup, without a
@@ -314,7 +328,7 @@ void countRays(uint n) {
 // subgroup arithmetic (optional in Vulkan 1.1; the backend then defines
 // UMBRA_NO_SUBGROUP_ARITHMETIC) counts invocation by invocation.
 void main() {
-    ivec2 pixel = tile.origin.xy + ivec2(gl_GlobalInvocationID.xy);
+    ivec2 pixel = tile.origin.xy + ivec2(gl_WorkGroupID.xy * gl_WorkGroupSize.xy) + lanePixel();
     uint rays = 0u;
     if (pixel.x < tile.band.z && pixel.y < tile.band.w) {
         int index = (pixel.y - tile.band.y) * (tile.band.z - tile.band.x) + pixel.x - tile.band.x;

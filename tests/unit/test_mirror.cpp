@@ -216,9 +216,10 @@ std::vector<MirrorPair> mirrorPairs() {
          {"floatSlot", "intSlot", "sphereAt", "planeAt", "triangleAt", "triangleAttributesAt",
           "triangleTangentsAt",
           "materialAt", "textureAt", "lightAt", "bvhNodeAt", "bvhPrimitiveAt", "texelAt",
-          // The dispatch: one invocation per pixel, its rays summed per subgroup into the
-          // 64-bit counter. The reference's is ReferenceRenderer::renderImage, below.
-          "countRays", "main",
+          // The dispatch: one invocation per pixel (lanePixel: which), its rays summed per
+          // subgroup into the 64-bit counter. The reference's is
+          // ReferenceRenderer::renderImage, below.
+          "lanePixel", "countRays", "main",
           // The specialization on what the scene holds (layout.h kScene*): the reference
           // branches for real.
           "sceneHas"},

@@ -197,7 +197,10 @@ TEST(Workgroup, EverySizeGivesTheSameImage) {
     scene.samples = 1;
     const PackedScene packed = pack(scene);
     const Image expected = test::sharedRenderer().render(packed, {});
-    for (const auto& [width, height] : {std::pair{1, 1}, {16, 4}, {7, 3}, {32, 32}}) {
+    // 4x2 blocks of lanes (raytrace.comp lanePixel), 1 to 8 of them to a row, or rows where the
+    // size cannot be cut into blocks (7x3, 8x3, 1x1).
+    for (const auto& [width, height] :
+         {std::pair{1, 1}, {16, 4}, {7, 3}, {32, 32}, {4, 2}, {12, 6}, {8, 3}}) {
         GpuOptions options = validatedOptions();
         options.workgroupWidth = width;
         options.workgroupHeight = height;
