@@ -26,12 +26,9 @@ bool intersectPrimitive(const PackedScene& scene, int primitive, const Ray& ray,
     return intersectTriangle(triangle, ray, tMin, t, barycentrics);
 }
 
-// Entry i of the BVH primitive list. The triangles are stored in leaf order (layout.h), so in
-// a scene without spheres entry i is triangle i and the list need not be read (the shader
-// decides it from its feature bits, the reference from the counts).
+// Entry i of the BVH primitive list. The shader computes it in a scene without spheres (the
+// triangles are stored in leaf order, so entry i is triangle i); the reference reads it.
 int leafPrimitive(const PackedScene& scene, int i) {
-    const ivec4 counts = scene.uniforms.counts;
-    if (counts.x == 0) return counts.x + counts.y + i;
     return scene.bvhPrimitives[i];
 }
 
