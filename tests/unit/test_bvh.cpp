@@ -250,8 +250,8 @@ TEST(BvhBuild, FourWideTreeOfCoincidentAndRandomBoxes) {
     expectWellFormed(boxes);
 }
 
-// Both traversals' leafPrimitive rely on it: without spheres, entry i of the list is the
-// first triangle's id (after the planes) plus i, and neither reads the list.
+// The shader's leafPrimitive relies on it: without spheres, entry i of the list is the first
+// triangle's id (after the planes) plus i, so the shader need not read the list.
 TEST(BvhBuild, TrianglesAreStoredInLeafOrder) {
     Scene scene = sceneWithMaterial();
     addBumpySphere(scene, 2000, vec3(0.0f), 1.0f, 0);
