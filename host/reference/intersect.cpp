@@ -58,9 +58,10 @@ bool intersectTriangle(const Triangle& triangle, const Ray& ray, float tMin, flo
     const vec3 q = cross(s, edge1);
     const float b2 = dot(ray.direction, q) * inverse;
     const float candidate = dot(edge2, q) * inverse;
-    // Every condition computed, then combined without short-circuit: the early returns were
-    // branches that a leaf's tests mispredicted. t and the barycentrics are written either
-    // way, as the shader's out parameters are; callers read them only at a hit.
+    // Every condition computed, then combined, as in the shader (for lavapipe, where every
+    // path runs anyway); here it measured the same as the early returns did. t and the
+    // barycentrics are written either way, as the shader's out parameters are; callers read
+    // them only at a hit.
     const bool hit = !(abs(determinant) < gpu::kTriangleParallelLimit) &
                      !(b1 < 0.0f || b1 > 1.0f) & !(b2 < 0.0f || b1 + b2 > 1.0f) &
                      (candidate > tMin);
